@@ -1,0 +1,1 @@
+"""The six graded tasks. A task reads recordings (numpy) and never touches PyBullet."""
