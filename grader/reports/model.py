@@ -73,9 +73,7 @@ class GradeReport:
         if self.max_score is None:
             self.max_score = float(sum(float(t.max_score) for t in self.tasks))
         if self.score is None:
-            self.score = (
-                float(sum(float(t.score) for t in self.tasks)) if self.gradable else 0.0
-            )
+            self.score = float(sum(float(t.score) for t in self.tasks)) if self.gradable else 0.0
         if not self.gradable and not self.reason:
             raise ValueError("an ungradable GradeReport needs a reason")
 

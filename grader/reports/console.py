@@ -1,0 +1,128 @@
+"""The table ``check`` prints: one row per task, the total and a verdict line.
+
+Plain text first (it must read well piped into a file or a CI log); colour only when
+the stream is a terminal and ``NO_COLOR`` is unset (https://no-color.org). Text that
+may come from the student's program is stripped of control characters so that it
+cannot move the cursor, clear the screen or fake a colour.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+import textwrap
+from collections.abc import Callable
+from typing import TextIO
+
+from grader.reports.formatting import first_diagnostic, format_number, format_score
+from grader.reports.model import GradeReport
+
+_COLOURS = {
+    "passed": "\033[32m",
+    "partial": "\033[33m",
+    "failed": "\033[31m",
+    "error": "\033[1;31m",
+    "bold": "\033[1m",
+    "dim": "\033[2m",
+}
+_RESET = "\033[0m"
+MIN_WIDTH = 60
+DEFAULT_WIDTH = 100
+
+
+def use_colour(stream: TextIO) -> bool:
+    """Colour only for a terminal, and never when NO_COLOR is set or TERM is dumb."""
+    if "NO_COLOR" in os.environ or os.environ.get("TERM") == "dumb":
+        return False
+    isatty = getattr(stream, "isatty", None)
+    return bool(isatty and isatty())
+
+
+def clean_text(text: object) -> str:
+    """One line of printable text: control characters (ESC, CR, ...) become spaces."""
+    return " ".join("".join(c if c.isprintable() else " " for c in str(text)).split())
+
+
+def truncate(text: str, width: int) -> str:
+    """``text`` cut to ``width`` characters, with an ellipsis when cut."""
+    if width <= 0:
+        return ""
+    return text if len(text) <= width else text[: max(width - 1, 0)] + "…"
+
+
+def render_console(report: GradeReport, *, width: int | None = None, colour: bool = False) -> str:
+    """The whole console summary as a string (ends with a newline)."""
+    width = max(width or DEFAULT_WIDTH, MIN_WIDTH)
+
+    def paint(text: str, style: str) -> str:
+        return f"{_COLOURS[style]}{text}{_RESET}" if colour and style in _COLOURS else text
+
+    out: list[str] = []
+    out.append(truncate(f"Controller: {clean_text(report.controller)}", width))
+    if not report.gradable:
+        bar = "!" * min(width, 72)
+        out += [
+            paint(bar, "error"),
+            paint("NOT GRADED: this controller could not be graded.", "error"),
+            "This is not a score of 0: nothing could be measured. Fix this first:",
+        ]
+        out += _wrap(clean_text(report.reason), width, indent="  ")
+        out.append(paint(bar, "error"))
+
+    if report.tasks:
+        id_w = max(len("Task"), *(len(clean_text(t.id)) for t in report.tasks))
+        scores = [format_score(t.score, t.max_score) for t in report.tasks]
+        total = format_score(report.score, report.max_score)
+        sc_w = max(len("Score"), len(total), *(len(s) for s in scores))
+        st_w = max(len("Status"), *(len(t.status) for t in report.tasks))
+        fixed = 2 + id_w + 2 + sc_w + 2 + st_w + 2
+        diag_w = width - fixed
+        out.append("")
+        out.append(
+            paint(
+                f"  {'Task':<{id_w}}  {'Score':>{sc_w}}  {'Status':<{st_w}}  "
+                + ("First finding" if diag_w >= 10 else ""),
+                "bold",
+            ).rstrip()
+        )
+        for task, score in zip(report.tasks, scores, strict=True):
+            d = first_diagnostic(task.diagnostics)
+            finding = f"{clean_text(d.code)}: {clean_text(d.message)}" if d else "-"
+            status = paint(f"{task.status:<{st_w}}", task.status)
+            row = f"  {clean_text(task.id):<{id_w}}  {score:>{sc_w}}  {status}  "
+            out.append((row + (truncate(finding, diag_w) if diag_w >= 10 else "")).rstrip())
+        out.append("  " + "-" * (min(width, fixed + 20) - 2))
+        out.append(paint(f"  {'Total':<{id_w}}  {total:>{sc_w}}", "bold"))
+
+    out.append("")
+    out.append(_verdict(report, paint))
+    return "\n".join(out) + "\n"
+
+
+def print_console(report: GradeReport, stream: TextIO | None = None) -> None:
+    """Print :func:`render_console` to ``stream`` (stdout), sized to the terminal."""
+    stream = stream or sys.stdout
+    width = shutil.get_terminal_size((DEFAULT_WIDTH, 24)).columns
+    stream.write(render_console(report, width=width, colour=use_colour(stream)))
+    stream.flush()
+
+
+def _verdict(report: GradeReport, paint: Callable[[str, str], str]) -> str:
+    if not report.gradable:
+        return paint("Verdict: NOT GRADED (see the reason above)", "error")
+    statuses = ("passed", "partial", "failed", "error")
+    counts = {s: sum(t.status == s for t in report.tasks) for s in statuses}
+    detail = ", ".join(f"{n} {s}" for s, n in counts.items() if n)
+    pct = format_number(round(100 * report.fraction, 1))
+    style = "passed" if report.fraction >= 1 else "failed" if report.fraction < 0.5 else "partial"
+    return paint(
+        f"Verdict: {format_score(report.score, report.max_score)} points ({pct}%)"
+        + (f" - {detail}" if detail else ""),
+        style,
+    )
+
+
+def _wrap(text: str, width: int, indent: str) -> list[str]:
+    lines = textwrap.wrap(text, width=width, initial_indent=indent, subsequent_indent=indent)
+    return lines or [indent]

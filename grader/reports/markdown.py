@@ -1,0 +1,86 @@
+"""A task's feedback as Markdown (Gradescope's ``output_format: "md"``, usable elsewhere).
+
+Diagnostics messages can carry text from the student's program (exception messages,
+device names), so everything that is not ours is escaped: HTML-significant characters
+become entities and Markdown punctuation is backslash-escaped, so that nothing a
+student prints can become a link, an image, a heading or markup in the rendered page.
+"""
+
+from __future__ import annotations
+
+import re
+
+from grader.reports.formatting import format_measurements, format_score, format_value
+from grader.reports.model import GradeReport
+from grader.tasks.result import TaskResult
+
+_MD_SPECIAL = re.compile(r"([\\`*_{}\[\]()#+\-.!|~>])")
+_SEVERITY_LABEL = {"error": "Problem", "warning": "Warning", "info": "Note"}
+_STATUS_LABEL = {
+    "passed": "passed",
+    "partial": "partial credit",
+    "failed": "failed",
+    "error": "could not be checked",
+}
+
+
+def escape_md(text: object) -> str:
+    """``text`` safe to embed in Markdown: no markup, no HTML, one paragraph per line."""
+    s = str(text).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    s = "".join(ch for ch in s if ch in "\n\t" or ch.isprintable())
+    return _MD_SPECIAL.sub(r"\\\1", s).replace("\n", "  \n")
+
+
+def task_markdown(task: TaskResult, *, include_metrics: bool = True) -> str:
+    """Feedback for one task: score and verdict, what it checks, findings, numbers."""
+    lines = [
+        f"**{escape_md(format_score(task.score, task.max_score))} points: "
+        f"{_STATUS_LABEL.get(task.status, escape_md(task.status))}**",
+        "",
+    ]
+    if task.description:
+        lines += [escape_md(task.description), ""]
+    if task.diagnostics:
+        for d in task.diagnostics:
+            label = _SEVERITY_LABEL.get(d.severity, "Finding")
+            item = f"- **{label}** `{_code(d.code)}`: {escape_md(d.message)}"
+            numbers = []
+            if d.measured:
+                numbers.append("measured " + escape_md(format_measurements(d.measured)))
+            if d.expected:
+                numbers.append("expected " + escape_md(format_measurements(d.expected)))
+            # a hard line break ("  " at the end) keeps the numbers under their finding
+            lines.append(item + ("  " if numbers else ""))
+            if numbers:
+                lines.append("  " + "; ".join(numbers))
+        lines.append("")
+    elif task.status == "passed":
+        lines += ["Everything this task checks is right.", ""]
+    if include_metrics and task.metrics:
+        lines.append("Measured values:")
+        lines.append("")
+        for k, v in task.metrics.items():
+            lines.append(f"- {escape_md(k)}: {escape_md(format_value(v))}")
+        lines.append("")
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def summary_markdown(report: GradeReport) -> str:
+    """The top-level summary: total, and the reason when the submission is ungradable."""
+    if not report.gradable:
+        return (
+            "**This controller could not be graded** (this is not a score of 0 for "
+            "your work: nothing could be measured).\n\n"
+            f"Reason: {escape_md(report.reason)}\n"
+        )
+    counts = {s: sum(t.status == s for t in report.tasks) for s in _STATUS_LABEL}
+    parts = [f"{n} {_STATUS_LABEL[s]}" for s, n in counts.items() if n]
+    return (
+        f"**Total: {escape_md(format_score(report.score, report.max_score))} points** "
+        f"({escape_md(', '.join(parts))})\n"
+    )
+
+
+def _code(code: str) -> str:
+    """Diagnostic codes are ours (snake_case); drop anything that could close the span."""
+    return re.sub(r"[^A-Za-z0-9_.:-]", "", code)

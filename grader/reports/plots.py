@@ -1,0 +1,207 @@
+"""Rendering the tasks' declarative :class:`~grader.tasks.result.Figure` specs to PNG.
+
+Matplotlib's object API on the Agg canvas (no pyplot, so no global figure registry to
+leak, no GUI backend, safe in worker processes). One width, one dpi, for every plot
+so a report is uniform and fast: a figure costs tens of milliseconds.
+
+Styles carry meaning: the reference is always dashed grey, the student's lines solid
+and coloured, anything else (sensor readings) thinner in other colours. On the
+top-down path, water is shaded blue, walls and obstacles are grey polygons, and each
+path starts at a hollow circle and ends at a cross.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from typing import Any
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure as MplFigure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch, Polygon
+
+from grader.tasks.result import Figure, Series
+
+DPI = 80
+WIDTH_IN = 10.0
+ROW_HEIGHT_IN = 1.9
+PATH_HEIGHT_IN = 5.5
+#: room above the axes for the title and the legend
+TOP_MARGIN_IN = 0.8
+#: Longer series are thinned before plotting (a 20 s run has ~625 control steps).
+MAX_POINTS = 2500
+
+STUDENT_COLOURS = ("#1f5fbf", "#c0392b", "#1e8449", "#8e44ad")
+OTHER_COLOURS = ("#e67e22", "#16a085", "#7f6000", "#d35400")
+REFERENCE_STYLE = {"color": "0.45", "linestyle": "--", "linewidth": 1.6}
+WATER_COLOUR = "#9fc9eb"
+WALL_COLOUR = "0.55"
+
+
+def render_png(spec: Figure) -> bytes:
+    """PNG bytes of one figure spec."""
+    width, height = _size(spec)
+    # fixed margins in inches instead of a layout engine: halves the rendering time
+    fig = MplFigure(figsize=(width, height), dpi=DPI)
+    FigureCanvasAgg(fig)
+    fig.subplots_adjust(
+        left=0.75 / width,
+        right=1 - 0.2 / width,
+        bottom=0.5 / height,
+        top=1 - (TOP_MARGIN_IN if spec.kind != "path" else 0.45) / height,
+        hspace=0.42,
+        wspace=0.16,
+    )
+    fig.text(
+        0.5, 1 - 0.08 / height, spec.title, ha="center", va="top", fontsize=12, fontweight="bold"
+    )
+    if spec.kind == "path":
+        _draw_path(fig, spec)
+    else:
+        _draw_timeseries(fig, spec)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
+    fig.clear()
+    return buf.getvalue()
+
+
+def _size(spec: Figure) -> tuple[float, float]:
+    if spec.kind == "path":
+        return WIDTH_IN, PATH_HEIGHT_IN
+    rows, _ = _grid(len(spec.panels))
+    return WIDTH_IN, TOP_MARGIN_IN + 0.5 + ROW_HEIGHT_IN * rows
+
+
+def _grid(n_panels: int) -> tuple[int, int]:
+    """Up to 3 panels stacked; more in two columns (6 body joints -> 3 x 2)."""
+    n = max(n_panels, 1)
+    cols = 1 if n <= 3 else 2
+    return math.ceil(n / cols), cols
+
+
+def _thin(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    x = np.asarray(x, dtype=float).ravel()
+    y = np.asarray(y, dtype=float).ravel()
+    n = min(len(x), len(y))
+    x, y = x[:n], y[:n]
+    if n > MAX_POINTS:
+        step = math.ceil(n / MAX_POINTS)
+        x, y = x[::step], y[::step]
+    return x, y
+
+
+class _Styler:
+    """Hands out line styles by role, the same label getting the same style everywhere."""
+
+    def __init__(self) -> None:
+        self._by_label: dict[tuple[str, str], dict[str, Any]] = {}
+        self._counts = {"student": 0, "other": 0}
+
+    def style(self, s: Series) -> dict[str, Any]:
+        key = (s.role, s.label)
+        if key not in self._by_label:
+            if s.role == "reference":
+                style = dict(REFERENCE_STYLE)
+            else:
+                role = "student" if s.role == "student" else "other"
+                palette = STUDENT_COLOURS if role == "student" else OTHER_COLOURS
+                colour = palette[self._counts[role] % len(palette)]
+                self._counts[role] += 1
+                width = 1.5 if role == "student" else 1.1
+                style = {"color": colour, "linestyle": "-", "linewidth": width}
+            self._by_label[key] = style
+        return self._by_label[key]
+
+
+def _draw_timeseries(fig: MplFigure, spec: Figure) -> None:
+    rows, cols = _grid(len(spec.panels))
+    axes = fig.subplots(rows, cols, sharex=True, squeeze=False)
+    styler = _Styler()
+    handles: dict[str, Line2D] = {}
+    for i, ax in enumerate(axes.flat):
+        if i >= len(spec.panels):
+            ax.set_visible(False)
+            continue
+        panel = spec.panels[i]
+        # reference first so the student's line is drawn on top of it
+        for s in sorted(panel, key=lambda s: s.role != "reference"):
+            x, y = _thin(s.x, s.y)
+            (line,) = ax.plot(x, y, label=s.label, **styler.style(s))
+            handles.setdefault(s.label, line)
+        if not panel or all(len(np.asarray(s.x)) == 0 for s in panel):
+            ax.text(0.5, 0.5, "no data", transform=ax.transAxes, ha="center", va="center")
+        if i < len(spec.panel_titles):
+            ax.set_title(spec.panel_titles[i], fontsize=10, loc="left")
+        ax.grid(True, linewidth=0.4, alpha=0.5)
+        ax.tick_params(labelsize=8)
+        if i % cols == 0 and spec.y_label:
+            ax.set_ylabel(spec.y_label, fontsize=9)
+        if i // cols == rows - 1 or i + cols >= len(spec.panels):
+            ax.set_xlabel(spec.x_label, fontsize=9)
+            ax.tick_params(labelbottom=True)
+    if handles:
+        fig.legend(
+            list(handles.values()),
+            list(handles),
+            loc="upper center",
+            bbox_to_anchor=(0.5, 1 - 0.35 / fig.get_figheight()),
+            ncol=min(len(handles), 5),
+            frameon=False,
+            fontsize=9,
+        )
+
+
+def _draw_path(fig: MplFigure, spec: Figure) -> None:
+    ax = fig.add_subplot()
+    legend: dict[str, Any] = {}
+    for shape in spec.shapes:
+        artist = _draw_shape(ax, shape)
+        if artist is not None:
+            legend.setdefault(*artist)
+    styler = _Styler()
+    for s in (s for panel in spec.panels for s in panel):
+        x, y = _thin(s.x, s.y)
+        style = styler.style(s)
+        (line,) = ax.plot(x, y, label=s.label, zorder=3, **style)
+        legend.setdefault(s.label, line)
+        finite = np.flatnonzero(np.isfinite(x) & np.isfinite(y))
+        if finite.size:
+            a, b = finite[0], finite[-1]
+            ax.plot(x[a], y[a], "o", ms=8, mfc="white", mec=style["color"], mew=2, zorder=4)
+            ax.plot(x[b], y[b], "X", ms=9, color=style["color"], zorder=4)
+    legend["start"] = Line2D([], [], ls="", marker="o", ms=8, mfc="white", mec="k", mew=2)
+    legend["end"] = Line2D([], [], ls="", marker="X", ms=9, color="k")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.autoscale_view()
+    ax.grid(True, linewidth=0.4, alpha=0.5)
+    ax.set_xlabel(spec.x_label if spec.x_label != "time (s)" else "x (m)", fontsize=9)
+    ax.set_ylabel(spec.y_label or "y (m)", fontsize=9)
+    ax.tick_params(labelsize=8)
+    ax.legend(list(legend.values()), list(legend), loc="best", fontsize=8, framealpha=0.85)
+
+
+def _draw_shape(ax: Any, shape: dict[str, Any]) -> tuple[str, Any] | None:
+    """Draw one arena outline; returns (legend label, artist) for the legend."""
+    kind = shape.get("kind", "polygon")
+    label = str(shape.get("label", ""))
+    if kind == "circle":
+        centre = tuple(float(c) for c in shape.get("center", (0.0, 0.0)))[:2]
+        patch = Circle(centre, float(shape.get("radius", 0.1)), fc=WALL_COLOUR, ec="0.25")
+        ax.add_patch(patch)
+        return (label or "walls / obstacles", patch)
+    xy = np.asarray(shape.get("xy", []), dtype=float)
+    if xy.ndim != 2 or xy.shape[0] < 2 or xy.shape[1] < 2:
+        return None
+    xy = xy[:, :2]
+    if kind == "water":
+        patch = Polygon(xy, closed=True, fc=WATER_COLOUR, ec="none", alpha=0.5, zorder=0)
+        ax.add_patch(patch)
+        return (label or "water", Patch(fc=WATER_COLOUR, alpha=0.5))
+    if kind == "line":
+        (line,) = ax.plot(xy[:, 0], xy[:, 1], color="0.2", lw=1.2, zorder=1)
+        return (label or "edge", line) if label else None
+    patch = Polygon(xy, closed=True, fc=WALL_COLOUR, ec="0.25", lw=0.8, zorder=2)
+    ax.add_patch(patch)
+    return (label or "walls / obstacles", Patch(fc=WALL_COLOUR, ec="0.25"))
