@@ -1,0 +1,178 @@
+"""Loading an assignment and a folder of scenarios, validated, into :mod:`grader.config.model`.
+
+A scenario folder holds ``*.yaml`` scenario files; when it also holds an
+``assignment.yaml`` that assignment is used, otherwise the default one shipped with
+the grader. That is what ``--scenarios DIR`` means: an instructor's hidden set can
+bring its own constants, points and tolerances, or only its own scenarios.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from grader.config.errors import ConfigError
+from grader.config.model import (
+    Assignment,
+    Constants,
+    GradingConfig,
+    GradingOptions,
+    Scenario,
+    SensorScriptConfig,
+    StartPose,
+    TaskConfig,
+)
+from grader.config.schema import ASSIGNMENT_SCHEMA, SCENARIO_SCHEMA, validate
+from grader.config.signals import EyesFunction, GpsFunction, signal_from_spec
+from grader.config.task_specs import TASK_SPECS
+from grader.config.yaml_source import read_yaml
+
+ASSIGNMENT_FILE = "assignment.yaml"
+
+
+def default_scenarios_dir() -> Path:
+    """The scenario set shipped with the grader (``scenarios/`` at the repository top)."""
+    return Path(__file__).resolve().parents[2] / "scenarios"
+
+
+def load_assignment(path: str | Path) -> Assignment:
+    doc = read_yaml(path)
+    validate(doc, ASSIGNMENT_SCHEMA)
+    data = doc.data
+    c = data["constants"]
+    if "WALK_BODY_PROFILE" in c:
+        c = {**c, "WALK_BODY_PROFILE": tuple(float(v) for v in c["WALK_BODY_PROFILE"])}
+    constants = Constants(**c)
+    grading = GradingOptions(**data.get("grading", {}))
+    tasks: dict[str, TaskConfig] = {}
+    # rubric order is the handout's order (TASK_SPECS), whatever order the file uses
+    for tid, spec in TASK_SPECS.items():
+        if tid not in data["tasks"]:
+            continue
+        raw = data["tasks"][tid] or {}
+        weights = {**spec.weights, **raw.get("weights", {})}
+        if sum(weights.values()) <= 0:
+            raise ConfigError(doc.path, "weights must not all be 0", key=f"tasks.{tid}.weights",
+                              line=doc.line_of(["tasks", tid, "weights"]))
+        tolerances = {k: v[0] for k, v in spec.tolerances.items()}
+        tolerances.update({k: float(v) for k, v in raw.get("tolerances", {}).items()})
+        gaits = raw.get("gaits", spec.extras.get("gaits", {}))
+        tasks[tid] = TaskConfig(
+            id=tid,
+            title=raw.get("title", spec.title),
+            points=float(raw.get("points", spec.points)),
+            prerequisites=tuple(raw.get("prerequisites", spec.prerequisites)),
+            weights={k: float(v) for k, v in weights.items()},
+            tolerances=tolerances,
+            gaits={name: tuple(float(x) for x in phases) for name, phases in gaits.items()},
+            bang_bang_penalty=float(
+                raw.get("bang_bang_penalty", spec.extras.get("bang_bang_penalty", 0.0))
+            ),
+        )
+    for tid, task in tasks.items():
+        for pre in task.prerequisites:
+            if pre not in tasks:
+                raise ConfigError(
+                    doc.path,
+                    f"prerequisite '{pre}' is not a task of this assignment "
+                    f"(tasks: {', '.join(tasks)})",
+                    key=f"tasks.{tid}.prerequisites",
+                    line=doc.line_of(["tasks", tid, "prerequisites"]),
+                )
+            if pre == tid:
+                raise ConfigError(doc.path, "a task cannot be its own prerequisite",
+                                  key=f"tasks.{tid}.prerequisites")
+    return Assignment(path=Path(path), constants=constants, grading=grading, tasks=tasks)
+
+
+def _known_worlds() -> list[str] | None:
+    try:
+        from grader.world.worlds import WORLDS
+    except ImportError:  # physics layer not installed/importable: checked when run
+        return None
+    return sorted(WORLDS)
+
+
+def _sensors(raw: dict[str, Any] | None) -> SensorScriptConfig | None:
+    if not raw:
+        return None
+    eyes = gps = None
+    if "eyes" in raw:
+        eyes = EyesFunction(signal_from_spec(raw["eyes"]["left"]),
+                            signal_from_spec(raw["eyes"]["right"]))
+    if "gps" in raw:
+        g = raw["gps"]
+        gps = GpsFunction(signal_from_spec(g.get("x", 0.0)), signal_from_spec(g.get("y", 0.0)),
+                          signal_from_spec(g["z"]))
+    return SensorScriptConfig(eyes=eyes, gps=gps)
+
+
+def load_scenario(path: str | Path, task_ids: list[str] | None = None) -> Scenario:
+    """Load one scenario file; ``task_ids`` (the assignment's) bound what it may feed."""
+    p = Path(path)
+    doc = read_yaml(p)
+    validate(doc, SCENARIO_SCHEMA)
+    data = doc.data
+    worlds = _known_worlds()
+    if worlds is not None and data["world"] not in worlds:
+        raise ConfigError(p, f"unknown world {data['world']!r}; known worlds: {', '.join(worlds)}",
+                          key="world", line=doc.line_of(["world"]))
+    if task_ids is not None:
+        for tid in data["feeds"]:
+            if tid not in task_ids:
+                raise ConfigError(p, f"feeds task {tid!r}, which the assignment does not grade",
+                                  key="feeds", line=doc.line_of(["feeds"]))
+    for eye in ("left", "right"):
+        spec = data.get("sensors", {}).get("eyes", {}).get(eye)
+        values = [spec] if isinstance(spec, int | float) else [
+            v for _, v in (spec or {}).get("steps", (spec or {}).get("linear", []))]
+        for v in values:
+            if not 0.0 <= v <= 0.7:
+                raise ConfigError(p, f"eye readings are distances from 0 to 0.7 m, got {v}",
+                                  key=f"sensors.eyes.{eye}",
+                                  line=doc.line_of(["sensors", "eyes", eye]))
+    trace = None
+    if "reference_trace" in data:
+        trace = (p.parent / data["reference_trace"]).resolve()
+        if not trace.is_file():
+            raise ConfigError(p, f"reference trace {str(trace)!r} does not exist",
+                              key="reference_trace", line=doc.line_of(["reference_trace"]))
+    start = None
+    if "start" in data:
+        start = StartPose(tuple(float(v) for v in data["start"]["position"]),  # type: ignore[arg-type]
+                          data["start"].get("yaw_deg"))
+    return Scenario(
+        name=p.stem,
+        path=p,
+        world=data["world"],
+        duration_s=float(data["duration_s"]),
+        feeds=tuple(data["feeds"]),
+        description=data.get("description", "").strip(),
+        seed=int(data.get("seed", 0)),
+        start=start,
+        sensors=_sensors(data.get("sensors")),
+        reference_trace=trace,
+    )
+
+
+def load_config(directory: str | Path | None = None) -> GradingConfig:
+    """The assignment and every scenario of ``directory`` (default: the shipped set)."""
+    d = Path(directory) if directory is not None else default_scenarios_dir()
+    if not d.is_dir():
+        raise ConfigError(d, "no such scenario folder")
+    own = d / ASSIGNMENT_FILE
+    default = default_scenarios_dir() / ASSIGNMENT_FILE
+    assignment = load_assignment(own if own.is_file() else default)
+    scenarios: dict[str, Scenario] = {}
+    for f in sorted(d.glob("*.yaml")) + sorted(d.glob("*.yml")):
+        if f.name == ASSIGNMENT_FILE:
+            continue
+        if f.stem in scenarios:
+            raise ConfigError(f, f"a second scenario named {f.stem!r}")
+        scenarios[f.stem] = load_scenario(f, list(assignment.tasks))
+    if not scenarios:
+        raise ConfigError(d, "the folder holds no scenario files (*.yaml)")
+    for tid in assignment.tasks:
+        if not any(tid in s.feeds for s in scenarios.values()):
+            raise ConfigError(d, f"no scenario feeds task {tid!r}; each task needs at least one")
+    return GradingConfig(assignment=assignment, scenarios=scenarios, directory=d)

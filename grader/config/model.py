@@ -1,0 +1,123 @@
+"""The assignment and scenarios as typed, validated data (what the rest of the grader reads)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from grader.config.signals import EyesFunction, GpsFunction
+
+
+@dataclass(frozen=True)
+class Constants:
+    """The handout's constants, under the handout's names."""
+
+    CONTROL_STEP: int = 32
+    FREQUENCY: float = 1.4
+    SWIM_AMPL: float = 1.0
+    WALK_AMPL: float = 0.6
+    L: float = 5.0
+    b: float = 1.0
+    WATER_LEVEL: float = 0.0
+    WALK_BODY_PROFILE: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)
+
+    @property
+    def phase_step(self) -> float:
+        """How much ``phase`` decreases per control step (rad)."""
+        return 2 * math.pi * self.FREQUENCY * self.CONTROL_STEP / 1000.0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "CONTROL_STEP": self.CONTROL_STEP,
+            "FREQUENCY": self.FREQUENCY,
+            "SWIM_AMPL": self.SWIM_AMPL,
+            "WALK_AMPL": self.WALK_AMPL,
+            "L": self.L,
+            "b": self.b,
+            "WATER_LEVEL": self.WATER_LEVEL,
+            "WALK_BODY_PROFILE": list(self.WALK_BODY_PROFILE),
+        }
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    id: str
+    title: str
+    points: float
+    prerequisites: tuple[str, ...]
+    weights: dict[str, float]
+    tolerances: dict[str, float]
+    #: gait name -> leg phases relative to motor_leg_1 in degrees (walk_legs only)
+    gaits: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    bang_bang_penalty: float = 0.0
+
+
+@dataclass(frozen=True)
+class GradingOptions:
+    #: seconds skipped at the start of every run before measuring (mode switch, transients)
+    settle_s: float = 0.5
+    #: share of a task's points given only when every component passes
+    whole_share: float = 0.5
+    #: commands moving less than this (rad, RMS about the mean) count as no motion
+    no_motion_rad: float = 0.02
+
+
+@dataclass(frozen=True)
+class Assignment:
+    path: Path
+    constants: Constants
+    grading: GradingOptions
+    tasks: dict[str, TaskConfig]
+
+    @property
+    def max_score(self) -> float:
+        return float(sum(t.points for t in self.tasks.values()))
+
+
+@dataclass(frozen=True)
+class SensorScriptConfig:
+    """Scripted readings: ``eyes`` t -> (left, right) and ``gps`` t -> (x, y, z), or None."""
+
+    eyes: EyesFunction | None = None
+    gps: GpsFunction | None = None
+
+
+@dataclass(frozen=True)
+class StartPose:
+    position: tuple[float, float, float]
+    yaw_deg: float | None = None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    path: Path
+    world: str
+    duration_s: float
+    feeds: tuple[str, ...]
+    description: str = ""
+    seed: int = 0
+    start: StartPose | None = None
+    sensors: SensorScriptConfig | None = None
+    #: resolved path of a recorded reference trace (CSV), if the scenario names one
+    reference_trace: Path | None = None
+
+    @property
+    def is_bench(self) -> bool:
+        return self.world == "bench"
+
+
+@dataclass(frozen=True)
+class GradingConfig:
+    """An assignment with the scenario set it is graded on."""
+
+    assignment: Assignment
+    scenarios: dict[str, Scenario]
+    directory: Path
+
+    def scenarios_for(self, task_ids: list[str] | tuple[str, ...]) -> list[Scenario]:
+        """Scenarios feeding any of ``task_ids``, in name order."""
+        wanted = set(task_ids)
+        return [s for _, s in sorted(self.scenarios.items()) if wanted & set(s.feeds)]
