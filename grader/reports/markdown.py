@@ -14,7 +14,11 @@ from grader.reports.formatting import format_measurements, format_score, format_
 from grader.reports.model import GradeReport
 from grader.tasks.result import TaskResult
 
-_MD_SPECIAL = re.compile(r"([\\`*_{}\[\]()#+\-.!|~>])")
+#: characters that are markup anywhere in a line
+_MD_INLINE = re.compile(r"([\\`*_\[\]|~])")
+#: markup only at the start of a line: headings, list items, numbered lists
+_MD_LINE_START = re.compile(r"^(\s*)([#+-])", re.MULTILINE)
+_MD_NUMBERED = re.compile(r"^(\s*\d+)([.)])", re.MULTILINE)
 _SEVERITY_LABEL = {"error": "Problem", "warning": "Warning", "info": "Note"}
 _STATUS_LABEL = {
     "passed": "passed",
@@ -25,10 +29,14 @@ _STATUS_LABEL = {
 
 
 def escape_md(text: object) -> str:
-    """``text`` safe to embed in Markdown: no markup, no HTML, one paragraph per line."""
+    """``text`` safe to embed in Markdown: no markup, no HTML, no links; newlines kept."""
     s = str(text).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
     s = "".join(ch for ch in s if ch in "\n\t" or ch.isprintable())
-    return _MD_SPECIAL.sub(r"\\\1", s).replace("\n", "  \n")
+    s = _MD_INLINE.sub(r"\\\1", s)
+    s = _MD_LINE_START.sub(r"\1\\\2", s)
+    s = _MD_NUMBERED.sub(r"\1\\\2", s)
+    # "\://" keeps URLs from becoming autolinks (CommonMark drops the backslash)
+    return s.replace("://", "\\://").replace("\n", "  \n")
 
 
 def task_markdown(task: TaskResult, *, include_metrics: bool = True) -> str:

@@ -1,0 +1,163 @@
+"""Gradescope's ``results.json`` from a :class:`GradeReport`, and the fallback for our bugs.
+
+One Gradescope test per task (name, number "1", "2", ..., score, max_score, status,
+Markdown feedback, visibility), the total as the top-level ``score`` (it overrides
+the tests' sum, so rounding cannot make them disagree), ``execution_time`` in whole
+seconds, a Markdown summary as ``output``, and stdout hidden from students (it may
+hold the student's own prints and our logs).
+
+:func:`write_results` validates against :data:`GRADESCOPE_RESULTS_SCHEMA` before it
+writes; content that does not validate is replaced by :func:`could_not_grade_results`,
+so the file on disk is always one Gradescope accepts ("The autograder failed to
+execute correctly" is never what a student sees).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+
+from grader.reports.atomic import write_text_atomic
+from grader.reports.gradescope_schema import GRADESCOPE_RESULTS_SCHEMA
+from grader.reports.markdown import escape_md, summary_markdown, task_markdown
+from grader.reports.model import GradeReport
+from grader.reports.plain import to_plain
+
+COULD_NOT_GRADE = (
+    "**The autograder could not grade this submission** because of a problem in the "
+    "autograder itself, not in your code. The 0 shown is not your grade: please tell "
+    "the course staff, who can rerun it."
+)
+
+
+def gradescope_results(
+    report: GradeReport,
+    *,
+    visibility: str = "visible",
+    stdout_visibility: str = "hidden",
+) -> dict[str, Any]:
+    """The results.json content for a graded (or ungradable) submission."""
+    tests: list[dict[str, Any]] = []
+    for i, task in enumerate(report.tasks, 1):
+        tests.append(
+            {
+                "name": f"{task.title or task.id} ({task.id})",
+                "number": str(i),
+                "score": _points(task.score),
+                "max_score": _points(task.max_score),
+                "status": "passed" if task.status == "passed" else "failed",
+                "output": task_markdown(task),
+                "output_format": "md",
+                "visibility": visibility,
+                "extra_data": {
+                    "task_id": task.id,
+                    "status": task.status,
+                    "codes": [d.code for d in task.diagnostics],
+                },
+            }
+        )
+    if not report.gradable and not tests:
+        tests.append(
+            {
+                "name": "Submission can be graded",
+                "number": "1",
+                "score": 0.0,
+                "max_score": _points(report.max_score),
+                "status": "failed",
+                "output": summary_markdown(report),
+                "output_format": "md",
+                "visibility": visibility,
+            }
+        )
+    return {
+        "score": _points(report.score if report.gradable else 0.0),
+        "execution_time": _seconds(report.wall_time_s),
+        "output": summary_markdown(report),
+        "output_format": "md",
+        "stdout_visibility": stdout_visibility,
+        "extra_data": {
+            "grader_version": report.grader_version,
+            "gradable": report.gradable,
+            "max_score": _points(report.max_score),
+            "seeds": to_plain(report.seeds),
+        },
+        "tests": tests,
+    }
+
+
+def could_not_grade_results(
+    explanation: str,
+    *,
+    max_score: float | None = None,
+    execution_time_s: float = 0.0,
+) -> dict[str, Any]:
+    """A valid results.json for when our own code failed: score 0 and why.
+
+    ``explanation`` is shown to the student (keep tracebacks for stdout, which only
+    instructors see).
+    """
+    output = f"{COULD_NOT_GRADE}\n\nWhat went wrong: {escape_md(explanation)}\n"
+    test: dict[str, Any] = {
+        "name": "Autograder ran",
+        "number": "1",
+        "score": 0.0,
+        "status": "failed",
+        "output": output,
+        "output_format": "md",
+        "visibility": "visible",
+    }
+    if max_score is not None and math.isfinite(max_score):
+        test["max_score"] = _points(max_score)
+    return {
+        "score": 0.0,
+        "execution_time": _seconds(execution_time_s),
+        "output": output,
+        "output_format": "md",
+        "stdout_visibility": "hidden",
+        "extra_data": {"autograder_error": True},
+        "tests": [test],
+    }
+
+
+def validation_errors(results: dict[str, Any]) -> list[str]:
+    """Why ``results`` is not a valid results.json (empty when it is)."""
+    validator = jsonschema.Draft202012Validator(GRADESCOPE_RESULTS_SCHEMA)
+    return [
+        f"{'/'.join(str(p) for p in e.absolute_path) or '(top level)'}: {e.message}"
+        for e in validator.iter_errors(results)
+    ]
+
+
+def results_json(results: dict[str, Any]) -> str:
+    """Serialise results (plain JSON, no NaN), falling back to "could not grade"."""
+    try:
+        errors = validation_errors(results)
+        text = json.dumps(results, indent=2, allow_nan=False) if not errors else None
+    except (TypeError, ValueError) as exc:
+        errors, text = [f"not serialisable: {exc}"], None
+    if text is None:
+        fallback = could_not_grade_results(
+            "the grader produced malformed results (" + "; ".join(errors[:3]) + ")"
+        )
+        text = json.dumps(fallback, indent=2)
+    return text + "\n"
+
+
+def write_results(results: dict[str, Any], path: str | os.PathLike[str]) -> Path:
+    """Write a results.json atomically, always in a form Gradescope accepts."""
+    return write_text_atomic(path, results_json(results))
+
+
+def _points(x: float) -> float:
+    value = round(float(x), 4)
+    return value if math.isfinite(value) else 0.0
+
+
+def _seconds(x: float) -> int:
+    value = float(x)
+    return max(math.ceil(value), 0) if math.isfinite(value) else 0
