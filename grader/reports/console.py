@@ -96,7 +96,7 @@ def render_console(report: GradeReport, *, width: int | None = None, colour: boo
         out.append(paint(f"  {'Total':<{id_w}}  {total:>{sc_w}}", "bold"))
 
     out.append("")
-    out.append(_verdict(report, paint))
+    out += _verdict(report, paint, width)
     return "\n".join(out) + "\n"
 
 
@@ -108,19 +108,17 @@ def print_console(report: GradeReport, stream: TextIO | None = None) -> None:
     stream.flush()
 
 
-def _verdict(report: GradeReport, paint: Callable[[str, str], str]) -> str:
+def _verdict(report: GradeReport, paint: Callable[[str, str], str], width: int) -> list[str]:
     if not report.gradable:
-        return paint("Verdict: NOT GRADED (see the reason above)", "error")
+        return [paint("Verdict: NOT GRADED (see the reason above)", "error")]
     statuses = ("passed", "partial", "failed", "error")
     counts = {s: sum(t.status == s for t in report.tasks) for s in statuses}
     detail = ", ".join(f"{n} {s}" for s, n in counts.items() if n)
     pct = format_number(round(100 * report.fraction, 1))
     style = "passed" if report.fraction >= 1 else "failed" if report.fraction < 0.5 else "partial"
-    return paint(
-        f"Verdict: {format_score(report.score, report.max_score)} points ({pct}%)"
-        + (f" - {detail}" if detail else ""),
-        style,
-    )
+    text = f"Verdict: {format_score(report.score, report.max_score)} points ({pct}%)"
+    text += f" - {detail}" if detail else ""
+    return [paint(line, style) for line in _wrap(text, width, indent="")]
 
 
 def _wrap(text: str, width: int, indent: str) -> list[str]:

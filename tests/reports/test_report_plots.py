@@ -1,0 +1,66 @@
+from __future__ import annotations
+
+import io
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import to_rgb
+from matplotlib.figure import Figure as MplFigure
+from PIL import Image
+from sample_reports import body_wave_figure, path_figure
+
+from grader.reports import plots
+from grader.tasks.result import Figure, Series
+
+
+def draw(spec: Figure) -> MplFigure:
+    fig = MplFigure()
+    FigureCanvasAgg(fig)
+    (plots._draw_path if spec.kind == "path" else plots._draw_timeseries)(fig, spec)
+    return fig
+
+
+def test_reference_is_dashed_grey_and_student_solid_colour() -> None:
+    fig = draw(body_wave_figure())
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(axes) == 6
+    for ax in axes:
+        styles = {line.get_label(): line for line in ax.get_lines()}
+        ref, stu = styles["reference"], styles["your controller"]
+        assert ref.get_linestyle() == "--"
+        r, g, b = to_rgb(ref.get_color())
+        assert r == g == b  # grey
+        assert stu.get_linestyle() == "-"
+        r, g, b = to_rgb(stu.get_color())
+        assert len({r, g, b}) > 1  # a colour
+
+
+def test_path_draws_arena_shapes_and_start_end_markers() -> None:
+    spec = path_figure()
+    fig = draw(spec)
+    (ax,) = fig.axes
+    assert len(ax.patches) == sum(s["kind"] in {"polygon", "water"} for s in spec.shapes)
+    markers = [line.get_marker() for line in ax.get_lines()]
+    n_series = sum(len(p) for p in spec.panels)
+    assert markers.count("o") == n_series and markers.count("X") == n_series
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert {"water", "walls / obstacles", "start", "end"} <= set(legend)
+
+
+def test_png_has_the_fixed_width_and_empty_panels_do_not_fail() -> None:
+    spec = Figure(
+        title="empty",
+        kind="timeseries",
+        panels=[[], [Series("s", np.array([]), np.array([]))]],
+    )
+    image = Image.open(io.BytesIO(plots.render_png(spec)))
+    assert image.width == round(plots.WIDTH_IN * plots.DPI)
+
+
+def test_long_series_are_thinned_before_plotting() -> None:
+    n = 50 * plots.MAX_POINTS
+    t = np.linspace(0, 100, n)
+    spec = Figure("long", "timeseries", panels=[[Series("s", t, np.sin(t))]])
+    (line,) = draw(spec).axes[0].get_lines()
+    assert len(line.get_xdata()) <= plots.MAX_POINTS
+    assert line.get_xdata()[-1] >= 99.0  # still spans the whole run
