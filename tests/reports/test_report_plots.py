@@ -3,7 +3,7 @@ from __future__ import annotations
 import io
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
+import pytest
 from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure as MplFigure
 from PIL import Image
@@ -14,10 +14,10 @@ from grader.tasks.result import Figure, Series
 
 
 def draw(spec: Figure) -> MplFigure:
-    fig = MplFigure()
-    FigureCanvasAgg(fig)
-    (plots._draw_path if spec.kind == "path" else plots._draw_timeseries)(fig, spec)
-    return fig
+    """Draw into a fresh frame (not the shared cache) and return the figure to inspect."""
+    frame = plots._Frame(spec.kind, max(len(spec.panels), 1))
+    (plots._draw_path if spec.kind == "path" else plots._draw_timeseries)(frame, spec)
+    return frame.figure
 
 
 def test_reference_is_dashed_grey_and_student_solid_colour() -> None:
@@ -64,3 +64,17 @@ def test_long_series_are_thinned_before_plotting() -> None:
     (line,) = draw(spec).axes[0].get_lines()
     assert len(line.get_xdata()) <= plots.MAX_POINTS
     assert line.get_xdata()[-1] >= 99.0  # still spans the whole run
+
+
+def test_reused_frames_carry_nothing_over_from_the_previous_plot(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    first = body_wave_figure(freq=2.5)
+    first.panel_titles = ["something else"] * 6
+    second = body_wave_figure()
+    monkeypatch.setattr(plots, "_FRAMES", {})
+    fresh = plots.render_png(second)
+    monkeypatch.setattr(plots, "_FRAMES", {})
+    plots.render_png(first)
+    plots.render_png(path_figure())
+    assert plots.render_png(second) == fresh
