@@ -1,0 +1,153 @@
+"""One run: a student's controller file driving the salamander in one world.
+
+The glue between the physics (:mod:`grader.world`) and the controller's process
+(:mod:`grader.sandbox.process`): this process owns the simulation and the recording;
+the controller only ever sees sensor readings and sends motor targets.
+
+When the controller ends early (an exception, a timeout, an exit, an invalid command),
+the episode ends there: the world is not run on with the last targets, so the recording
+is shorter and holds exactly what the controller drove. The recording up to the ending
+is always kept.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from grader.sandbox.limits import Limits
+from grader.sandbox.process import Command, ControllerProcess, Ending, Status
+from grader.world.recording import Recording
+
+
+class SimulationLike(Protocol):
+    """What an episode needs of a simulation (``grader.world.simulation.Simulation``)."""
+
+    recording: Recording
+    motor_limits: list[tuple[float, float]]
+
+    @property
+    def done(self) -> bool: ...
+
+    def reset(self) -> Any: ...
+
+    def step(self, targets: np.ndarray) -> Any: ...
+
+    def close(self) -> None: ...
+
+
+@dataclass
+class Episode:
+    """What a run leaves: the trimmed recording and how the controller behaved."""
+
+    recording: Recording
+    status: Status
+    message: str
+    world: str
+    duration_s: float
+    seed: int
+    traceback: str = ""
+    log: str = ""
+    #: simulated time reached (s)
+    sim_time_s: float = 0.0
+    #: whole episode, simulation included (s)
+    wall_time_s: float = 0.0
+    #: time spent waiting for the controller (s)
+    controller_wall_s: float = 0.0
+    #: CPU time of the controller's process (s)
+    cpu_time_s: float = 0.0
+    limits: Limits = field(default_factory=Limits)
+    #: path of the GIF written when ``replay`` was given, else None
+    replay_path: str | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+def run_episode(
+    controller_path: str | Path,
+    world: str,
+    duration_s: float,
+    *,
+    sensor_script: Any = None,
+    limits: Limits | None = None,
+    replay: Any = None,
+    gui: bool = False,
+    seed: int = 0,
+) -> Episode:
+    """Run ``controller_path`` in ``world`` for ``duration_s`` simulated seconds."""
+    from grader.world.simulation import Simulation
+
+    def make() -> SimulationLike:
+        return Simulation(world, duration_s=duration_s, seed=seed,
+                          sensor_script=sensor_script, replay=replay, gui=gui)
+
+    return run_in_simulation(controller_path, make, world=world, duration_s=duration_s,
+                             limits=limits, seed=seed)
+
+
+def run_in_simulation(
+    controller_path: str | Path,
+    make_simulation: Callable[[], SimulationLike],
+    *,
+    world: str,
+    duration_s: float,
+    limits: Limits | None = None,
+    seed: int = 0,
+) -> Episode:
+    """The episode loop, for any simulation with :class:`SimulationLike`'s interface."""
+    limits = limits or Limits()
+    started = time.perf_counter()
+    sim = make_simulation()
+    sim.reset()
+    controller = ControllerProcess(controller_path, limits=limits,
+                                   motor_limits=sim.motor_limits, seed=seed,
+                                   run_duration_s=duration_s)
+    targets = np.zeros(len(sim.motor_limits))
+    ending: Ending
+    try:
+        controller.start()
+        readings = None
+        while True:
+            if sim.done:
+                ending = controller.finish()
+                break
+            reply = controller.request()
+            if isinstance(reply, Ending):
+                ending = reply
+                break
+            assert isinstance(reply, Command)
+            targets[:] = reply.targets
+            for _ in range(reply.n_steps):
+                readings = sim.step(targets)
+                if sim.done:
+                    break
+            controller.send_readings(readings.time, readings.ds_left, readings.ds_right,
+                                     readings.gps)
+    finally:
+        controller.close()
+        sim.close()
+    recording = sim.recording.trimmed()
+    return Episode(
+        recording=recording,
+        status=ending.status,
+        message=ending.message,
+        traceback=ending.traceback,
+        log=controller.log_text,
+        world=world,
+        duration_s=duration_s,
+        seed=seed,
+        sim_time_s=recording.duration_s,
+        wall_time_s=time.perf_counter() - started,
+        controller_wall_s=controller.controller_wall_s,
+        cpu_time_s=controller.cpu_time_s,
+        limits=limits,
+        replay_path=(str(getattr(sim, "replay_path", None))
+                     if getattr(sim, "replay_path", None) else None),
+    )

@@ -1,0 +1,134 @@
+"""Bootstrap of a controller child process: limits, then the student's file as a script.
+
+Run by the grader as ``python -s -P -B _grader_child.py FD_IN FD_OUT CONTROLLER LIMITS_JSON``
+with a clean environment, its own session, a temporary working folder and stdout/stderr
+going to a log file. Standard library only. The steps:
+
+1. set the resource limits (CPU seconds, address space, file size, processes, no core);
+2. put this folder (the ``controller`` module) first on ``sys.path``, then the student's
+   folder, as Webots does for a controller's own folder;
+3. read the grader's HELLO frame and seed ``random`` with the run's seed;
+4. run the student's file as ``__main__``; on an exception, print a traceback of the
+   student's frames only and send it to the grader as an ERROR frame; on ``sys.exit`` or
+   a return, send an EXIT frame. These frames only add words to the grader's message.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import sys
+
+
+def _set_limits(limits: dict) -> None:
+    import resource
+
+    def cap(which: int, soft: int, hard: int | None = None) -> None:
+        hard = soft if hard is None else hard
+        # A limit above the inherited hard limit fails: the inherited one stays.
+        with contextlib.suppress(ValueError, OSError):
+            resource.setrlimit(which, (soft, hard))
+
+    cap(resource.RLIMIT_CORE, 0)
+    if limits.get("cpu_s"):
+        cpu = int(limits["cpu_s"])
+        cap(resource.RLIMIT_CPU, cpu, cpu + 1)
+    if limits.get("memory_bytes"):
+        cap(resource.RLIMIT_AS, int(limits["memory_bytes"]))
+    if limits.get("file_size_bytes"):
+        cap(resource.RLIMIT_FSIZE, int(limits["file_size_bytes"]))
+    if limits.get("nproc") is not None:
+        cap(resource.RLIMIT_NPROC, int(limits["nproc"]))
+
+
+def _student_traceback(exc: BaseException, student_dir: str) -> tuple[str, str, int | None]:
+    """(traceback text of the student's frames only, file, line of the innermost one)."""
+    import traceback
+
+    def rel(path: str) -> str:
+        full = os.path.abspath(path)
+        if full.startswith(student_dir + os.sep):
+            return full[len(student_dir) + 1 :]
+        return os.path.basename(full)
+
+    lines: list[str] = []
+    where_file, where_line = "", None
+    frames = [
+        f
+        for f in traceback.extract_tb(exc.__traceback__)
+        if os.path.abspath(f.filename).startswith(student_dir + os.sep)
+    ]
+    if frames:
+        lines.append("Traceback (most recent call last):\n")
+        for f in frames:
+            lines.append(f'  File "{rel(f.filename)}", line {f.lineno}, in {f.name}\n')
+            if f.line:
+                lines.append(f"    {f.line.strip()}\n")
+        where_file, where_line = rel(frames[-1].filename), frames[-1].lineno
+    if isinstance(exc, SyntaxError) and exc.filename:
+        where_file, where_line = rel(exc.filename), exc.lineno
+        exc.filename = where_file
+    lines.extend(traceback.format_exception_only(type(exc), exc))
+    return "".join(lines), where_file, where_line
+
+
+def main(argv: list[str]) -> None:
+    fd_in, fd_out = int(argv[1]), int(argv[2])
+    controller_path = os.path.abspath(argv[3])
+    limits = json.loads(argv[4])
+    _set_limits(limits)
+
+    here = os.path.dirname(os.path.abspath(__file__))
+    student_dir = os.path.dirname(controller_path)
+    sys.path[:] = [here, student_dir] + [p for p in sys.path if p not in ("", here)]
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(AttributeError, ValueError):
+            stream.reconfigure(line_buffering=True)
+
+    import _grader_link
+    import _grader_protocol as proto
+
+    link = _grader_link.Link(fd_in, fd_out)
+    link.read_hello()
+    _grader_link.current = link
+
+    import random
+    import runpy
+
+    random.seed(link.seed)
+    sys.argv = [controller_path]
+    code = 0
+    try:
+        runpy.run_path(controller_path, run_name="__main__")
+        link.send_json(proto.EXIT, {"kind": "returned"})
+    except SystemExit as stop:
+        link.send_json(proto.EXIT, {"kind": "sys.exit", "code": repr(stop.code)[:200]})
+        code = stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 1)
+    except BaseException as exc:
+        text, where_file, where_line = _student_traceback(exc, student_dir)
+        with contextlib.suppress(Exception):
+            sys.stderr.write(text)
+        try:
+            message = exc.msg if isinstance(exc, SyntaxError) else str(exc)
+        except Exception:
+            message = "<unprintable>"
+        link.send_json(
+            proto.ERROR,
+            {
+                "type": type(exc).__name__,
+                "message": message,
+                "file": where_file,
+                "line": where_line,
+                "traceback": text,
+            },
+        )
+        code = 1
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    os._exit(code & 0xFF)
+
+
+if __name__ == "__main__":
+    main(sys.argv)

@@ -1,0 +1,94 @@
+"""The child's end of the pipe to the grader (standard library only; see ``_grader_protocol``).
+
+One :class:`Link` exists per controller process; the bootstrap creates it and
+``controller.Robot`` uses it. It only moves numbers: it has no access to the simulation.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+
+import _grader_protocol as proto
+
+
+class Link:
+    """Blocking frame I/O on two raw file descriptors."""
+
+    def __init__(self, fd_in: int, fd_out: int) -> None:
+        self.fd_in = fd_in
+        self.fd_out = fd_out
+        self._step_buf = bytearray(proto.STEP_FRAME.size)
+        self.over = False
+        # filled by read_hello()
+        self.basic_time_step_ms = 32.0
+        self.seed = 0
+        self.min_positions: tuple[float, ...] = (0.0,) * proto.N_MOTORS
+        self.max_positions: tuple[float, ...] = (0.0,) * proto.N_MOTORS
+
+    def _read_exact(self, n: int) -> bytes | None:
+        data = os.read(self.fd_in, n)
+        if len(data) == n:
+            return data
+        parts = [data]
+        got = len(data)
+        while got < n:
+            if not data:
+                return None
+            data = os.read(self.fd_in, n - got)
+            parts.append(data)
+            got += len(data)
+        return b"".join(parts)
+
+    def _write_all(self, data: bytes | bytearray) -> None:
+        view = memoryview(data)
+        while view:
+            written = os.write(self.fd_out, view)
+            view = view[written:]
+
+    def read_hello(self) -> None:
+        data = self._read_exact(proto.HELLO.size)
+        if data is None:
+            raise SystemExit(3)
+        fields = proto.HELLO.unpack(data)
+        if fields[0] != proto.MAGIC:
+            raise SystemExit(3)
+        self.basic_time_step_ms = fields[1]
+        self.seed = fields[2]
+        self.min_positions = fields[3 : 3 + proto.N_MOTORS]
+        self.max_positions = fields[3 + proto.N_MOTORS :]
+
+    def step(self, targets: list[float], n_steps: int) -> tuple[float, ...] | None:
+        """Send targets for ``n_steps`` control steps; return the readings, or None when over."""
+        if self.over:
+            return None
+        proto.STEP_FRAME.pack_into(self._step_buf, 0, proto.STEP, n_steps, *targets)
+        try:
+            self._write_all(self._step_buf)
+        except BrokenPipeError:
+            self.over = True
+            return None
+        data = self._read_exact(proto.TO_CHILD.size)
+        if data is None:
+            self.over = True
+            return None
+        tag, *values = proto.TO_CHILD.unpack(data)
+        if tag != proto.READINGS:
+            self.over = True
+            return None
+        return tuple(values)
+
+    def send_text(self, tag: int, text: str) -> None:
+        payload = text.encode("utf-8", "replace")[: proto.MAX_TEXT]
+        with contextlib.suppress(OSError):
+            self._write_all(proto.TEXT_HEADER.pack(tag, len(payload)) + payload)
+
+    def send_json(self, tag: int, obj: dict) -> None:
+        # Trim long strings so that the JSON normally fits one frame; the grader copes
+        # with a cut or malformed payload anyway.
+        trimmed = {k: (v[:2000] if isinstance(v, str) else v) for k, v in obj.items()}
+        self.send_text(tag, json.dumps(trimmed, ensure_ascii=False))
+
+#: set by the bootstrap; None when ``controller`` is imported outside the grader
+current: Link | None = None

@@ -1,0 +1,7 @@
+"""Ending test: +inf sent to setPosition (velocity control in Webots; refused here)."""
+from controller import Robot
+
+robot = Robot()
+robot.getDevice("motor_leg_2").setPosition(float("inf"))
+while robot.step(32) != -1:
+    pass

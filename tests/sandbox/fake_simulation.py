@@ -1,0 +1,67 @@
+"""A stand-in for ``grader.world.simulation.Simulation`` where the world does not matter.
+
+It records what it was sent and answers with readings that are simple functions of
+time, so the protocol and the process manager are tested without physics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from grader.world.recording import N_MOTORS, Recording
+
+BODY_LIMIT = 1.13446
+MOTOR_LIMITS = [(-BODY_LIMIT, BODY_LIMIT)] * 6 + [(0.0, 0.0)] * 4
+
+
+@dataclass(frozen=True)
+class Readings:
+    time: float
+    ds_left: float
+    ds_right: float
+    gps: tuple[float, float, float]
+
+
+def readings_at(t: float) -> Readings:
+    """What the fake sensors read at simulated time ``t``."""
+    return Readings(t, 0.7 - t / 100.0, 0.7 - t / 200.0, (t, 2.0 * t, -0.1))
+
+
+class FakeSimulation:
+    control_step_s = 0.032
+
+    def __init__(self, duration_s: float) -> None:
+        self.n_steps = int(duration_s / self.control_step_s + 1e-9)
+        self.recording = Recording(capacity=self.n_steps)
+        self.motor_limits = list(MOTOR_LIMITS)
+        self.closed = False
+        self._k = 0
+
+    @property
+    def done(self) -> bool:
+        return self._k >= self.n_steps
+
+    def reset(self) -> Readings:
+        self._k = 0
+        self.recording = Recording(capacity=self.n_steps, world="fake")
+        return readings_at(0.0)
+
+    def step(self, targets: np.ndarray) -> Readings:
+        assert not self.done
+        assert targets.shape == (N_MOTORS,)
+        k = self._k
+        t = (k + 1) * self.control_step_s
+        r = readings_at(t)
+        rec = self.recording
+        rec.t[k] = t
+        rec.commanded[k] = targets
+        rec.gps[k] = r.gps
+        rec.eyes[k] = (r.ds_left, r.ds_right)
+        rec.n = k + 1
+        self._k += 1
+        return r
+
+    def close(self) -> None:
+        self.closed = True
