@@ -6,7 +6,8 @@ so a report is uniform and fast: a figure costs tens of milliseconds.
 
 Styles carry meaning: the reference is always dashed grey, the student's lines solid
 and coloured, anything else (sensor readings) thinner in other colours. On the
-top-down path, water is shaded blue, walls and obstacles are grey polygons, and each
+top-down path, water is shaded blue, land (kind "ground") sand-coloured, walls and
+obstacles (kind "polygon", the default) grey, and each
 path starts at a hollow circle and ends at a cross.
 """
 
@@ -38,6 +39,7 @@ OTHER_COLOURS = ("#e67e22", "#16a085", "#7f6000", "#d35400")
 REFERENCE_STYLE = {"color": "0.45", "linestyle": "--", "linewidth": 1.6}
 WATER_COLOUR = "#9fc9eb"
 WALL_COLOUR = "0.55"
+GROUND_COLOUR = "#e9dfc4"
 
 
 def render_png(spec: Figure) -> bytes:
@@ -241,9 +243,13 @@ def _draw_shape(ax: Any, shape: dict[str, Any]) -> tuple[str, Any] | None:
         return None
     xy = xy[:, :2]
     if kind == "water":
-        patch = Polygon(xy, closed=True, fc=WATER_COLOUR, ec="none", alpha=0.5, zorder=0)
+        patch = Polygon(xy, closed=True, fc=WATER_COLOUR, ec="none", alpha=0.5, zorder=0.5)
         ax.add_patch(patch)
         return (label or "water", Patch(fc=WATER_COLOUR, alpha=0.5))
+    if kind == "ground":  # walkable land (ramps, beaches): not an obstacle
+        patch = Polygon(xy, closed=True, fc=GROUND_COLOUR, ec="0.6", lw=0.6, zorder=0)
+        ax.add_patch(patch)
+        return (label or "land", Patch(fc=GROUND_COLOUR, ec="0.6"))
     if kind == "line":
         (line,) = ax.plot(xy[:, 0], xy[:, 1], color="0.2", lw=1.2, zorder=1)
         return (label or "edge", line) if label else None

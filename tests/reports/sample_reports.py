@@ -16,6 +16,11 @@ from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
 HOSTILE = '<script>alert("x")</script> ]]> & "quotes" \x1b[2J\x00 http://evil.example/a.png'
 
 ARENA = [
+    {
+        "kind": "ground",
+        "name": "beach",
+        "xy": [[-3.0, -2.0], [-1.0, -2.0], [-1.0, 2.0], [-3.0, 2.0]],
+    },
     {"kind": "water", "xy": [[-1.0, -2.0], [4.0, -2.0], [4.0, 2.0], [-1.0, 2.0]]},
     {"kind": "polygon", "xy": [[-3.0, -2.2], [4.2, -2.2], [4.2, -2.0], [-3.0, -2.0]]},
     {"kind": "polygon", "xy": [[-3.0, 2.0], [4.2, 2.0], [4.2, 2.2], [-3.0, 2.2]]},

@@ -39,12 +39,12 @@ def test_path_draws_arena_shapes_and_start_end_markers() -> None:
     spec = path_figure()
     fig = draw(spec)
     (ax,) = fig.axes
-    assert len(ax.patches) == sum(s["kind"] in {"polygon", "water"} for s in spec.shapes)
+    assert len(ax.patches) == sum(s["kind"] in {"polygon", "water", "ground"} for s in spec.shapes)
     markers = [line.get_marker() for line in ax.get_lines()]
     n_series = sum(len(p) for p in spec.panels)
     assert markers.count("o") == n_series and markers.count("X") == n_series
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert {"water", "walls / obstacles", "start", "end"} <= set(legend)
+    assert {"water", "land", "walls / obstacles", "start", "end"} <= set(legend)
 
 
 def test_png_has_the_fixed_width_and_empty_panels_do_not_fail() -> None:
