@@ -1,0 +1,140 @@
+"""Arena parts (flat land, the beach slope, pool floors, walls, boxes) and their outlines.
+
+An :class:`ArenaSpec` is plain data: a list of parts and a water surface. ``build``
+puts it into a PyBullet client; ``outline`` describes it top-down for plots. Walls
+and boxes are *obstacles*: contacts with them are recorded; ground parts are not.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pybullet as pb
+
+from grader.world.sensors import ENVIRONMENT_GROUP
+
+#: Friction of the ground: PyBullet multiplies the two bodies' coefficients, so with
+#: 1 here the robot's own values (legs 5, body 0.2, from the world file) are the result.
+GROUND_FRICTION = 1.0
+
+
+@dataclass(frozen=True)
+class Box:
+    """A static box: centre, full size, yaw about z and pitch/roll (for the slope)."""
+
+    centre: tuple[float, float, float]
+    size: tuple[float, float, float]
+    yaw: float = 0.0
+    roll: float = 0.0
+    obstacle: bool = True
+    name: str = "box"
+    rgba: tuple[float, float, float, float] = (0.6, 0.6, 0.65, 1.0)
+
+    def footprint(self) -> list[list[float]]:
+        """Corners of the top-down outline (x, y)."""
+        hx, hy = self.size[0] / 2, self.size[1] * math.cos(self.roll) / 2
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        pts = []
+        for dx, dy in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)):
+            pts.append([self.centre[0] + c * dx - s * dy, self.centre[1] + s * dx + c * dy])
+        return pts
+
+
+@dataclass(frozen=True)
+class Plane:
+    """Infinite flat ground at height ``z``."""
+
+    z: float = 0.0
+    name: str = "ground"
+
+
+def wall(start: tuple[float, float], end: tuple[float, float], *, height: float = 0.7,
+         thickness: float = 0.05, base_z: float = -1.0, name: str = "wall") -> Box:
+    """A wall from ``start`` to ``end`` (x, y), standing from ``base_z`` to ``height``."""
+    (x0, y0), (x1, y1) = start, end
+    length = math.hypot(x1 - x0, y1 - y0)
+    top = height
+    return Box(centre=((x0 + x1) / 2, (y0 + y1) / 2, (top + base_z) / 2),
+               size=(length, thickness, top - base_z), yaw=math.atan2(y1 - y0, x1 - x0),
+               name=name, rgba=(0.75, 0.5, 0.35, 1.0))
+
+
+@dataclass(frozen=True)
+class WaterRegion:
+    """Where the water is, for plots: a rectangle (x0, y0, x1, y1) at the surface ``level``."""
+
+    level: float
+    rect: tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
+class ArenaSpec:
+    parts: tuple[Box | Plane, ...] = ()
+    water: WaterRegion | None = None
+    #: shown in plots as the arena's bounds (x0, y0, x1, y1)
+    bounds: tuple[float, float, float, float] = (-3.0, -3.0, 3.0, 3.0)
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def _add_box(client: int, box: Box) -> int:
+    half = [s / 2 for s in box.size]
+    col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=client)
+    vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=box.rgba,
+                               physicsClientId=client)
+    orn = pb.getQuaternionFromEuler((box.roll, 0.0, box.yaw))
+    return pb.createMultiBody(0.0, col, vis, box.centre, orn, physicsClientId=client)
+
+
+def build(client: int, arena: ArenaSpec) -> list[int]:
+    """Create the parts in ``client``; returns the body ids of the obstacles."""
+    obstacles = []
+    for part in arena.parts:
+        if isinstance(part, Plane):
+            col = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client)
+            vis = pb.createVisualShape(pb.GEOM_PLANE, rgbaColor=(0.55, 0.7, 0.45, 1.0),
+                                       physicsClientId=client)
+            body = pb.createMultiBody(0.0, col, vis, (0.0, 0.0, part.z), physicsClientId=client)
+        else:
+            body = _add_box(client, part)
+            if part.obstacle:
+                obstacles.append(body)
+        pb.changeDynamics(body, -1, lateralFriction=GROUND_FRICTION, restitution=0.0,
+                          physicsClientId=client)
+        pb.setCollisionFilterGroupMask(body, -1, ENVIRONMENT_GROUP, 0xFFFF,
+                                       physicsClientId=client)
+    return obstacles
+
+
+def outline(arena: ArenaSpec) -> list[dict[str, Any]]:
+    """Top-down shapes for plots: obstacles and ground boxes as polygons, the water."""
+    shapes: list[dict[str, Any]] = []
+    if arena.water is not None:
+        x0, y0, x1, y1 = arena.water.rect
+        shapes.append({"kind": "water", "name": "water",
+                       "xy": [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]})
+    for part in arena.parts:
+        if isinstance(part, Box):
+            shapes.append({"kind": "polygon" if part.obstacle else "ground", "name": part.name,
+                           "xy": part.footprint()})
+    return shapes
+
+
+def ground_height(arena: ArenaSpec, x: float, y: float) -> float:
+    """Height of the highest ground part under (x, y), for placing the robot."""
+    best = -math.inf
+    for part in arena.parts:
+        if isinstance(part, Plane):
+            best = max(best, part.z)
+        elif not part.obstacle:
+            # top surface of a (possibly rolled) box, assuming (x, y) is within it
+            local = np.array([x - part.centre[0], y - part.centre[1]])
+            c, s = math.cos(-part.yaw), math.sin(-part.yaw)
+            lx, ly = c * local[0] - s * local[1], s * local[0] + c * local[1]
+            if abs(lx) <= part.size[0] / 2 and abs(ly) <= part.size[1] / 2 * math.cos(part.roll):
+                top = part.centre[2] + math.tan(part.roll) * ly + part.size[2] / 2 / math.cos(
+                    part.roll)
+                best = max(best, top)
+    return best

@@ -1,0 +1,130 @@
+"""The salamander in a PyBullet client: loading, motors, and reading its state.
+
+Motor model. Webots drives a position-controlled RotationalMotor with a P controller
+on velocity (``controlPID`` 10, 0, 0), capped at ``maxVelocity`` and ``maxTorque``.
+PyBullet's POSITION_CONTROL computes a velocity target ``kp * error / dt + kd *
+(v_target - v)`` and enforces it with a constraint limited by ``force``. We set:
+
+- ``positionGain`` = :data:`POSITION_GAIN`: PyBullet's default 0.1 makes a joint
+  lag a 1.4 Hz, 1 rad wave by ~0.35 rad (about omega*dt/kp); Webots' servo tracks a
+  32 ms step-wise target much more closely, so we use a stiffer gain that still
+  keeps the 4 ms solver stable with the legs' very small inertia;
+- ``velocityGain`` = :data:`VELOCITY_GAIN` with the target's own rate as
+  ``targetVelocity``: with PyBullet's default (1, target velocity 0) the damping term
+  pulls every moving joint toward rest and adds lag;
+- ``force`` = the proto's ``maxTorque`` (100 N m) and ``maxVelocity`` 10 rad/s
+  (body, Webots' default) or 20 rad/s (legs, the proto's).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as pb
+
+from grader.world import robot_model as m
+from grader.world.robot_urdf import urdf_path
+
+POSITION_GAIN = 0.04
+VELOCITY_GAIN = 0.0
+#: The motors' limits as Webots reports them (0, 0 = unlimited), in target order.
+MOTOR_LIMITS: tuple[tuple[float, float], ...] = tuple(
+    [(-m.BODY_JOINT_LIMIT, m.BODY_JOINT_LIMIT)] * len(m.BODY_MOTORS)
+    + [(0.0, 0.0)] * len(m.LEG_MOTORS)
+)
+_LOWER = np.array([lo if lo != hi else -np.inf for lo, hi in MOTOR_LIMITS])
+_UPPER = np.array([hi if lo != hi else np.inf for lo, hi in MOTOR_LIMITS])
+
+
+def clamp_to_limits(targets: np.ndarray) -> np.ndarray:
+    """Clamp as Webots' ``wb_motor_set_position`` does: to the limits, none for the legs."""
+    return np.clip(targets, _LOWER, _UPPER)
+
+
+@dataclass
+class RobotState:
+    base_pos: np.ndarray
+    base_quat: np.ndarray
+    base_lin_vel: np.ndarray
+    base_ang_vel: np.ndarray
+    joint_angles: np.ndarray
+
+
+class SalamanderBody:
+    """One salamander loaded in a client. Link index -1 is the head (the root)."""
+
+    def __init__(self, client: int, position: tuple[float, float, float], yaw: float,
+                 fixed_base: bool = False) -> None:
+        self.client = client
+        orientation = pb.getQuaternionFromEuler((0.0, 0.0, yaw))
+        self.id = pb.loadURDF(
+            str(urdf_path()), position, orientation, useFixedBase=fixed_base,
+            flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client,
+        )
+        names: dict[str, int] = {}
+        links: dict[str, int] = {m.SPINE[0].name: -1}
+        for j in range(pb.getNumJoints(self.id, physicsClientId=client)):
+            info = pb.getJointInfo(self.id, j, physicsClientId=client)
+            names[info[1].decode()] = j
+            links[info[12].decode()] = j
+        self.link_index = links
+        self.motor_joints = [names[n] for n in m.MOTORS]
+        self.leg_links = [names[n] for n in m.LEG_MOTORS]
+        #: link indices of the 9 spine bodies, head first (-1 is the root)
+        self.spine_links = [links[b.name] for b in m.SPINE]
+        self.all_links = [-1, *range(pb.getNumJoints(self.id, physicsClientId=client))]
+        self._max_force = [m.MAX_TORQUE] * len(self.motor_joints)
+        self._max_velocity = [m.BODY_MAX_VELOCITY] * len(m.BODY_MOTORS) + [
+            m.LEG_MAX_VELOCITY
+        ] * len(m.LEG_MOTORS)
+        for link in self.all_links:
+            friction = m.LEG_FRICTION if link in self.leg_links else m.BODY_FRICTION
+            pb.changeDynamics(self.id, link, lateralFriction=friction, restitution=0.0,
+                              linearDamping=0.0, angularDamping=0.0,
+                              physicsClientId=client)
+        for j, vmax in zip(self.motor_joints, self._max_velocity, strict=True):
+            pb.changeDynamics(self.id, j, maxJointVelocity=vmax, physicsClientId=client)
+        self._previous = np.zeros(len(self.motor_joints))
+        # PyBullet puts the base at its principal axes of inertia (the proto's inertia
+        # has an xz term), so the pose it reports for the root is not the head's frame:
+        # keep the inverse of that offset to recover the head frame.
+        info = pb.getDynamicsInfo(self.id, -1, physicsClientId=client)
+        self.base_inertial = (tuple(info[3]), tuple(info[4]))
+        self._to_head = pb.invertTransform(*self.base_inertial)
+
+    def head_frame(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """World position and orientation (x, y, z, w) of the head's own frame."""
+        pos, quat = pb.getBasePositionAndOrientation(self.id, physicsClientId=self.client)
+        return pb.multiplyTransforms(pos, quat, *self._to_head)
+
+    def head_to_base_inertial(self, point: tuple[float, float, float]) -> tuple[float, ...]:
+        """A point given in the head frame, expressed in PyBullet's base (inertial) frame."""
+        inv_pos, inv_orn = pb.invertTransform(*self._to_head)
+        return pb.multiplyTransforms(inv_pos, inv_orn, point, (0, 0, 0, 1))[0]
+
+    def drive(self, targets: np.ndarray, control_step: float) -> None:
+        """Command the 10 motors toward ``targets`` (already clamped) for the next step."""
+        rates = np.clip((targets - self._previous) / control_step,
+                        -np.asarray(self._max_velocity), np.asarray(self._max_velocity))
+        self._previous = targets.copy()
+        n = len(self.motor_joints)
+        pb.setJointMotorControlArray(
+            self.id, self.motor_joints, pb.POSITION_CONTROL,
+            targetPositions=targets.tolist(), targetVelocities=rates.tolist(),
+            forces=self._max_force, positionGains=[POSITION_GAIN] * n,
+            velocityGains=[VELOCITY_GAIN] * n, physicsClientId=self.client,
+        )
+
+    def set_initial_targets(self, targets: np.ndarray) -> None:
+        self._previous = targets.copy()
+
+    def joint_angles(self) -> np.ndarray:
+        states = pb.getJointStates(self.id, self.motor_joints, physicsClientId=self.client)
+        return np.array([s[0] for s in states])
+
+    def base_state(self) -> RobotState:
+        pos, quat = self.head_frame()
+        lin, ang = pb.getBaseVelocity(self.id, physicsClientId=self.client)
+        return RobotState(np.array(pos), np.array(quat), np.array(lin), np.array(ang),
+                          self.joint_angles())

@@ -1,0 +1,190 @@
+"""The salamander robot as named parameters: the one place its numbers live.
+
+Every number is read off the Webots ``Salamander.proto`` (Cyberbotics, EPFL Biorob
+"Salamandra robotica"), summarised in ``shared/reference/webots-salamander.md``.
+:mod:`grader.world.robot_urdf` turns these parameters into a URDF; the water model
+takes its drag coefficients and areas from here.
+
+Frames: x forward, y left, z up. The head is the root; the body trails toward -x.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+#: Body joints: +-65 deg (``minPosition``/``maxPosition`` of the proto).
+BODY_JOINT_LIMIT = 1.13446
+#: ``maxTorque`` of every motor in the proto.
+MAX_TORQUE = 100.0
+#: Webots' default ``maxVelocity`` of a RotationalMotor; the body motors keep it.
+BODY_MAX_VELOCITY = 10.0
+#: ``maxVelocity`` of the leg motors in the proto.
+LEG_MAX_VELOCITY = 20.0
+
+
+@dataclass(frozen=True)
+class SegmentShape:
+    """A spine body: a vertical cylinder (the joint housing) and a box trailing behind it."""
+
+    cylinder_radius: float
+    cylinder_height: float
+    box_size: tuple[float, float, float]
+    box_offset_x: float
+    mass: float
+    com: tuple[float, float, float]
+    #: inertia about the centre of mass: (ixx, iyy, izz, ixy, ixz, iyz) as in the proto
+    inertia: tuple[float, float, float, float, float, float]
+
+    @property
+    def volume(self) -> float:
+        bx, by, bz = self.box_size
+        return math.pi * self.cylinder_radius**2 * self.cylinder_height + bx * by * bz
+
+    @property
+    def projected_areas(self) -> tuple[float, float, float]:
+        """Areas projected on the planes normal to x, y, z (Webots' "xyz-projection").
+
+        The front half of the cylinder sticks out ahead of the box; the rest overlaps it.
+        """
+        bx, by, bz = self.box_size
+        r, h = self.cylinder_radius, self.cylinder_height
+        a_x = max(by, 2 * r) * max(bz, h)
+        a_y = (bx + r) * max(bz, h)
+        a_z = bx * by + 0.5 * math.pi * r**2
+        return (a_x, a_y, a_z)
+
+    @property
+    def height(self) -> float:
+        return max(self.box_size[2], self.cylinder_height)
+
+
+SMALL_SEGMENT = SegmentShape(
+    cylinder_radius=0.019,
+    cylinder_height=0.0561,
+    box_size=(0.076, 0.038, 0.056),
+    box_offset_x=-0.038,
+    mass=0.180281,
+    com=(-0.038, 0.0, -0.014),
+    inertia=(0.000102659, 0.000222864, 0.000160531, 0.0, -2.70783e-5, 0.0),
+)
+
+GIRDLE_SEGMENT = SegmentShape(
+    cylinder_radius=0.032,
+    cylinder_height=0.0561,
+    box_size=(0.047, 0.064, 0.056),
+    box_offset_x=-0.0235,
+    mass=0.279137,
+    com=(-0.0235, 0.0, -0.014),
+    inertia=(0.000210752, 0.000269294, 0.000224459, 0.0, -4.75005e-5, 0.0),
+)
+
+
+@dataclass(frozen=True)
+class Hydro:
+    """Webots ImmersionProperties of one body: drag coefficients (axial x, lateral y, vertical z)."""
+
+    drag: tuple[float, float, float]
+    viscous_torque: float = 0.0
+
+
+HEAD_HYDRO = Hydro(drag=(1.0, 2.0, 1.0), viscous_torque=5.0)
+SMALL_HYDRO = Hydro(drag=(0.0, 3.1, 1.3), viscous_torque=5.0)
+GIRDLE_HYDRO = Hydro(drag=(0.75, 1.8, 0.95), viscous_torque=5.0)
+#: In the limb's own frame: x along the limb, y across it in the plane of the leg's
+#: hinge axis, z the direction the limb sweeps when the leg turns (Webots' frames).
+FEMUR_HYDRO = Hydro(drag=(0.15, 0.0, 0.15))
+TIBIA_HYDRO = Hydro(drag=(0.15, 0.95, 0.15))
+
+
+@dataclass(frozen=True)
+class SpineBody:
+    name: str
+    shape: SegmentShape
+    hydro: Hydro
+    #: joint to the previous body; ``None`` for a joint treated as fixed (the proto's
+    #: +-0.0001 rad "backlash" hinges) and for the root
+    motor: str | None
+    #: x offset of this body's joint anchor from the previous body's frame
+    offset_x: float
+
+
+SPINE: tuple[SpineBody, ...] = (
+    SpineBody("head", SMALL_SEGMENT, HEAD_HYDRO, None, 0.0),
+    SpineBody("thorax", GIRDLE_SEGMENT, GIRDLE_HYDRO, None, -0.108),
+    SpineBody("seg1", SMALL_SEGMENT, SMALL_HYDRO, "motor_1", -0.066),
+    SpineBody("seg2", SMALL_SEGMENT, SMALL_HYDRO, "motor_2", -0.095),
+    SpineBody("seg3", SMALL_SEGMENT, SMALL_HYDRO, "motor_3", -0.095),
+    SpineBody("pelvis", GIRDLE_SEGMENT, GIRDLE_HYDRO, None, -0.108),
+    SpineBody("seg4", SMALL_SEGMENT, SMALL_HYDRO, "motor_4", -0.066),
+    SpineBody("seg5", SMALL_SEGMENT, SMALL_HYDRO, "motor_5", -0.095),
+    SpineBody("seg6", SMALL_SEGMENT, SMALL_HYDRO, "motor_6", -0.095),
+)
+
+
+@dataclass(frozen=True)
+class LegGeometry:
+    """A wheel-leg: a femur along the hinge axis, a tibia bent 60 deg from it, a foot.
+
+    At joint angle 0 the tibia points backwards (and outwards), so the handout's
+    ``phase - fmod(phase, 2*pi)`` parks the legs backwards. The hinge axis is
+    (0, -1, 0): a growing angle swings the foot backward -> down -> forward -> up, so a
+    *decreasing* angle sweeps the foot backward along the ground and walks forward.
+    (Webots' own leg frame has angle 0 pointing down; the sample parks legs at
+    ``... - pi/2`` for that reason.)
+    """
+
+    hinge_x: float = -0.02
+    hinge_y: float = 0.032
+    femur_length: float = 0.024
+    femur_radius: float = 0.00575
+    femur_mass: float = 0.00242371
+    tibia_length: float = 0.045
+    tibia_radius: float = 0.00575
+    tibia_mass: float = 0.0045704
+    tibia_bend: float = math.radians(60.0)
+    #: the proto's foot is a disc r 0.013; a small sphere at the tibia's tip rolls and
+    #: slides cleanly on PyBullet's contact model and reaches as far down (0.044 m)
+    foot_radius: float = 0.0055
+
+
+LEG = LegGeometry()
+
+
+@dataclass(frozen=True)
+class LegMount:
+    motor: str
+    body: str
+    side: int  # +1 left, -1 right
+
+
+LEGS: tuple[LegMount, ...] = (
+    LegMount("motor_leg_1", "thorax", +1),  # front left
+    LegMount("motor_leg_2", "thorax", -1),  # front right
+    LegMount("motor_leg_3", "pelvis", +1),  # hind left
+    LegMount("motor_leg_4", "pelvis", -1),  # hind right
+)
+
+#: Contact friction from ``salamander.wbt``: legs on the floor 5, body on the floor 0.2.
+LEG_FRICTION = 5.0
+BODY_FRICTION = 0.2
+
+#: Height of the root above flat ground at rest (the proto's default translation).
+REST_HEIGHT = 0.044
+
+#: Motor order of the controller's ``target_angle[0..9]``.
+BODY_MOTORS = tuple(b.motor for b in SPINE if b.motor is not None)
+LEG_MOTORS = tuple(leg.motor for leg in LEGS)
+MOTORS = BODY_MOTORS + LEG_MOTORS
+
+
+def body_length() -> float:
+    """Nose (front of the head's cylinder) to the tail tip (back of the last box)."""
+    joints = -sum(b.offset_x for b in SPINE)
+    last = SPINE[-1].shape
+    return SPINE[0].shape.cylinder_radius + joints + abs(last.box_offset_x) + last.box_size[0] / 2
+
+
+def total_mass() -> float:
+    leg = LEG.femur_mass + LEG.tibia_mass
+    return sum(b.shape.mass for b in SPINE) + leg * len(LEGS)

@@ -1,0 +1,160 @@
+"""Write the salamander's URDF from the named parameters of :mod:`robot_model`.
+
+A URDF (rather than ``createMultiBody``) keeps the frame conventions standard: joint
+origins are given in the parent's link frame and inertials at their own origin, so
+the proto's numbers go in unchanged. The text is generated once per process and
+cached on disk under the user's cache folder, keyed by its own hash.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import tempfile
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+from grader.world import robot_model as m
+
+BODY_RGBA = "1 0.8 0.3 1"
+LEG_RGBA = "0.2 0.2 0.2 1"
+
+
+def _fmt(*values: float) -> str:
+    return " ".join(f"{v:.9g}" for v in values)
+
+
+def _geometry(kind: str, size: tuple[float, ...]) -> str:
+    if kind == "box":
+        return f'<box size="{_fmt(*size)}"/>'
+    if kind == "cylinder":
+        return f'<cylinder radius="{size[0]:.9g}" length="{size[1]:.9g}"/>'
+    if kind == "capsule":
+        return f'<capsule radius="{size[0]:.9g}" length="{size[1]:.9g}"/>'
+    if kind == "sphere":
+        return f'<sphere radius="{size[0]:.9g}"/>'
+    raise ValueError(kind)
+
+
+def _shapes(parts: list[tuple[str, tuple[float, ...], tuple[float, ...], tuple[float, ...]]],
+            rgba: str) -> str:
+    out = []
+    for kind, size, xyz, rpy in parts:
+        origin = f'<origin xyz="{_fmt(*xyz)}" rpy="{_fmt(*rpy)}"/>'
+        geom = _geometry(kind, size)
+        out.append(f"    <visual>{origin}<geometry>{geom}</geometry>"
+                   f'<material name="c{rgba.replace(" ", "_")}"><color rgba="{rgba}"/></material>'
+                   "</visual>")
+        out.append(f"    <collision>{origin}<geometry>{geom}</geometry></collision>")
+    return "\n".join(out)
+
+
+def _inertial(mass: float, com: tuple[float, float, float],
+              inertia: tuple[float, float, float, float, float, float]) -> str:
+    ixx, iyy, izz, ixy, ixz, iyz = inertia
+    return (f'    <inertial><origin xyz="{_fmt(*com)}" rpy="0 0 0"/><mass value="{mass:.9g}"/>'
+            f'<inertia ixx="{ixx:.9g}" iyy="{iyy:.9g}" izz="{izz:.9g}" '
+            f'ixy="{ixy:.9g}" ixz="{ixz:.9g}" iyz="{iyz:.9g}"/></inertial>')
+
+
+def _segment_link(body: m.SpineBody) -> str:
+    s = body.shape
+    parts = [
+        ("cylinder", (s.cylinder_radius, s.cylinder_height), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)),
+        ("box", s.box_size, (s.box_offset_x, 0.0, 0.0), (0.0, 0.0, 0.0)),
+    ]
+    return (f"  <link name={quoteattr(body.name)}>\n{_inertial(s.mass, s.com, s.inertia)}\n"
+            f"{_shapes(parts, BODY_RGBA)}\n  </link>")
+
+
+def tibia_direction(side: int) -> tuple[float, float, float]:
+    """Unit vector of the tibia in the leg frame at joint angle 0: backward and outward."""
+    bend = m.LEG.tibia_bend
+    return (-math.sin(bend), side * math.cos(bend), 0.0)
+
+
+def foot_position(side: int) -> tuple[float, float, float]:
+    """Centre of the foot sphere in the leg frame at joint angle 0."""
+    leg = m.LEG
+    d = tibia_direction(side)
+    return (leg.tibia_length * d[0], side * leg.femur_length + leg.tibia_length * d[1], 0.0)
+
+
+def _leg_link(name: str, side: int) -> str:
+    leg = m.LEG
+    d = tibia_direction(side)
+    knee = (0.0, side * leg.femur_length, 0.0)
+    tibia_mid = tuple(k + 0.5 * leg.tibia_length * di for k, di in zip(knee, d, strict=True))
+    # capsules lie along their frame's z: point z along the limb
+    femur_rpy = (-side * math.pi / 2, 0.0, 0.0)
+    tibia_rpy = (0.0, math.acos(d[2]), math.atan2(d[1], d[0]))
+    parts = [
+        ("capsule", (leg.femur_radius, leg.femur_length - 2 * leg.femur_radius),
+         (0.0, side * leg.femur_length / 2, 0.0), femur_rpy),
+        ("capsule", (leg.tibia_radius, leg.tibia_length - 2 * leg.tibia_radius), tibia_mid,
+         tibia_rpy),
+        ("sphere", (leg.foot_radius,), foot_position(side), (0.0, 0.0, 0.0)),
+    ]
+    mass = leg.femur_mass + leg.tibia_mass
+    femur_mid = (0.0, side * leg.femur_length / 2, 0.0)
+    com = tuple((leg.femur_mass * f + leg.tibia_mass * t) / mass
+                for f, t in zip(femur_mid, tibia_mid, strict=True))
+    # The proto's limb inertias are ~1e-6 kg m^2; an isotropic value of that order
+    # keeps the tiny link well conditioned for the solver.
+    inertia = (2e-6, 2e-6, 2e-6, 0.0, 0.0, 0.0)
+    return (f"  <link name={quoteattr(name)}>\n{_inertial(mass, com, inertia)}\n"
+            f"{_shapes(parts, LEG_RGBA)}\n  </link>")
+
+
+def _joint(name: str, kind: str, parent: str, child: str, xyz: tuple[float, float, float],
+           axis: tuple[float, float, float] = (0.0, 0.0, 1.0), limit: str = "") -> str:
+    return (f"  <joint name={quoteattr(name)} type={quoteattr(kind)}><parent link={quoteattr(parent)}/>"
+            f"<child link={quoteattr(child)}/><origin xyz=\"{_fmt(*xyz)}\" rpy=\"0 0 0\"/>"
+            f"<axis xyz=\"{_fmt(*axis)}\"/>{limit}</joint>")
+
+
+def urdf_text() -> str:
+    """The whole robot as URDF text (deterministic for given parameters)."""
+    parts = ['<?xml version="1.0"?>', '<robot name="salamander">']
+    parts.append(_segment_link(m.SPINE[0]))
+    for prev, body in zip(m.SPINE, m.SPINE[1:], strict=False):
+        parts.append(_segment_link(body))
+        if body.motor is None:
+            parts.append(_joint(f"{prev.name}_{body.name}", "fixed", prev.name, body.name,
+                                (body.offset_x, 0.0, 0.0)))
+        else:
+            lim = m.BODY_JOINT_LIMIT
+            limit = (f'<limit lower="{-lim}" upper="{lim}" effort="{m.MAX_TORQUE}" '
+                     f'velocity="{m.BODY_MAX_VELOCITY}"/>')
+            parts.append(_joint(body.motor, "revolute", prev.name, body.name,
+                                (body.offset_x, 0.0, 0.0), (0.0, 0.0, 1.0), limit))
+    for mount in m.LEGS:
+        link = f"leg_{mount.motor[-1]}"
+        parts.append(_leg_link(link, mount.side))
+        limit = f'<limit effort="{m.MAX_TORQUE}" velocity="{m.LEG_MAX_VELOCITY}"/>'
+        parts.append(_joint(mount.motor, "continuous", mount.body, link,
+                            (m.LEG.hinge_x, mount.side * m.LEG.hinge_y, 0.0), (0.0, -1.0, 0.0),
+                            limit))
+    parts.append("</robot>")
+    return "\n".join(parts) + "\n"
+
+
+def urdf_path() -> Path:
+    """Path of the URDF on disk, written once (atomically) and reused while unchanged."""
+    text = urdf_text()
+    digest = hashlib.sha256(text.encode()).hexdigest()[:16]
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    try:
+        folder = base / "salamander-grader"
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        folder = Path(tempfile.gettempdir()) / "salamander-grader"
+        folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"salamander-{digest}.urdf"
+    if not path.exists():
+        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".urdf")
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    return path

@@ -1,0 +1,99 @@
+"""The robot's sensors: two distance-sensor "eyes" and a GPS on the head.
+
+Eyes, as in the proto: ``ds_left`` at (0, +0.02, 0.03) on the head turned +45 deg
+about z, ``ds_right`` at (0, -0.02, 0.03) turned -45 deg; 6 rays over an aperture of
+0.8 rad, range 0.7 m, lookup table distance -> same distance, no noise. The reading
+is the Gaussian-weighted mean of the rays' distances (Webots' ``gaussianWidth`` 1:
+``w = exp(-(angle / (aperture * width))^2)``), a ray that hits nothing counting 0.7,
+so an eye reads 0.7 in open space. The rays are spread evenly across the aperture in
+the sensor's horizontal plane (so that on flat ground the eyes see walls and
+obstacles, not the floor in front of the robot).
+
+All 12 rays are cast in one ``rayTestBatch`` given in the head's own frame (PyBullet
+moves them with the head), with a collision mask that the robot's links are not in:
+the robot never sees itself.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as pb
+
+EYE_RANGE = 0.7
+EYE_RAYS = 6
+EYE_APERTURE = 0.8
+EYE_GAUSSIAN_WIDTH = 1.0
+#: (name, position on the head, yaw of the sensor axis)
+EYES = (("ds_left", (0.0, 0.02, 0.03), 0.785205), ("ds_right", (0.0, -0.02, 0.03), -0.785795))
+
+#: Collision groups: the environment is in group 1, the robot in group 2; rays only
+#: test group 1.
+ENVIRONMENT_GROUP = 1
+ROBOT_GROUP = 2
+
+
+@dataclass(frozen=True)
+class SensorReadings:
+    """What the controller gets after a control step."""
+
+    time: float
+    ds_left: float
+    ds_right: float
+    gps: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class SensorScript:
+    """Scripted sensor values, functions of simulated time, replacing the real ones.
+
+    Used on the bench, where the robot hangs in the air: ``gps`` fixes the elevation
+    (and so the controller's mode), ``eyes`` plays an obstacle left, right or none.
+    """
+
+    eyes: Callable[[float], tuple[float, float]] | None = None
+    gps: Callable[[float], tuple[float, float, float]] | None = None
+
+
+def _ray_offsets() -> np.ndarray:
+    if EYE_RAYS == 1:
+        return np.zeros(1)
+    return np.linspace(-EYE_APERTURE / 2, EYE_APERTURE / 2, EYE_RAYS)
+
+
+class Eyes:
+    """Both distance sensors; :meth:`read` returns (left, right) in metres."""
+
+    def __init__(self, client: int, robot_id: int,
+                 to_base: Callable[[tuple[float, float, float]], tuple[float, ...]]) -> None:
+        """``to_base`` maps a point of the head frame into PyBullet's base frame."""
+        self.client = client
+        self.robot_id = robot_id
+        offsets = _ray_offsets()
+        weights = np.exp(-((offsets / (EYE_APERTURE * EYE_GAUSSIAN_WIDTH)) ** 2))
+        self._weights = weights / weights.sum()
+        starts, ends = [], []
+        for _name, pos, yaw in EYES:
+            # rays are given in the root's inertial frame, PyBullet's frame for
+            # parentObjectUniqueId, and PyBullet moves them with the head
+            origin = np.asarray(pos)
+            for off in offsets:
+                a = yaw + off
+                end = origin + EYE_RANGE * np.array([math.cos(a), math.sin(a), 0.0])
+                starts.append(to_base(tuple(origin)))
+                ends.append(to_base(tuple(end)))
+        self._starts = starts
+        self._ends = ends
+
+    def read(self) -> tuple[float, float]:
+        hits = pb.rayTestBatch(
+            self._starts, self._ends, parentObjectUniqueId=self.robot_id, parentLinkIndex=-1,
+            collisionFilterMask=ENVIRONMENT_GROUP, physicsClientId=self.client,
+        )
+        frac = np.array([h[2] if h[0] >= 0 else 1.0 for h in hits]).reshape(2, EYE_RAYS)
+        dist = frac * EYE_RANGE
+        left, right = dist @ self._weights
+        return float(left), float(right)

@@ -1,0 +1,199 @@
+"""One simulation loop: a world advanced one 32 ms control step at a time.
+
+A small Gymnasium-like interface: ``reset()`` builds everything from scratch in a
+fresh PyBullet client (so two runs with the same inputs are bitwise identical) and
+returns the first sensor readings; ``step(targets)`` drives the 10 motors for one
+control step (8 physics steps of 4 ms, water forces before each), then reads the
+sensors and writes one row of the :class:`Recording`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+import pybullet as pb
+
+from grader.world import arena as arena_mod
+from grader.world import robot_model as m
+from grader.world.gait_mode import GaitModeRule
+from grader.world.recording import N_MOTORS, Recording
+from grader.world.replay import GifRecorder, ReplayOptions
+from grader.world.robot import MOTOR_LIMITS, SalamanderBody, clamp_to_limits
+from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
+from grader.world.water import Water, quat_to_matrix
+from grader.world.worlds import WorldSpec, get_world
+
+PHYSICS_STEP = 0.004
+CONTROL_STEP = 0.032
+SUBSTEPS = round(CONTROL_STEP / PHYSICS_STEP)
+#: Sequential-impulse iterations. 10 is PyBullet's speed sweet spot and enough for
+#: this light robot (checked: speeds change by < 2 % against 50).
+SOLVER_ITERATIONS = 10
+#: The controller's WATER_LEVEL: the GPS rule's reference, whatever the world.
+CONTROLLER_WATER_LEVEL = 0.0
+
+
+class Simulation:
+    """A world with the salamander in it. See the module docstring."""
+
+    def __init__(self, world: str | WorldSpec, *, duration_s: float, seed: int = 0,
+                 sensor_script: SensorScript | None = None,
+                 replay: ReplayOptions | None = None, gui: bool = False) -> None:
+        self.spec = get_world(world) if isinstance(world, str) else world
+        self.duration_s = float(duration_s)
+        #: The physics is deterministic; the seed is recorded for the reports and kept
+        #: for anything random added later (noise, start jitter).
+        self.seed = int(seed)
+        self.sensor_script = sensor_script
+        self.replay_options = replay
+        self.gui = gui
+        self.n_steps = int(math.floor(self.duration_s / CONTROL_STEP + 1e-9))
+        self.client = -1
+        self.recording = Recording(capacity=self.n_steps)
+        self.motor_limits = list(MOTOR_LIMITS)
+        self._k = 0
+        self.gif: GifRecorder | None = None
+        self.replay_path = None
+
+    # -- life cycle ---------------------------------------------------------------------
+    def reset(self) -> SensorReadings:
+        self.close()
+        if self.gui:
+            if not os.environ.get("DISPLAY"):
+                raise RuntimeError("--gui needs a display (DISPLAY is not set)")
+            self.client = pb.connect(pb.GUI)
+        else:
+            self.client = pb.connect(pb.DIRECT)
+        c = self.client
+        pb.resetSimulation(physicsClientId=c)
+        pb.setGravity(0, 0, -9.81, physicsClientId=c)
+        pb.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_STEP, numSubSteps=0,
+                                     numSolverIterations=SOLVER_ITERATIONS,
+                                     deterministicOverlappingPairs=1, physicsClientId=c)
+        self.obstacles = set(arena_mod.build(c, self.spec.arena))
+        x, y, z, yaw = self.spec.start
+        self.robot = SalamanderBody(c, (x, y, z), yaw, fixed_base=self.spec.fixed_base)
+        rid = self.robot.id
+        for link in self.robot.all_links:
+            pb.setCollisionFilterGroupMask(rid, link, ROBOT_GROUP, 0xFFFF, physicsClientId=c)
+        self.eyes = Eyes(c, rid, self.robot.head_to_base_inertial)
+        self.water = (Water(c, rid, self.robot.link_index, self.robot.base_inertial,
+                            self.spec.fluid)
+                      if self.spec.fluid is not None else None)
+        self.mode_rule = GaitModeRule(CONTROLLER_WATER_LEVEL)
+        children = self.robot.all_links[1:]
+        self._children = children
+        #: rows of the spine bodies (after the head) in a getLinkStates(children) answer
+        self._spine_rows = [children.index(i) for i in self.robot.spine_links if i >= 0]
+        self._masses = np.array([pb.getDynamicsInfo(rid, i, physicsClientId=c)[0]
+                                 for i in self.robot.all_links])
+        rec = Recording(capacity=self.n_steps)
+        rec.control_step_s = CONTROL_STEP
+        rec.world = self.spec.name
+        rec.seed = self.seed
+        rec.water_level = self.spec.fluid.level if self.spec.fluid else -math.inf
+        rec.body_length_m = m.body_length()
+        self.recording = rec
+        self._k = 0
+        self._targets = np.zeros(N_MOTORS)
+        self.robot.set_initial_targets(self._targets)
+        self.gif = (GifRecorder(self.replay_options, c) if self.replay_options else None)
+        self.time = 0.0
+        readings = self._read_sensors()
+        self.mode_rule.update(readings.gps[2])
+        return readings
+
+    def close(self) -> None:
+        if self.client >= 0:
+            if self.gif is not None:
+                self.replay_path = self.gif.write()
+                self.gif = None
+            pb.disconnect(self.client)
+            self.client = -1
+
+    def __enter__(self) -> Simulation:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    @property
+    def done(self) -> bool:
+        return self._k >= self.n_steps
+
+    # -- stepping -----------------------------------------------------------------------
+    def step(self, targets: np.ndarray) -> SensorReadings:
+        """Apply ``targets`` (10 finite floats, target_angle order) for one control step."""
+        if self.done:
+            raise RuntimeError("the run is over")
+        commanded = np.asarray(targets, dtype=float)
+        applied = clamp_to_limits(commanded)
+        self.robot.drive(applied, CONTROL_STEP)
+        c = self.client
+        for _ in range(SUBSTEPS):
+            if self.water is not None:
+                self.water.apply()
+            pb.stepSimulation(physicsClientId=c)
+        self.time = (self._k + 1) * CONTROL_STEP
+        readings = self._read_sensors()
+        self._record(commanded, applied, readings)
+        self._k += 1
+        return readings
+
+    def _head_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        pos, quat = self.robot.head_frame()
+        return np.array(pos), np.array(quat)
+
+    def _read_sensors(self) -> SensorReadings:
+        head, _ = self._head_frame()
+        script = self.sensor_script
+        if script is not None and script.eyes is not None:
+            left, right = script.eyes(self.time)
+        else:
+            left, right = self.eyes.read()
+        if script is not None and script.gps is not None:
+            gps = tuple(float(v) for v in script.gps(self.time))
+        else:
+            gps = (float(head[0]), float(head[1]), float(head[2]))
+        return SensorReadings(self.time, float(left), float(right), gps)  # type: ignore[arg-type]
+
+    def _record(self, commanded: np.ndarray, applied: np.ndarray,
+                readings: SensorReadings) -> None:
+        rec, k, c, rid = self.recording, self._k, self.client, self.robot.id
+        head, quat = self._head_frame()
+        lin, ang = pb.getBaseVelocity(rid, physicsClientId=c)
+        all_states = pb.getLinkStates(rid, self._children, computeForwardKinematics=1,
+                                      physicsClientId=c)
+        states = [all_states[i] for i in self._spine_rows]
+        base_com, _ = pb.getBasePositionAndOrientation(rid, physicsClientId=c)
+        coms = np.array([base_com, *[s[0] for s in all_states]])
+        rec.t[k] = self.time
+        rec.commanded[k] = commanded
+        rec.applied[k] = applied
+        rec.measured[k] = self.robot.joint_angles()
+        rec.base_pos[k] = head
+        rec.base_quat[k] = quat
+        rec.base_lin_vel[k] = lin
+        rec.base_ang_vel[k] = ang
+        rec.com_pos[k] = self._masses @ coms / self._masses.sum()
+        quats = np.array([quat, *[s[5] for s in states]])
+        rec.spine[k, 0] = head
+        rec.spine[k, 1:] = [s[4] for s in states]
+        rec.spine_up_z[k] = quat_to_matrix(quats)[:, 2, 2]
+        rec.eyes[k] = (readings.ds_left, readings.ds_right)
+        rec.gps[k] = readings.gps
+        rec.mode[k] = self.mode_rule.update(readings.gps[2])
+        contacts = 0
+        for ob in self.obstacles:
+            contacts += len(pb.getContactPoints(rid, ob, physicsClientId=c))
+        rec.wall_contacts[k] = contacts
+        rec.n = k + 1
+        if self.gif is not None:
+            yaw = math.atan2(*(head[:2] - rec.spine[k, 5, :2])[::-1])
+            self.gif.maybe_capture(self.time, rec.com_pos[k], yaw)
+
+    # -- for plots ----------------------------------------------------------------------
+    def arena_outline(self) -> list[dict]:
+        return arena_mod.outline(self.spec.arena)

@@ -1,0 +1,223 @@
+"""Water: Webots' Fluid + ImmersionProperties model, for all bodies at once.
+
+For every "hydro element" (a spine body, a femur, a tibia) and every physics step:
+
+- drag in the element's own frame, axis by axis, ``F_i = -sign(v_i) rho c_i A_i v_i^2``
+  (Webots writes no 1/2), ``A_i`` the area projected on the plane normal to axis i,
+  scaled by the immersed fraction;
+- viscous torque ``-mu k omega``, scaled by the immersed fraction;
+- buoyancy ``rho g V_immersed``, straight up.
+
+The immersed fraction comes from the element's vertical extent in the world (its
+half-extents projected on z) against the surface height. Buoyancy acts at the centre
+of the immersed part; in this model that centre lies on the vertical through the
+element's centre, and a vertical force has the same moment anywhere along its line,
+so drag and buoyancy are summed and applied at the element's centre in one call.
+
+Everything is numpy over all elements; the only per-link Python work is the
+``applyExternalForce`` / ``applyExternalTorque`` calls PyBullet requires (forces last
+one step, as in FARMS), and links that are out of the water get none.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as pb
+
+from grader.world import robot_model as m
+from grader.world.robot_urdf import foot_position, tibia_direction
+
+GRAVITY = 9.81
+
+
+@dataclass(frozen=True)
+class Fluid:
+    """Webots Fluid node of ``salamander.wbt``: still water, surface at ``level``."""
+
+    level: float = 0.0
+    density: float = 1000.0
+    viscosity: float = 0.001
+    #: Linear damping of vertical motion at the surface, per unit of waterplane area
+    #: and of density (m/s). Not in Webots' model: a floating body loses heave energy
+    #: by making waves, which neither Webots nor this model simulates, and without it
+    #: the robot bobs at its heave resonance (~3 Hz) whenever the legs flick round.
+    #: Webots' own solver damps that bobbing numerically; this term does it openly.
+    heave_damping: float = 1.2
+
+
+@dataclass
+class HydroElements:
+    """Static description of every element, as arrays (E = number of elements)."""
+
+    link: np.ndarray  # (E,) PyBullet link index (-1 = root)
+    rotation: np.ndarray  # (E, 3, 3) element frame in link frame
+    offset: np.ndarray  # (E, 3) element centre in link frame
+    coeff_area: np.ndarray  # (E, 3) c_i * A_i
+    volume: np.ndarray  # (E,)
+    half_extent: np.ndarray  # (E, 3) half-extents in the element frame
+    viscous: np.ndarray  # (E,) k of the viscous torque
+    waterplane: np.ndarray  # (E,) area seen from above (spine bodies; 0 for limbs)
+
+
+def _limb_frame(axis: np.ndarray, hinge: np.ndarray) -> np.ndarray:
+    """Columns x (along the limb), y (across it, in the plane with the hinge), z (sweep)."""
+    x = axis / np.linalg.norm(axis)
+    z = np.cross(hinge, x)
+    if np.linalg.norm(z) < 1e-9:  # limb along the hinge axis (the femur)
+        z = np.array([0.0, 0.0, 1.0])
+    z /= np.linalg.norm(z)
+    y = np.cross(z, x)
+    return np.column_stack([x, y, z])
+
+
+def build_elements(link_index: dict[str, int]) -> HydroElements:
+    links, rots, offsets, ca, vols, halves, visc, plane = [], [], [], [], [], [], [], []
+    for body in m.SPINE:
+        s = body.shape
+        v_cyl = math.pi * s.cylinder_radius**2 * s.cylinder_height
+        v_box = float(np.prod(s.box_size))
+        centre_x = v_box * s.box_offset_x / (v_cyl + v_box)
+        length = s.box_size[0] + s.cylinder_radius
+        links.append(link_index[body.name])
+        rots.append(np.eye(3))
+        offsets.append([centre_x, 0.0, 0.0])
+        ca.append(np.array(body.hydro.drag) * np.array(s.projected_areas))
+        vols.append(s.volume)
+        halves.append([length / 2, s.box_size[1] / 2, s.height / 2])
+        visc.append(body.hydro.viscous_torque)
+        plane.append(s.projected_areas[2])
+    leg = m.LEG
+    hinge = np.array([0.0, -1.0, 0.0])
+    for mount in m.LEGS:
+        link = link_index[f"leg_{mount.motor[-1]}"]
+        side = mount.side
+        femur_axis = np.array([0.0, side, 0.0])
+        knee = femur_axis * leg.femur_length
+        tib = np.array(tibia_direction(side))
+        foot = np.array(foot_position(side))
+        for hydro, axis, centre, length, radius in (
+            (m.FEMUR_HYDRO, femur_axis, knee / 2, leg.femur_length, leg.femur_radius),
+            (m.TIBIA_HYDRO, tib, (knee + foot) / 2, leg.tibia_length, leg.tibia_radius),
+        ):
+            links.append(link)
+            rots.append(_limb_frame(axis, hinge))
+            offsets.append(centre)
+            areas = np.array([math.pi * radius**2, 2 * radius * length, 2 * radius * length])
+            ca.append(np.array(hydro.drag) * areas)
+            vols.append(math.pi * radius**2 * length)
+            halves.append([length / 2, radius, radius])
+            visc.append(hydro.viscous_torque)
+            plane.append(0.0)
+    return HydroElements(
+        link=np.array(links), rotation=np.array(rots), offset=np.array(offsets),
+        coeff_area=np.array(ca), volume=np.array(vols), half_extent=np.array(halves),
+        viscous=np.array(visc), waterplane=np.array(plane),
+    )
+
+
+def quat_to_matrix(q: np.ndarray) -> np.ndarray:
+    """(N, 4) quaternions (x, y, z, w) to (N, 3, 3) rotation matrices."""
+    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    out = np.empty((q.shape[0], 3, 3))
+    out[:, 0, 0] = 1 - 2 * (y * y + z * z)
+    out[:, 0, 1] = 2 * (x * y - z * w)
+    out[:, 0, 2] = 2 * (x * z + y * w)
+    out[:, 1, 0] = 2 * (x * y + z * w)
+    out[:, 1, 1] = 1 - 2 * (x * x + z * z)
+    out[:, 1, 2] = 2 * (y * z - x * w)
+    out[:, 2, 0] = 2 * (x * z - y * w)
+    out[:, 2, 1] = 2 * (y * z + x * w)
+    out[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    return out
+
+
+class Water:
+    """Applies the water's forces to one robot before each physics step.
+
+    The per-step work is written for speed (it runs 250 times per simulated second):
+    velocities are taken into each link's frame once, and everything that depends only
+    on the robot's geometry (element offsets from the centre of mass, limb frames,
+    the cross-product matrices) is folded into constant arrays at construction.
+    """
+
+    def __init__(self, client: int, body_id: int, link_index: dict[str, int],
+                 base_inertial: tuple[tuple[float, ...], tuple[float, ...]],
+                 fluid: Fluid) -> None:
+        """``base_inertial``: the root's centre of mass frame in the head frame."""
+        self.client = client
+        self.body_id = body_id
+        self.fluid = fluid
+        el = build_elements(link_index)
+        self.elements = el
+        self.links = np.unique(el.link)  # root (-1) first
+        self._children = [int(i) for i in self.links if i >= 0]
+        self._row = np.searchsorted(self.links, el.link)
+        # centre of mass of each element's link, in that link's frame
+        com_local = np.zeros((len(el.link), 3))
+        for e, link in enumerate(el.link):
+            if link == -1:
+                com_local[e] = base_inertial[0]
+            else:
+                info = pb.getDynamicsInfo(body_id, int(link), physicsClientId=client)
+                com_local[e] = info[3]
+        #: element centre relative to its link's centre of mass, link frame
+        self._d = el.offset - com_local
+        rel_t = np.transpose(el.rotation, (0, 2, 1))  # link frame -> element frame
+        skew = np.zeros((len(el.link), 3, 3))
+        d = self._d
+        skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -d[:, 2], d[:, 1], -d[:, 0]
+        skew[:, 1, 0], skew[:, 2, 0], skew[:, 2, 1] = d[:, 2], -d[:, 1], d[:, 0]
+        # element velocity (element frame) = Rel^T (v_link + w_link x d) = M @ [v; w]
+        self._m = np.concatenate([rel_t, rel_t @ -skew], axis=2)  # (E, 3, 6)
+        self._rel = el.rotation
+        self._ca_rho = el.coeff_area * fluid.density
+        self._buoy = el.volume * fluid.density * GRAVITY
+        self._visc = el.viscous * fluid.viscosity
+        self._half = el.half_extent
+        self._heave = fluid.heave_damping * fluid.density * el.waterplane
+        self._links_e = [int(i) for i in el.link]
+        self._base_to_head = pb.invertTransform(*base_inertial)
+        self._has_torque = el.viscous > 0.0
+
+    def apply(self) -> None:
+        c, b = self.client, self.body_id
+        pos, quat = pb.getBasePositionAndOrientation(b, physicsClientId=c)
+        _, quat = pb.multiplyTransforms(pos, quat, *self._base_to_head)  # head frame axes
+        lin, ang = pb.getBaseVelocity(b, physicsClientId=c)
+        states = pb.getLinkStates(b, self._children, computeLinkVelocity=1, physicsClientId=c)
+        gm = pb.getMatrixFromQuaternion
+        rows = [pos + lin + ang + gm(quat)]
+        rows += [s[0] + s[6] + s[7] + gm(s[5]) for s in states]
+        flat = np.array(rows)[self._row]  # (E, 18): com, v, w, R (row-major)
+        rot = flat[:, 9:18].reshape(-1, 3, 3)
+        vw = flat[:, 3:9].reshape(-1, 2, 3)  # world v, w
+        local = np.einsum("eji,ekj->eki", rot, vw).reshape(-1, 6)  # R^T v, R^T w
+        vel = np.einsum("eij,ej->ei", self._m, local)
+        up = rot[:, 2, :]  # world z in the link frame (R^T z)
+        up_el = np.einsum("ej,ejk->ek", up, self._rel)  # world z in the element frame
+        centre_z = flat[:, 2] + np.einsum("ej,ej->e", up, self._d)
+        hz = np.einsum("ek,ek->e", np.abs(up_el), self._half)
+        frac = np.clip((self.fluid.level - centre_z + hz) / (2.0 * hz), 0.0, 1.0)
+        wet = np.flatnonzero(frac)
+        if wet.size == 0:
+            return
+        f_el = -self._ca_rho * vel * np.abs(vel) * frac[:, None]
+        force_link = np.einsum("eij,ej->ei", self._rel, f_el)
+        force = np.einsum("eij,ej->ei", rot, force_link)
+        vz = np.einsum("ej,ej->e", up_el, vel)  # vertical velocity of each centre
+        force[:, 2] += self._buoy * frac - self._heave * frac * vz
+        centre = flat[:, 0:3] + np.einsum("eij,ej->ei", rot, self._d)
+        torque = -(self._visc * frac)[:, None] * flat[:, 6:9]
+        # PyBullet's LINK_FRAME point for multibody links is not the centre of mass
+        # frame one would expect; world-frame forces at world points are unambiguous.
+        apply_force, apply_torque = pb.applyExternalForce, pb.applyExternalTorque
+        world_frame = pb.WORLD_FRAME
+        forces, torques, centres = force.tolist(), torque.tolist(), centre.tolist()
+        for e in wet.tolist():
+            link = self._links_e[e]
+            apply_force(b, link, forces[e], centres[e], world_frame, physicsClientId=c)
+            if self._has_torque[e]:
+                apply_torque(b, link, torques[e], world_frame, physicsClientId=c)
