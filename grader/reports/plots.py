@@ -170,13 +170,17 @@ class _Styler:
 def _draw_timeseries(frame: _Frame, spec: Figure) -> None:
     fig, cols = frame.figure, frame.cols
     styler = _Styler()
+    slots = _slot_labels(spec)
     handles: dict[str, Line2D] = {}
     for i, (ax, panel) in enumerate(zip(frame.axes, spec.panels, strict=False)):
         # reference first so the student's line is drawn on top of it
-        for s in sorted(panel, key=lambda s: s.role != "reference"):
+        for slot, s in sorted(_slots(panel), key=lambda item: item[1].role != "reference"):
             x, y = _thin(s.x, s.y)
-            (line,) = ax.plot(x, y, label=s.label, **styler.style(s))
-            handles.setdefault(s.label, line)
+            label = slots[slot] or s.label
+            # style by slot, not by label: "motor_1 (yours)" and "motor_2 (yours)" in
+            # two panels are the same kind of line and get one colour and one legend entry
+            (line,) = ax.plot(x, y, label=label, **styler.style(Series(label, x, y, s.role)))
+            handles.setdefault(label, line)
         if not panel or all(len(np.asarray(s.x)) == 0 for s in panel):
             ax.text(0.5, 0.5, "no data", transform=ax.transAxes, ha="center", va="center")
         if i < len(spec.panel_titles):
@@ -199,6 +203,45 @@ def _draw_timeseries(frame: _Frame, spec: Figure) -> None:
             frameon=False,
             fontsize=9,
         )
+
+
+Slot = tuple[str, int]
+_ROLE_NAMES = {"student": "yours", "reference": "reference", "other": "signal"}
+
+
+def _slots(panel: list[Series]) -> list[tuple[Slot, Series]]:
+    """(role, k-th series of that role in the panel) for each series of a panel."""
+    seen: dict[str, int] = {}
+    out = []
+    for s in panel:
+        k = seen.get(s.role, 0)
+        seen[s.role] = k + 1
+        out.append(((s.role, k), s))
+    return out
+
+
+def _slot_labels(spec: Figure) -> dict[Slot, str | None]:
+    """A shared legend label per slot, or None to keep each series' own label.
+
+    Shared when the panels agree once the panel title is taken out of the label
+    ("motor_1 (yours)", "motor_2 (yours)" -> "yours"); the role name when the labels
+    are only the panel titles; otherwise the series keep their own (different) labels.
+    """
+    generic: dict[Slot, set[str]] = {}
+    for i, panel in enumerate(spec.panels):
+        title = spec.panel_titles[i] if i < len(spec.panel_titles) else ""
+        for slot, s in _slots(panel):
+            name = s.label.replace(title, "") if title else s.label
+            generic.setdefault(slot, set()).add(name.strip(" ()-:,"))
+    out: dict[Slot, str | None] = {}
+    for (role, k), names in generic.items():
+        if names == {""}:
+            out[(role, k)] = _ROLE_NAMES.get(role, role) + (f" {k + 1}" if k else "")
+        elif len(names) == 1:
+            out[(role, k)] = next(iter(names))
+        else:
+            out[(role, k)] = None
+    return out
 
 
 def _draw_path(frame: _Frame, spec: Figure) -> None:

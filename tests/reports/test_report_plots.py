@@ -7,7 +7,7 @@ import pytest
 from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure as MplFigure
 from PIL import Image
-from sample_reports import body_wave_figure, path_figure
+from sample_reports import body_wave_figure, eyes_figure, path_figure
 
 from grader.reports import plots
 from grader.tasks.result import Figure, Series
@@ -78,3 +78,35 @@ def test_reused_frames_carry_nothing_over_from_the_previous_plot(
     plots.render_png(first)
     plots.render_png(path_figure())
     assert plots.render_png(second) == fresh
+
+
+def test_per_panel_labels_share_one_style_and_one_legend_entry() -> None:
+    t = np.linspace(0, 2, 50)
+    names = [f"motor_{j}" for j in range(1, 7)]
+    spec = Figure(
+        "joints",
+        "timeseries",
+        panels=[
+            [Series(f"{n} (yours)", t, t, "student"), Series(f"{n} (reference)", t, t, "reference")]
+            for n in names
+        ],
+        panel_titles=names,
+    )
+    fig = draw(spec)
+    colours = {
+        line.get_color()
+        for ax in fig.axes
+        for line in ax.get_lines()
+        if line.get_linestyle() == "-"
+    }
+    assert len(colours) == 1
+    (legend,) = fig.legends
+    assert [t.get_text() for t in legend.get_texts()] == ["reference", "yours"]
+
+
+def test_different_signals_in_one_slot_keep_their_own_labels() -> None:
+    fig = draw(eyes_figure())
+    (legend,) = fig.legends
+    assert {"ds_left", "ds_right", "expected", "spine offset"} == {
+        t.get_text() for t in legend.get_texts()
+    }
