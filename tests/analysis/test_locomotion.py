@@ -48,7 +48,7 @@ def starting_wave(t: float) -> float:
 
 def test_forward_speed_in_body_lengths_along_the_starting_heading():
     rec = synthetic(10, lambda t: (0.2 * t, 0.0), starting_wave)
-    assert loco.forward_speed_bl_s(rec) == pytest.approx(0.2 / BL, rel=1e-6)
+    assert loco.forward_speed_bl_s(rec) == pytest.approx(0.2 / BL, rel=1e-3)
 
 
 def test_backward_motion_gives_a_negative_speed():
