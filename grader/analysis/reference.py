@@ -1,0 +1,181 @@
+"""Reference motor commands: the handout's formulas with the assignment's constants, or a
+recorded trace (CSV) that a scenario names.
+
+Formulas (``i`` = joint index 0..5, legs 6..9, ``phase`` decreasing by
+``2*pi*FREQUENCY*CONTROL_STEP/1000`` per control step):
+
+* swim body  ``SWIM_AMPL * ((i/L + b)/(1 + b)) * sin(2*pi*i/L + phase)``
+* swim legs  ``phase - fmod(phase, 2*pi)``
+* walk body  ``WALK_AMPL * profile[i] * sin(phase)``
+* walk legs  ``[phase, phase + pi, phase + pi, phase]`` (the sample's trot)
+
+A student's global phase (where ``phase`` starts, what the mode hand-over sets it to)
+is not graded, so comparisons align the reference to the student's commands first
+(:func:`align`).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from grader.config.model import Constants
+from grader.world.recording import MOTOR_NAMES, N_MOTORS, SWIM, WALK
+
+TRACE_COLUMNS = ("time", *MOTOR_NAMES)
+
+
+class TraceError(ValueError):
+    """A malformed reference trace; the text names the file and line."""
+
+
+def swim_targets(c: Constants, phase: np.ndarray) -> np.ndarray:
+    phase = np.asarray(phase, float)
+    out = np.empty((len(phase), N_MOTORS))
+    for i in range(6):
+        envelope = (i / c.L + c.b) / (1 + c.b)
+        out[:, i] = c.SWIM_AMPL * envelope * np.sin(2 * math.pi * i / c.L + phase)
+    out[:, 6:] = (phase - np.fmod(phase, 2 * math.pi))[:, None]
+    return out
+
+
+def walk_targets(c: Constants, phase: np.ndarray) -> np.ndarray:
+    phase = np.asarray(phase, float)
+    out = np.empty((len(phase), N_MOTORS))
+    for i in range(6):
+        out[:, i] = c.WALK_AMPL * c.WALK_BODY_PROFILE[i] * np.sin(phase)
+    out[:, 6] = phase
+    out[:, 7] = phase + math.pi
+    out[:, 8] = phase + math.pi
+    out[:, 9] = phase
+    return out
+
+
+@dataclass(frozen=True)
+class FormulaReference:
+    """The handout's formulas in one mode; ``shift`` is the starting phase (rad)."""
+
+    constants: Constants
+    mode: int
+
+    @property
+    def frequency(self) -> float:
+        return self.constants.FREQUENCY
+
+    def at(self, t: np.ndarray, shift: float = 0.0) -> np.ndarray:
+        phase = shift - 2 * math.pi * self.constants.FREQUENCY * np.asarray(t, float)
+        return swim_targets(self.constants, phase) if self.mode == SWIM else walk_targets(
+            self.constants, phase)
+
+    @property
+    def source(self) -> str:
+        return f"handout formulas ({'swim' if self.mode == SWIM else 'walk'} mode)"
+
+
+@dataclass(frozen=True)
+class TraceReference:
+    """A recorded trace: time and the 10 targets; ``shift`` is a phase at ``frequency``."""
+
+    path: Path
+    t: np.ndarray
+    targets: np.ndarray
+    frequency: float
+
+    def at(self, t: np.ndarray, shift: float = 0.0) -> np.ndarray:
+        dt = shift / (2 * math.pi * self.frequency) if self.frequency > 0 else 0.0
+        q = np.asarray(t, float) + dt
+        return np.column_stack([np.interp(q, self.t, self.targets[:, j]) for j in range(N_MOTORS)])
+
+    @property
+    def source(self) -> str:
+        return f"recorded trace {self.path.name}"
+
+
+Reference = FormulaReference | TraceReference
+
+
+def load_trace(path: str | Path, frequency: float) -> TraceReference:
+    """Read a CSV trace (header ``time,motor_1,...,motor_leg_4``; seconds and radians)."""
+    p = Path(path)
+    try:
+        with p.open(newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+    except OSError as exc:
+        raise TraceError(f"{p}: cannot read the reference trace ({exc.strerror or exc})") from None
+    if not rows:
+        raise TraceError(f"{p}: the reference trace is empty")
+    header = tuple(h.strip() for h in rows[0])
+    if header != TRACE_COLUMNS:
+        raise TraceError(f"{p}, line 1: expected the header {','.join(TRACE_COLUMNS)}, "
+                         f"got {','.join(header)}")
+    data = []
+    for lineno, row in enumerate(rows[1:], start=2):
+        if not row or all(not c.strip() for c in row):
+            continue
+        if len(row) != len(TRACE_COLUMNS):
+            raise TraceError(f"{p}, line {lineno}: expected {len(TRACE_COLUMNS)} values, "
+                             f"got {len(row)}")
+        values = []
+        for name, cell in zip(TRACE_COLUMNS, row, strict=True):
+            try:
+                v = float(cell)
+            except ValueError:
+                raise TraceError(f"{p}, line {lineno}, column {name}: expected a number, "
+                                 f"got {cell.strip()!r}") from None
+            if not math.isfinite(v):
+                raise TraceError(f"{p}, line {lineno}, column {name}: {cell.strip()} "
+                                 "is not finite")
+            values.append(v)
+        if data and values[0] <= data[-1][0]:
+            raise TraceError(f"{p}, line {lineno}: time {values[0]} does not increase "
+                             f"(previous {data[-1][0]})")
+        data.append(values)
+    if len(data) < 2:
+        raise TraceError(f"{p}: a reference trace needs at least two rows of data")
+    arr = np.array(data)
+    return TraceReference(p, arr[:, 0], arr[:, 1:], frequency)
+
+
+@dataclass(frozen=True)
+class Alignment:
+    shift: float
+    reference: np.ndarray
+    nrmse: float
+
+
+def align(ref: Reference, t: np.ndarray, y: np.ndarray, columns: list[int] | slice) -> Alignment:
+    """Shift ``ref`` (a phase, rad) to best match ``y`` on ``columns``; return it aligned.
+
+    ``y`` is (N, 10). A grid of 2-degree steps then a local refinement: deterministic.
+    """
+    y_sel = y[:, columns]
+
+    def err(shift: float) -> float:
+        r = ref.at(t, shift)[:, columns]
+        return float(np.mean((y_sel - r) ** 2))
+
+    grid = np.linspace(0, 2 * math.pi, 180, endpoint=False)
+    errors = np.array([err(s) for s in grid])
+    best = float(grid[int(np.argmin(errors))])
+    step = grid[1] - grid[0]
+    for _ in range(20):
+        step /= 2
+        candidates = (best - step, best, best + step)
+        best = min(candidates, key=err)
+    full = ref.at(t, best)
+    r = full[:, columns]
+    denom = float(np.sqrt(np.mean((r - r.mean(axis=0)) ** 2)))
+    nrmse = float(np.sqrt(np.mean((y_sel - r) ** 2))) / denom if denom > 0 else math.inf
+    return Alignment(best % (2 * math.pi), full, nrmse)
+
+
+def reference_for(constants: Constants, mode: int, trace: TraceReference | None) -> Reference:
+    return trace if trace is not None else FormulaReference(constants, mode)
+
+
+__all__ = ["SWIM", "WALK", "Alignment", "FormulaReference", "TraceError", "TraceReference",
+           "align", "load_trace", "reference_for", "swim_targets", "walk_targets"]

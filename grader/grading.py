@@ -1,0 +1,177 @@
+"""Grade one controller: run the scenarios its tasks need (in parallel), then the tasks.
+
+One way through: scenario files (grader.config) -> one worker process per scenario,
+each running the world and the controller's own child process (grader.episode) -> a
+:class:`~grader.tasks.context.ScenarioRun` of plain numpy data back in this process ->
+the task graders (grader.tasks) -> a :class:`~grader.reports.model.GradeReport`.
+
+Deterministic whatever ``jobs`` is: each scenario runs in a fresh world in its own
+process, results are collected by scenario name, and tasks are graded in rubric order.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+from grader.config import GradingConfig, Scenario, load_config, to_sensor_script
+from grader.reports.model import GradeReport
+from grader.tasks.context import ScenarioRun, TaskContext
+from grader.tasks.registry import TASKS
+from grader.tasks.result import Diagnostic, TaskResult
+from grader.tasks.scoring import ENDING_CODES
+
+#: progress(event, scenario_name, done_count, total_count)
+Progress = Callable[[str, str, int, int], None]
+
+
+def run_scenario(controller_path: str, scenario: Scenario,
+                 replay_dir: str | None = None) -> ScenarioRun:
+    """Run one scenario (in a worker process) and return its outcome as plain data."""
+    from grader.analysis.locomotion import run_summary
+    from grader.episode import run_episode
+    from grader.world.arena import outline
+    from grader.world.worlds import get_world
+
+    spec = get_world(scenario.world)
+    if scenario.start is not None:
+        import math
+
+        x, y, z = scenario.start.position
+        yaw = None if scenario.start.yaw_deg is None else math.radians(scenario.start.yaw_deg)
+        spec = spec.with_start(x, y, z, yaw)
+    replay = None
+    if replay_dir is not None and not scenario.is_bench:
+        from grader.world.replay import ReplayOptions
+
+        replay = ReplayOptions(path=Path(replay_dir) / f"{scenario.name}.gif")
+    episode = run_episode(controller_path, spec, scenario.duration_s,  # type: ignore[arg-type]
+                          sensor_script=to_sensor_script(scenario.sensors), seed=scenario.seed,
+                          replay=replay)
+    summary = run_summary(episode, scenario.name)
+    if episode.replay_path:
+        summary["replay_path"] = episode.replay_path
+    return ScenarioRun(scenario=scenario, status=episode.status, message=episode.message,
+                       recording=episode.recording, summary=summary,
+                       arena=outline(spec.arena))
+
+
+def _task_order(config: GradingConfig, task_ids: list[str]) -> list[str]:
+    """Requested tasks in rubric order, prerequisites first."""
+    tasks = config.assignment.tasks
+    order: list[str] = []
+
+    def visit(tid: str, stack: tuple[str, ...]) -> None:
+        if tid in order or tid in stack:
+            return
+        for pre in tasks[tid].prerequisites:
+            if pre in task_ids:
+                visit(pre, (*stack, tid))
+        order.append(tid)
+
+    for tid in tasks:
+        if tid in task_ids:
+            visit(tid, ())
+    return order
+
+
+def grade_runs(config: GradingConfig, runs: dict[str, ScenarioRun],
+               task_ids: list[str]) -> list[TaskResult]:
+    """The task results from finished runs (no simulation here: testable by hand)."""
+    results: dict[str, TaskResult] = {}
+    for tid in _task_order(config, task_ids):
+        task_cfg = config.assignment.tasks[tid]
+        feeding = {n: r for n, r in sorted(runs.items()) if tid in r.scenario.feeds}
+        failed = [p for p in task_cfg.prerequisites if p in results
+                  and results[p].status != "passed"]
+        ctx = TaskContext(config.assignment, task_cfg, feeding, failed)
+        results[tid] = TASKS[tid](ctx)
+    rubric = [t for t in config.assignment.tasks if t in results]
+    return [results[t] for t in rubric]
+
+
+def _ungradable_reason(runs: dict[str, ScenarioRun]) -> str | None:
+    """Why nothing at all can be measured (every run failed before its first step)."""
+    if runs and all(r.status != "ok" and (r.recording is None or r.recording.n == 0)
+                    for r in runs.values()):
+        first = runs[sorted(runs)[0]]
+        return first.message or f"the controller could not be run ({first.status})"
+    return None
+
+
+def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
+          task_ids: list[str] | None = None, jobs: int | None = None,
+          progress: Progress | None = None, replays: bool | str | Path = False,
+          config: GradingConfig | None = None) -> GradeReport:
+    """Grade ``controller_path``; ConfigError for bad scenario files, KeyError for task ids.
+
+    ``replays`` may be True (GIFs in a temporary folder next to nothing: pass a folder to
+    keep them) or a folder path.
+    """
+    started = time.perf_counter()
+    config = config or load_config(scenarios_dir)
+    all_ids = list(config.assignment.tasks)
+    wanted = list(task_ids) if task_ids else all_ids
+    unknown = [t for t in wanted if t not in config.assignment.tasks]
+    if unknown:
+        raise KeyError(f"unknown task {', '.join(unknown)}; tasks are {', '.join(all_ids)}")
+    scenarios = config.scenarios_for(wanted)
+    controller = str(Path(controller_path))
+    replay_dir: str | None = None
+    if replays:
+        if isinstance(replays, str | Path):
+            replay_dir = str(replays)
+        else:
+            import tempfile
+
+            replay_dir = tempfile.mkdtemp(prefix="salamander-replays-")
+        Path(replay_dir).mkdir(parents=True, exist_ok=True)
+    runs: dict[str, ScenarioRun] = {}
+    n_jobs = max(1, min(jobs or os.cpu_count() or 1, len(scenarios)))
+    total = len(scenarios)
+    if progress:
+        for s in scenarios:
+            progress("start", s.name, 0, total)
+    if n_jobs == 1:
+        for s in scenarios:
+            runs[s.name] = run_scenario(controller, s, replay_dir)
+            if progress:
+                progress("done", s.name, len(runs), total)
+    else:
+        # longest first, so that the pool is not left waiting on one long world at the end
+        ordered = sorted(scenarios, key=lambda s: (-s.duration_s, s.name))
+        with ProcessPoolExecutor(max_workers=n_jobs) as pool:
+            futures = {pool.submit(run_scenario, controller, s, replay_dir): s for s in ordered}
+            for fut in as_completed(futures):
+                s = futures[fut]
+                runs[s.name] = fut.result()
+                if progress:
+                    progress("done", s.name, len(runs), total)
+    tasks = grade_runs(config, runs, wanted)
+    reason = _ungradable_reason(runs)
+    max_score = float(sum(config.assignment.tasks[t].points for t in wanted))
+    summaries = [runs[n].summary for n in sorted(runs)]
+    report_kwargs: dict[str, Any] = dict(
+        controller=controller,
+        scenarios=summaries,
+        assignment=config.assignment.constants.to_dict(),
+        seeds={n: runs[n].scenario.seed for n in sorted(runs)},
+        replays={n: Path(r.summary["replay_path"]) for n, r in sorted(runs.items())
+                 if r.summary.get("replay_path")},
+    )
+    if reason is not None:
+        code = ENDING_CODES.get(next(iter(runs.values())).status, "controller_error")
+        for t in tasks:
+            t.status = "error"
+            t.score = 0.0
+            t.diagnostics = [Diagnostic(code, reason)]
+        report = GradeReport(tasks=tasks, gradable=False, reason=reason, score=0.0,
+                             max_score=max_score, **report_kwargs)
+    else:
+        report = GradeReport(tasks=tasks, max_score=max_score, **report_kwargs)
+    report.wall_time_s = time.perf_counter() - started
+    return report

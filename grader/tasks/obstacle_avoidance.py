@@ -1,0 +1,217 @@
+"""Task obstacle_avoidance: spine_offset from the eyes, on the bench and in walled worlds.
+
+Bench runs with scripted eyes give the offset per body joint for each (eyeL_val,
+eyeR_val) pair (grader.analysis.avoidance); world runs give wall contacts. A positive
+offset bends the body so the robot turns right (clockwise seen from above), so an
+obstacle on the left (eyeL_val small) must give a positive offset.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from grader.analysis.avoidance import EyeSegment, eye_segments
+from grader.analysis.waveform import estimate_frequency
+from grader.tasks.context import ScenarioRun, TaskContext
+from grader.tasks.figures import path_figure
+from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
+from grader.tasks.scoring import Scorecard, ending_result
+from grader.world.recording import MODE_NAMES, MOTOR_NAMES
+
+#: body joint limit (rad), as Webots reports it for motor_1..6; the template clamps to it
+BODY_LIMIT_RAD = 1.13446
+
+DESCRIPTION = (
+    "On the stand, with scripted eye readings, spine_offset (added to every body joint "
+    "target_angle[0..5]) must be 0 when both eyes read 0.7 (nothing in sight), positive "
+    "(turn right) with an obstacle on the left and negative with one on the right, at least "
+    "as large when the obstacle is nearer, and the same on all six joints. In swim_wall, "
+    "walk_wall and the walled pool the robot must turn away and never touch a wall. An "
+    "if-based (bang-bang) response gets an advisory note: the handout's hint is to do "
+    "without if statements."
+)
+
+
+def _segments(ctx: TaskContext, run: ScenarioRun) -> list[tuple[str, EyeSegment]]:
+    rec = run.recording
+    assert rec is not None
+    w = run.window(ctx.settle_s)
+    body = rec.commanded[:, :6]
+    f = estimate_frequency(rec.t[w], body[w]) if len(rec.t[w]) > 8 else 0.0
+    mode = MODE_NAMES.get(run.main_mode(ctx.settle_s) or 0, "walk")
+    segs = eye_segments(rec.t, rec.eyes, body, f, after_s=ctx.settle_s, limit=BODY_LIMIT_RAD)
+    return [(mode, s) for s in segs]
+
+
+def _eye_figure(run: ScenarioRun) -> Figure:
+    rec = run.recording
+    assert rec is not None
+    body_mean = rec.commanded[:, :6].mean(axis=1)
+    return Figure(
+        title=f"{run.name}: eye readings and body commands",
+        kind="timeseries",
+        panels=[
+            [Series("eyeL_val", rec.t, rec.eyes[:, 0], "other"),
+             Series("eyeR_val", rec.t, rec.eyes[:, 1], "other")],
+            [Series("mean body command (yours)", rec.t, body_mean, "student"),
+             Series("eyeR_val - eyeL_val (reference offset)", rec.t,
+                    rec.eyes[:, 1] - rec.eyes[:, 0], "reference")],
+        ],
+        panel_titles=["eye readings (m)", "spine offset (rad)"],
+    )
+
+
+def grade(ctx: TaskContext) -> TaskResult:
+    ended = ending_result(ctx, DESCRIPTION)
+    if ended is not None:
+        return ended
+    card = Scorecard(ctx, DESCRIPTION)
+    tol = ctx.config.tolerances
+    segs: list[tuple[str, EyeSegment]] = []
+    for run in ctx.runs.values():
+        if run.scenario.is_bench and run.recording is not None and run.recording.n:
+            segs.extend(_segments(ctx, run))
+            if not run.eyes_clear(ctx.settle_s):
+                card.figures.append(_eye_figure(run))
+    clear = [(m, s) for m, s in segs if s.side == "none"]
+    sided = [(m, s) for m, s in segs if s.side != "none"]
+    card.metrics["bench_segments"] = [
+        {"mode": m, "eyeL_val": s.left, "eyeR_val": s.right,
+         "offset_rad": round(s.mean_offset, 4),
+         "joint_offsets_rad": np.round(s.offsets, 4).tolist()} for m, s in segs]
+    if not sided:
+        card.fail_all(Diagnostic("no_avoidance", "No bench run showed an obstacle to the eyes; "
+                                 "this scenario set cannot judge avoidance."))
+        return card.result()
+    minr = tol["min_response_rad"]
+    responding = [(m, s) for m, s in sided if abs(s.mean_offset) >= minr]
+    if not responding:
+        worst = max(sided, key=lambda ms: ms[1].nearness)[1]
+        card.fail_all(Diagnostic(
+            "no_avoidance",
+            f"The body does not bend for obstacles: with eyeL_val = {worst.left:.2f} and "
+            f"eyeR_val = {worst.right:.2f} the offset is {worst.mean_offset:+.3f} rad. Compute "
+            "spine_offset from eyeL_val and eyeR_val and add it to every body target.",
+            measured={"offset_rad": round(worst.mean_offset, 4)},
+            expected={"min_offset_rad": minr}))
+        return card.result()
+
+    # zero when nothing is in sight
+    worst_clear = max((abs(float(np.max(np.abs(s.offsets)))) for _, s in clear), default=0.0)
+    card.check("zero_when_clear", worst_clear <= tol["clear_offset_rad"], Diagnostic(
+        "offset_without_obstacle",
+        f"With both eyes reading 0.7 (nothing in sight) the body is bent by up to "
+        f"{worst_clear:.3f} rad: spine_offset must be 0 then (eyeR_val - eyeL_val is).",
+        measured={"offset_rad": round(worst_clear, 4)},
+        expected={"max_offset_rad": tol["clear_offset_rad"]}))
+
+    # sign: away from the obstacle
+    def expected_sign(s: EyeSegment) -> float:
+        return 1.0 if s.side == "left" else -1.0
+
+    toward = [(m, s) for m, s in responding if np.sign(s.mean_offset) != expected_sign(s)]
+    weak = [(m, s) for m, s in sided if abs(s.mean_offset) < minr and s.nearness >= 0.4]
+    example = toward[0][1] if toward else (weak[0][1] if weak else None)
+    if toward:
+        diag = Diagnostic(
+            "turns_toward_obstacle",
+            f"spine_offset has the wrong sign: with an obstacle on the {example.side} "
+            f"(eyeL_val = {example.left:.2f}, eyeR_val = {example.right:.2f}) it is "
+            f"{example.mean_offset:+.3f} rad, which turns the robot toward it. A positive offset "
+            "turns right, so an obstacle on the left needs a positive offset: "
+            "spine_offset = eyeR_val - eyeL_val, not eyeL_val - eyeR_val.",
+            measured={"offset_rad": round(example.mean_offset, 4)},
+            expected={"sign": "+" if example.side == "left" else "-"})
+    elif weak:
+        m, ex = weak[0]
+        diag = Diagnostic(
+            "no_avoidance",
+            f"No bend in {m} mode with eyeL_val = {ex.left:.2f}, eyeR_val = {ex.right:.2f}: "
+            f"the offset is only {ex.mean_offset:+.3f} rad. spine_offset must respond in both "
+            "modes and to both eyes.",
+            measured={"offset_rad": round(ex.mean_offset, 4), "mode": m},
+            expected={"min_offset_rad": minr})
+    else:
+        diag = None
+    card.check("turns_away", not toward and not weak, diag)
+
+    # growth with nearness, per mode and side
+    shrinking, flat = [], []
+    for mode in sorted({m for m, _ in sided}):
+        for side in ("left", "right"):
+            group = sorted((s for m, s in sided if m == mode and s.side == side),
+                           key=lambda s: s.nearness)
+            if len(group) < 2:
+                continue
+            far, near = abs(group[0].mean_offset), abs(group[-1].mean_offset)
+            if near + 1e-3 < far:
+                shrinking.append((mode, side, far, near))
+            elif near - far < tol["growth_min_rad"] and near > 0 and far / near >= tol[
+                    "bang_bang_ratio"]:
+                flat.append((mode, side, far, near))
+    card.check("grows_with_nearness", not shrinking, Diagnostic(
+        "offset_not_growing",
+        "The bend is weaker when the obstacle is nearer: "
+        + "; ".join(f"{m} mode, obstacle {sd}: {f:.3f} rad far, {n:.3f} rad near"
+                    for m, sd, f, n in shrinking)
+        + ". Eye readings are distances (smaller = nearer).",
+        measured={"cases": [list(x) for x in shrinking]}))
+    if flat:
+        penalty = ctx.config.bang_bang_penalty
+        card.penalty += penalty
+        card.add(Diagnostic(
+            "bang_bang_avoidance",
+            "The bend does not depend on how near the obstacle is ("
+            + "; ".join(f"{m} mode, obstacle {sd}: {f:.3f} rad far, {n:.3f} rad near"
+                        for m, sd, f, n in flat)
+            + "): an on/off (if-based) response. The handout's hint: no if statements, make "
+            "spine_offset a difference of the eye readings."
+            + (f" {penalty:g} points off." if penalty else " Advisory: no points off."),
+            severity="warning" if penalty else "info"))
+
+    # on all joints
+    partial_joints: set[int] = set()
+    for _, s in responding:
+        mags = np.abs(s.offsets)
+        top = float(mags.max())
+        for j in range(6):
+            if mags[j] < tol["joint_ratio_min"] * top or np.sign(s.offsets[j]) != np.sign(
+                    s.mean_offset):
+                partial_joints.add(j)
+    missing = [MOTOR_NAMES[j] for j in sorted(partial_joints)]
+    card.check("all_joints", not partial_joints, Diagnostic(
+        "offset_not_on_all_joints",
+        f"spine_offset does not reach {', '.join(missing)}: add it to every body target "
+        "target_angle[i], i = 0..5, in both the swimming and the walking expressions.",
+        measured={"joints_without_offset": missing}))
+
+    # closed loop in walled worlds
+    for world in ctx.world_runs():
+        rec = world.recording
+        if rec is None or rec.n == 0:
+            continue
+        contacts = int(np.sum(rec.wall_contacts > 0))
+        dist = float(np.linalg.norm(rec.base_pos[-1, :2] - rec.base_pos[0, :2]))
+        card.metrics[f"{world.name}_wall_contact_steps"] = contacts
+        card.metrics[f"{world.name}_distance_m"] = round(dist, 3)
+        if dist < 0.2:
+            card.check("world_avoids_walls", False, Diagnostic(
+                "no_motion",
+                f"In {world.name} the robot hardly moved ({dist:.2f} m), so avoiding the walls "
+                "could not be shown: make it swim and walk first.",
+                measured={"distance_m": round(dist, 3)}, expected={"min_distance_m": 0.2}))
+        elif contacts > tol["max_wall_contacts"]:
+            k = int(np.argmax(rec.wall_contacts > 0))
+            card.check("world_avoids_walls", False, Diagnostic(
+                "wall_contact",
+                f"In {world.name} the robot touched a wall at t = {rec.t[k]:.1f} s "
+                f"({contacts} control steps in contact); eyes then read eyeL_val = "
+                f"{rec.eyes[max(k - 1, 0), 0]:.2f}, eyeR_val = {rec.eyes[max(k - 1, 0), 1]:.2f}.",
+                measured={"wall_contact_steps": contacts, "first_contact_s": float(rec.t[k])},
+                expected={"max_wall_contact_steps": tol["max_wall_contacts"]}))
+        else:
+            card.check("world_avoids_walls", True)
+        fig = path_figure(world)
+        if fig is not None:
+            card.figures.append(fig)
+    return card.result()

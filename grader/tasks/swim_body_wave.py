@@ -1,0 +1,199 @@
+"""Task swim_body_wave: the six body commands in swim mode against the handout's wave.
+
+Reads a bench run in swim mode with nothing in sight (and, if the scenario set has
+one, a world run in open water for the forward speed). Every term of
+``SWIM_AMPL * ((i/L + b)/(1 + b)) * sin((2*pi/L)*i + phase)`` is measured by fitting.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from grader.analysis.reference import align, reference_for
+from grader.analysis.waveform import BodyWave, fit_body
+from grader.tasks.context import TaskContext
+from grader.tasks.figures import joints_figure, path_figure
+from grader.tasks.reference_source import trace_for
+from grader.tasks.result import Diagnostic, TaskResult
+from grader.tasks.scoring import Scorecard, ending_result
+from grader.world.recording import SWIM
+
+DESCRIPTION = (
+    "In swim mode (robot on a stand, GPS elevation below WATER_LEVEL, nothing in sight) the "
+    "six body commands target_angle[0..5] are fitted with sinusoids and compared with "
+    "SWIM_AMPL*((i/L+b)/(1+b))*sin((2*pi/L)*i + phase): frequency (the phase update), "
+    "direction of travel (phase must decrease, so the wave runs head to tail), wavelength "
+    "(the (2*pi/L)*i term), amplitude (SWIM_AMPL), envelope ((i/L+b)/(1+b)), and the whole "
+    "waveform. In open water the wave must push the robot forward."
+)
+
+
+def _deg(x: float) -> float:
+    return round(math.degrees(x), 1)
+
+
+def grade(ctx: TaskContext) -> TaskResult:
+    ended = ending_result(ctx, DESCRIPTION)
+    if ended is not None:
+        return ended
+    card = Scorecard(ctx, DESCRIPTION)
+    tol = ctx.config.tolerances
+    c = ctx.assignment.constants
+    benches = ctx.bench_runs(SWIM, clear=True)
+    if not benches:
+        card.fail_all(Diagnostic("no_mode_transition", "No bench run was in swim mode: the "
+                                 "controller never switched to SWIM although the GPS elevation "
+                                 "was below WATER_LEVEL."))
+        return card.result()
+    run = benches[0]
+    rec = run.recording
+    assert rec is not None
+    w = run.window(ctx.settle_s)
+    t, cmd = rec.t[w], rec.commanded[w]
+    body = cmd[:, :6]
+    motion = float(np.max(np.std(body, axis=0)))
+    card.metrics["scenario"] = run.name
+    card.metrics["body_motion_rms_rad"] = round(motion, 4)
+    if motion < ctx.assignment.grading.no_motion_rad:
+        card.fail_all(Diagnostic(
+            "no_motion", "The body joints target_angle[0..5] do not move in swim mode: write "
+            "the swimming body wave SWIM_AMPL*((i/L+b)/(1+b))*sin((2*pi/L)*i + phase).",
+            measured={"body_rms_rad": round(motion, 4)}))
+        return card.result()
+
+    ref = reference_for(c, SWIM, trace_for(run))
+    ref_body = ref.at(t)[:, :6]
+    expected: BodyWave = fit_body(t, ref_body, ref.frequency)
+    got = fit_body(t, body)
+    aligned = align(ref, t, cmd, slice(0, 6))
+    card.metrics.update({
+        "frequency_hz": round(got.frequency, 4),
+        "expected_frequency_hz": round(expected.frequency, 4),
+        "amplitudes_rad": np.round(got.amplitudes, 4).tolist(),
+        "expected_amplitudes_rad": np.round(expected.amplitudes, 4).tolist(),
+        "neighbour_lags_deg": [_deg(x) for x in got.lags],
+        "mean_lag_deg": _deg(got.mean_lag),
+        "expected_mean_lag_deg": _deg(expected.mean_lag),
+        "wavelength_joints": round(got.wavelength_joints, 3) if math.isfinite(
+            got.wavelength_joints) else None,
+        "offsets_rad": np.round(got.offsets, 4).tolist(),
+        "nrmse": round(aligned.nrmse, 4),
+        "reference": ref.source,
+    })
+    found: list[str] = []
+
+    # frequency: the phase update (or a factor on phase inside sin)
+    f_err = abs(got.frequency - expected.frequency) / expected.frequency
+    if card.check("frequency", f_err <= tol["frequency_rel"], Diagnostic(
+            "wrong_frequency",
+            f"The body wave beats at {got.frequency:.2f} Hz; expected FREQUENCY = "
+            f"{expected.frequency:.2f} Hz. Check the phase update phase -= FREQUENCY*2*pi*"
+            "CONTROL_STEP/1000 and that sin() takes phase itself (not a multiple of it).",
+            measured={"frequency_hz": round(got.frequency, 3)},
+            expected={"frequency_hz": round(expected.frequency, 3),
+                      "tolerance_rel": tol["frequency_rel"]})) is False:
+        found.append("wrong_frequency")
+
+    # direction: sign of the neighbour lag
+    lag, exp_lag = got.mean_lag, expected.mean_lag
+    travelling = abs(lag) >= math.radians(5)
+    if not travelling:
+        card.check("direction", False, Diagnostic(
+            "wrong_wavelength",
+            f"All body joints move in phase (mean lag {_deg(lag)} deg between neighbours): "
+            "there is no travelling wave. Add the term (2*pi/L)*i inside sin(), with i the "
+            "joint index.",
+            measured={"mean_lag_deg": _deg(lag)}, expected={"mean_lag_deg": _deg(exp_lag)}))
+        found.append("wrong_wavelength")
+    elif not card.check("direction", math.copysign(1, lag) == math.copysign(1, exp_lag),
+                        Diagnostic(
+            "wave_reversed",
+            "The wave travels from tail to head, which swims the robot backward: each joint "
+            f"is {_deg(-lag)} deg ahead of the one before it instead of behind. The phase must "
+            "decrease: phase -= FREQUENCY*2*pi*CONTROL_STEP/1000, and use sin((2*pi/L)*i + "
+            "phase), not sin((2*pi/L)*i - phase).",
+            measured={"mean_lag_deg": _deg(lag)}, expected={"mean_lag_deg": _deg(exp_lag)})):
+        found.append("wave_reversed")
+
+    # wavelength: size of the lag
+    lag_err = abs(abs(lag) - abs(exp_lag))
+    if travelling and not card.check("wavelength", lag_err <= math.radians(tol["lag_deg"]),
+                                     Diagnostic(
+            "wrong_wavelength",
+            f"Neighbouring joints are {_deg(abs(lag))} deg apart, so the body holds "
+            f"{5 * abs(lag) / (2 * math.pi):.2f} wavelengths from motor_1 to motor_6; expected "
+            f"{_deg(abs(exp_lag))} deg (the term (2*pi/L)*i with L = {c.L:g}).",
+            measured={"mean_lag_deg": _deg(abs(lag))},
+            expected={"mean_lag_deg": _deg(abs(exp_lag)), "tolerance_deg": tol["lag_deg"]})):
+        found.append("wrong_wavelength")
+    elif not travelling:
+        card.check("wavelength", False)
+
+    # amplitude: the mean over joints (SWIM_AMPL)
+    mean_a, exp_a = float(got.amplitudes.mean()), float(expected.amplitudes.mean())
+    if not card.check("amplitude", abs(mean_a - exp_a) <= tol["amplitude_rel"] * exp_a,
+                      Diagnostic(
+            "wrong_amplitude",
+            f"The body wave's mean amplitude is {mean_a:.3f} rad; expected {exp_a:.3f} rad "
+            f"(SWIM_AMPL = {c.SWIM_AMPL:g} times the envelope (i/L+b)/(1+b)).",
+            measured={"mean_amplitude_rad": round(mean_a, 4)},
+            expected={"mean_amplitude_rad": round(exp_a, 4),
+                      "tolerance_rel": tol["amplitude_rel"]})):
+        found.append("wrong_amplitude")
+
+    # envelope: amplitude shape along the body
+    env, exp_env = got.envelope, expected.envelope
+    env_err = float(np.max(np.abs(env - exp_env)))
+    slope = float(np.polyfit(np.arange(6), got.amplitudes, 1)[0])
+    exp_slope = float(np.polyfit(np.arange(6), expected.amplitudes, 1)[0])
+    if exp_slope > 0 and slope < -1e-3:
+        shape = "it shrinks from head to tail: the envelope is on the wrong end"
+    elif exp_slope > 0 and abs(slope) <= 0.2 * exp_slope:
+        shape = "it is the same on every joint: the envelope is missing"
+    else:
+        shape = "its shape along the body differs from the envelope"
+    card.metrics["envelope"] = np.round(env, 3).tolist()
+    if not card.check("envelope", env_err <= tol["envelope_abs"], Diagnostic(
+            "wrong_amplitude_envelope",
+            f"Amplitude per joint is {np.round(got.amplitudes, 2).tolist()} rad; {shape}. "
+            f"Expected {np.round(expected.amplitudes, 2).tolist()}: it must grow from head to "
+            f"tail as (i/L + b)/(1 + b) with L = {c.L:g}, b = {c.b:g}.",
+            measured={"amplitudes_rad": np.round(got.amplitudes, 4).tolist()},
+            expected={"amplitudes_rad": np.round(expected.amplitudes, 4).tolist(),
+                      "tolerance": tol["envelope_abs"]})):
+        found.append("wrong_amplitude_envelope")
+
+    # the waveform as a whole
+    match_ok = aligned.nrmse <= tol["match_nrmse"]
+    card.check("match", match_ok, None if found else Diagnostic(
+        "waveform_mismatch",
+        f"The body commands differ from the reference wave by {aligned.nrmse:.0%} RMS "
+        "(after aligning the start phase) although frequency, lags and amplitudes fit: look "
+        "at the plot for a distorted or clipped waveform.",
+        measured={"nrmse": round(aligned.nrmse, 4)}, expected={"nrmse_max": tol["match_nrmse"]}))
+
+    card.figures.append(joints_figure(
+        "Swim mode: body commands against the reference", t, cmd, aligned.reference,
+        list(range(6)), caption=f"{run.name}; reference: {ref.source}, start phase aligned."))
+
+    # closed loop: does the wave swim forward?
+    for world in ctx.world_runs():
+        speed = world.summary.get("forward_speed_bl_s")
+        if speed is None:
+            continue
+        card.metrics[f"{world.name}_forward_speed_bl_s"] = round(float(speed), 4)
+        need = tol["min_swim_speed_bl_s"]
+        code = "swims_backward" if speed < 0 else "slow_swim"
+        card.check("swims_forward", speed >= need, Diagnostic(
+            code,
+            f"In {world.name} the robot swims at {speed:+.2f} body lengths/s along its heading; "
+            f"at least {need:.2f} is expected"
+            + (" (it goes backward: the wave runs tail to head)." if speed < 0 else "."),
+            measured={"forward_speed_bl_s": round(float(speed), 3)},
+            expected={"min_forward_speed_bl_s": need}))
+        fig = path_figure(world)
+        if fig is not None:
+            card.figures.append(fig)
+    return card.result()

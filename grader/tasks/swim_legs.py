@@ -1,0 +1,102 @@
+"""Task swim_legs: legs held backward in swim mode, with one quick full turn per cycle.
+
+The handout's ``phase - fmod(phase, 2*pi)`` holds each leg at a whole number of turns
+(0 mod 2*pi: pointing backward) and steps it by one full turn each time ``phase``
+crosses a multiple of 2*pi, i.e. once per wave cycle. Judged as leg motion: positions
+modulo 2*pi, turns from the raw targets (see grader.analysis.legs).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from grader.analysis.legs import circular_distance, leg_motion
+from grader.analysis.reference import align, reference_for
+from grader.tasks.context import TaskContext
+from grader.tasks.figures import joints_figure
+from grader.tasks.reference_source import trace_for
+from grader.tasks.result import Diagnostic, TaskResult
+from grader.tasks.scoring import Scorecard, ending_result
+from grader.world.recording import MOTOR_NAMES, SWIM
+
+DESCRIPTION = (
+    "In swim mode (on the stand) the four leg targets target_angle[6..9] must hold the legs "
+    "pointing backward (angle 0 modulo 2*pi) and turn them one full revolution per wave "
+    "cycle, as phase - fmod(phase, 2*pi) does. Angles a whole turn apart are the same leg "
+    "position: Python's % in place of math.fmod is accepted."
+)
+
+
+def grade(ctx: TaskContext) -> TaskResult:
+    ended = ending_result(ctx, DESCRIPTION)
+    if ended is not None:
+        return ended
+    card = Scorecard(ctx, DESCRIPTION)
+    tol = ctx.config.tolerances
+    c = ctx.assignment.constants
+    benches = ctx.bench_runs(SWIM, clear=True)
+    if not benches:
+        card.fail_all(Diagnostic("no_mode_transition", "No bench run was in swim mode."))
+        return card.result()
+    run = benches[0]
+    rec = run.recording
+    assert rec is not None
+    w = run.window(ctx.settle_s)
+    t, cmd = rec.t[w], rec.commanded[w]
+    legs = cmd[:, 6:]
+    card.metrics["scenario"] = run.name
+    if float(np.max(np.ptp(legs, axis=0))) < 1e-6 and float(np.max(np.abs(legs))) < 1e-6:
+        card.fail_all(Diagnostic(
+            "no_motion", "The leg targets target_angle[6..9] never change in swim mode: assign "
+            "phase - fmod(phase, 2*pi) to each of them.", measured={"legs": "constant 0"}))
+        return card.result()
+    motions = [leg_motion(t, legs[:, j]) for j in range(4)]
+    ref = reference_for(c, SWIM, trace_for(run))
+    ref_legs = leg_motion(t, ref.at(t)[:, 6])
+    exp_turns = abs(ref_legs.rate_rev_s) / c.FREQUENCY if c.FREQUENCY else 1.0
+    card.metrics.update({
+        "hold_angle_rad": [round(m.hold_angle, 4) for m in motions],
+        "hold_fraction": [round(m.hold_fraction, 3) for m in motions],
+        "turns_per_s": [round(m.rate_rev_s, 4) for m in motions],
+        "quick_turns": [m.quick_turns for m in motions],
+    })
+    names = [MOTOR_NAMES[6 + j] for j in range(4)]
+
+    unparked = [names[j] for j, m in enumerate(motions) if m.hold_fraction < tol["park_fraction"]]
+    parked_ok = card.check("parked", not unparked, Diagnostic(
+        "legs_not_parked",
+        f"{', '.join(unparked)} do not stay in one position between quick turns (held "
+        f"{min(m.hold_fraction for m in motions):.0%} of the time at most): the legs turn "
+        "continuously. Use phase - fmod(phase, 2*pi), which holds a whole number of turns, "
+        "rather than phase or fmod(phase, 2*pi) alone.",
+        measured={"hold_fraction": [round(m.hold_fraction, 3) for m in motions]},
+        expected={"min_hold_fraction": tol["park_fraction"]}))
+
+    target = ref_legs.hold_angle
+    off = [float(circular_distance(m.hold_angle, target)) for m in motions]
+    wrong = [names[j] for j in range(4) if off[j] > tol["park_angle_rad"]]
+    card.check("angle", parked_ok and not wrong, None if not parked_ok else Diagnostic(
+        "legs_wrong_angle",
+        f"{', '.join(wrong)} are held at "
+        f"{[round(math.degrees(m.hold_angle)) for m in motions]} deg (mod 360); they must "
+        f"point backward, at {round(math.degrees(target))} deg: phase - fmod(phase, 2*pi) "
+        "with nothing added (in this world leg angle 0 already points backward).",
+        measured={"hold_angle_deg": [round(math.degrees(m.hold_angle), 1) for m in motions]},
+        expected={"hold_angle_deg": round(math.degrees(target), 1),
+                  "tolerance_deg": round(math.degrees(tol["park_angle_rad"]), 1)}))
+    turns = [abs(m.rate_rev_s) / c.FREQUENCY for m in motions]
+    bad = [names[j] for j in range(4) if abs(turns[j] - exp_turns) > tol["turns_per_cycle_tol"]]
+    card.metrics["turns_per_cycle"] = [round(x, 3) for x in turns]
+    card.check("turns", parked_ok and not bad, None if not parked_ok else Diagnostic(
+        "legs_not_rotating",
+        f"{', '.join(bad)} make {[round(x, 2) for x in turns]} full turns per cycle; the "
+        f"handout's legs make {exp_turns:.0f} quick turn per cycle (the step of phase - "
+        "fmod(phase, 2*pi) each time phase passes a multiple of 2*pi).",
+        measured={"turns_per_cycle": [round(x, 3) for x in turns]},
+        expected={"turns_per_cycle": round(exp_turns, 3)}))
+    card.figures.append(joints_figure(
+        "Swim mode: leg targets", t, cmd, align(ref, t, cmd, slice(0, 6)).reference,
+        [6, 7, 8, 9], caption="Raw targets (rad); a step of 2*pi is one full turn."))
+    return card.result()

@@ -1,0 +1,108 @@
+"""Task walk_body: a standing wave in walk mode, ``WALK_AMPL * profile[i] * sin(phase)``."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from grader.analysis.reference import align, reference_for
+from grader.analysis.waveform import fit_body, wrap
+from grader.tasks.context import TaskContext
+from grader.tasks.figures import joints_figure
+from grader.tasks.reference_source import trace_for
+from grader.tasks.result import Diagnostic, TaskResult
+from grader.tasks.scoring import Scorecard, ending_result
+from grader.world.recording import MOTOR_NAMES, WALK
+
+DESCRIPTION = (
+    "In walk mode (on the stand, GPS elevation above WATER_LEVEL, nothing in sight) the body "
+    "commands must be a standing wave WALK_AMPL*sin(phase) (times the walking profile): all "
+    "joints in phase (no (2*pi/L)*i term), amplitude WALK_AMPL, frequency FREQUENCY."
+)
+
+
+def grade(ctx: TaskContext) -> TaskResult:
+    ended = ending_result(ctx, DESCRIPTION)
+    if ended is not None:
+        return ended
+    card = Scorecard(ctx, DESCRIPTION)
+    tol = ctx.config.tolerances
+    c = ctx.assignment.constants
+    benches = ctx.bench_runs(WALK, clear=True)
+    if not benches:
+        card.fail_all(Diagnostic("no_mode_transition", "No bench run was in walk mode: the "
+                                 "controller never switched to WALK."))
+        return card.result()
+    run = benches[0]
+    rec = run.recording
+    assert rec is not None
+    w = run.window(ctx.settle_s)
+    t, cmd = rec.t[w], rec.commanded[w]
+    body = cmd[:, :6]
+    motion = float(np.max(np.std(body, axis=0)))
+    card.metrics["scenario"] = run.name
+    if motion < ctx.assignment.grading.no_motion_rad:
+        card.fail_all(Diagnostic(
+            "no_motion", "The body joints do not move in walk mode: write target_angle[i] = "
+            "WALK_AMPL*sin(phase) + spine_offset for i = 0..5.",
+            measured={"body_rms_rad": round(motion, 4)}))
+        return card.result()
+    ref = reference_for(c, WALK, trace_for(run))
+    expected = fit_body(t, ref.at(t)[:, :6], ref.frequency)
+    got = fit_body(t, body)
+    aligned = align(ref, t, cmd, slice(0, 6))
+    found = []
+    card.metrics.update({
+        "frequency_hz": round(got.frequency, 4),
+        "amplitudes_rad": np.round(got.amplitudes, 4).tolist(),
+        "expected_amplitudes_rad": np.round(expected.amplitudes, 4).tolist(),
+        "nrmse": round(aligned.nrmse, 4),
+        "reference": ref.source,
+    })
+    f_err = abs(got.frequency - expected.frequency) / expected.frequency
+    if not card.check("frequency", f_err <= tol["frequency_rel"], Diagnostic(
+            "wrong_frequency",
+            f"The walking body moves at {got.frequency:.2f} Hz; expected FREQUENCY = "
+            f"{expected.frequency:.2f} Hz: use sin(phase), with phase updated by "
+            "phase -= FREQUENCY*2*pi*CONTROL_STEP/1000.",
+            measured={"frequency_hz": round(got.frequency, 3)},
+            expected={"frequency_hz": round(expected.frequency, 3)})):
+        found.append("wrong_frequency")
+
+    # phases relative to the largest-moving expected joint
+    moving = [i for i in range(6) if expected.amplitudes[i] > 1e-6]
+    k0 = max(moving, key=lambda i: expected.amplitudes[i])
+    rel = np.asarray(wrap(got.phases - got.phases[k0]))
+    exp_rel = np.asarray(wrap(expected.phases - expected.phases[k0]))
+    err = np.abs(np.asarray(wrap(rel - exp_rel)))[moving]
+    card.metrics["phase_vs_joint_deg"] = np.round(np.degrees(rel), 1).tolist()
+    if not card.check("in_phase", float(err.max()) <= math.radians(tol["phase_deg"]), Diagnostic(
+            "travelling_wave_in_walk",
+            f"The walking body joints are not in phase: relative to {MOTOR_NAMES[k0]} they "
+            f"are at {np.round(np.degrees(rel), 0).tolist()} deg (expected "
+            f"{np.round(np.degrees(exp_rel), 0).tolist()}). Walking uses a standing wave "
+            "WALK_AMPL*sin(phase): leave out the (2*pi/L)*i term of the swimming wave.",
+            measured={"phase_deg": np.round(np.degrees(rel), 1).tolist()},
+            expected={"phase_deg": np.round(np.degrees(exp_rel), 1).tolist(),
+                      "tolerance_deg": tol["phase_deg"]})):
+        found.append("travelling_wave_in_walk")
+
+    a_err = np.abs(got.amplitudes - expected.amplitudes)
+    limit = tol["amplitude_rel"] * np.maximum(expected.amplitudes, c.WALK_AMPL * 0.25)
+    if not card.check("amplitude", bool(np.all(a_err <= limit)), Diagnostic(
+            "wrong_amplitude",
+            f"Walking body amplitudes are {np.round(got.amplitudes, 3).tolist()} rad; expected "
+            f"{np.round(expected.amplitudes, 3).tolist()} (WALK_AMPL = {c.WALK_AMPL:g}).",
+            measured={"amplitudes_rad": np.round(got.amplitudes, 4).tolist()},
+            expected={"amplitudes_rad": np.round(expected.amplitudes, 4).tolist()})):
+        found.append("wrong_amplitude")
+    card.check("match", aligned.nrmse <= tol["match_nrmse"], None if found else Diagnostic(
+        "waveform_mismatch",
+        f"The walking body commands differ from the reference by {aligned.nrmse:.0%} RMS "
+        "although frequency, phases and amplitudes fit: see the plot.",
+        measured={"nrmse": round(aligned.nrmse, 4)}, expected={"nrmse_max": tol["match_nrmse"]}))
+    card.figures.append(joints_figure(
+        "Walk mode: body commands against the reference", t, cmd, aligned.reference,
+        list(range(6)), caption=f"{run.name}; reference: {ref.source}, start phase aligned."))
+    return card.result()

@@ -1,0 +1,134 @@
+"""Task walk_legs: all four legs turning at FREQUENCY in the walking direction, in a gait.
+
+The handout leaves the walking legs open, so behaviour is judged, not a formula: every
+leg turns through full revolutions (targets decreasing, as ``phase`` does, which walks
+the robot forward), one turn per cycle, with the phase differences of an accepted gait
+(by default the sample's trot: diagonal legs in phase); and on flat land the robot walks
+forward without tipping over.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from grader.analysis.legs import circular_distance, leg_motion, relative_phases
+from grader.tasks.context import TaskContext
+from grader.tasks.figures import joints_figure, path_figure
+from grader.tasks.result import Diagnostic, TaskResult
+from grader.tasks.scoring import Scorecard, ending_result
+from grader.world.recording import MOTOR_NAMES, WALK
+
+DESCRIPTION = (
+    "In walk mode (on the stand) each leg target target_angle[6..9] must turn continuously "
+    "through full revolutions at FREQUENCY, decreasing like phase (the walking direction), "
+    "with the phase differences of an accepted gait (the sample's trot: [phase, phase+pi, "
+    "phase+pi, phase]). On flat land the robot must walk forward, upright."
+)
+
+
+def grade(ctx: TaskContext) -> TaskResult:
+    ended = ending_result(ctx, DESCRIPTION)
+    if ended is not None:
+        return ended
+    card = Scorecard(ctx, DESCRIPTION)
+    tol = ctx.config.tolerances
+    c = ctx.assignment.constants
+    benches = ctx.bench_runs(WALK, clear=True)
+    if not benches:
+        card.fail_all(Diagnostic("no_mode_transition", "No bench run was in walk mode."))
+        return card.result()
+    run = benches[0]
+    rec = run.recording
+    assert rec is not None
+    w = run.window(ctx.settle_s)
+    t, cmd = rec.t[w], rec.commanded[w]
+    legs = cmd[:, 6:]
+    names = [MOTOR_NAMES[6 + j] for j in range(4)]
+    card.metrics["scenario"] = run.name
+    if float(np.max(np.ptp(legs, axis=0))) < 1e-6:
+        card.fail_all(Diagnostic(
+            "no_motion", "The leg targets target_angle[6..9] never change in walk mode: make "
+            "them turn with phase, e.g. the trot [phase, phase+pi, phase+pi, phase].",
+            measured={"leg_range_rad": 0.0}))
+        return card.result()
+    motions = [leg_motion(t, legs[:, j]) for j in range(4)]
+    rates = np.array([m.rate_rev_s for m in motions])
+    card.metrics["turns_per_s"] = np.round(rates, 4).tolist()
+
+    still = [names[j] for j in range(4) if abs(rates[j]) < 0.5 * c.FREQUENCY]
+    rotating = card.check("rotating", not still, Diagnostic(
+        "legs_not_rotating",
+        f"{', '.join(still)} do not turn continuously ({np.round(rates, 2).tolist()} turns/s): "
+        "a walking leg turns through full revolutions, so its target is phase itself (plus "
+        "a constant), not sin(phase) or fmod(phase, 2*pi).",
+        measured={"turns_per_s": np.round(rates, 3).tolist()},
+        expected={"turns_per_s": -c.FREQUENCY}))
+
+    backward = [names[j] for j in range(4) if rates[j] > 0.5 * c.FREQUENCY]
+    card.check("direction", rotating and not backward, None if not rotating else Diagnostic(
+        "walks_backward",
+        f"{', '.join(backward)} turn backward (their targets increase by "
+        f"{np.round(rates, 2).tolist()} turns/s); walking forward needs the targets to "
+        "decrease as phase does: use +phase, not -phase.",
+        measured={"turns_per_s": np.round(rates, 3).tolist()},
+        expected={"turns_per_s": -c.FREQUENCY}))
+
+    f_err = np.abs(np.abs(rates) - c.FREQUENCY) / c.FREQUENCY
+    card.check("frequency", rotating and bool(np.all(f_err <= tol["frequency_rel"])),
+               None if not rotating else Diagnostic(
+        "wrong_frequency",
+        f"The legs make {np.round(np.abs(rates), 2).tolist()} turns per second; expected one "
+        f"turn per cycle, FREQUENCY = {c.FREQUENCY:g} Hz: use phase, not a multiple of it.",
+        measured={"turns_per_s": np.round(np.abs(rates), 3).tolist()},
+        expected={"turns_per_s": c.FREQUENCY, "tolerance_rel": tol["frequency_rel"]}))
+
+    rel = relative_phases(legs)
+    rel_deg = np.round(np.degrees(rel), 1)
+    card.metrics["leg_phase_deg"] = rel_deg.tolist()
+    matched = None
+    for name, pattern in ctx.config.gaits.items():
+        d = circular_distance(rel, np.radians(np.asarray(pattern)))
+        if float(np.max(d)) <= math.radians(tol["gait_phase_deg"]):
+            matched = name
+            break
+    card.metrics["gait"] = matched
+    gaits = "; ".join(f"{k} {list(map(int, v))}" for k, v in ctx.config.gaits.items())
+    card.check("gait", rotating and matched is not None, None if not rotating else Diagnostic(
+        "wrong_gait_phase",
+        f"Leg phases relative to motor_leg_1 are {rel_deg.tolist()} deg, which is no accepted "
+        f"gait ({gaits}). The sample trots: diagonal legs in phase, target_angle[6..9] = "
+        "[phase, phase+pi, phase+pi, phase].",
+        measured={"leg_phase_deg": rel_deg.tolist()},
+        expected={"gaits_deg": {k: list(v) for k, v in ctx.config.gaits.items()},
+                  "tolerance_deg": tol["gait_phase_deg"]}))
+    card.figures.append(joints_figure("Walk mode: leg targets", t, cmd, None, [6, 7, 8, 9],
+                                      caption="Raw targets (rad); one turn is 2*pi."))
+
+    for world in ctx.world_runs():
+        wrec = world.recording
+        speed = world.summary.get("forward_speed_bl_s")
+        if speed is None or wrec is None or wrec.n == 0:
+            continue
+        need = tol["min_walk_speed_bl_s"]
+        card.metrics[f"{world.name}_forward_speed_bl_s"] = round(float(speed), 4)
+        card.check("walks_forward", speed >= need, Diagnostic(
+            "walks_backward" if speed < 0 else "slow_walk",
+            f"In {world.name} the robot walks at {speed:+.3f} body lengths/s along its "
+            f"heading; at least {need:g} is expected"
+            + (": it goes backward." if speed < 0 else "."),
+            measured={"forward_speed_bl_s": round(float(speed), 4)},
+            expected={"min_forward_speed_bl_s": need}))
+        up = float(np.min(wrec.spine_up_z))
+        card.metrics[f"{world.name}_min_up_z"] = round(up, 4)
+        card.check("upright", up >= tol["min_up_z"], Diagnostic(
+            "tipped_over",
+            f"In {world.name} the robot tipped over (a body segment's up axis reached "
+            f"z = {up:.2f}; 1 is upright) at t = "
+            f"{float(wrec.t[int(np.argmin(wrec.spine_up_z.min(axis=1)))]):.1f} s.",
+            measured={"min_up_z": round(up, 3)}, expected={"min_up_z": tol["min_up_z"]}))
+        fig = path_figure(world)
+        if fig is not None:
+            card.figures.append(fig)
+    return card.result()
