@@ -5,10 +5,17 @@ from __future__ import annotations
 import argparse
 import sys
 
+from grader.commands import run as run_command
+from grader.commands import scenarios as scenarios_command
+
+COMMANDS = {"run": run_command, "scenarios": scenarios_command}
+
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="salamander-grader", description=__doc__)
-    parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for command in COMMANDS.values():
+        command.add_parser(subparsers)
     return parser
 
 
@@ -18,4 +25,4 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return 2
-    return 0
+    return COMMANDS[args.command].run(args)

@@ -1,0 +1,1 @@
+"""Subcommands of ``salamander-grader``: modules with ``add_parser(subparsers)``, ``run(args)``."""

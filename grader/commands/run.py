@@ -1,0 +1,124 @@
+"""``salamander-grader run CONTROLLER --scenario NAME``: one run, a short summary, JSON, GIF.
+
+Exit status: 0 when the run took place, whatever the controller did (its status is in
+the summary and the JSON); 2 for a usage error (missing file, unknown scenario, bad
+option), with one line on stderr; 1 if the grader itself failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+from grader.commands.scenarios import UnknownScenario, find_scenario
+
+PROG = "salamander-grader run"
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported in one line, exit status 2."""
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(
+        "run", help="run a controller file in one scenario and summarise how it moved",
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("controller", metavar="CONTROLLER", help="the controller file (.py)")
+    parser.add_argument("--scenario", required=True, metavar="NAME",
+                        help="scenario to run (see `salamander-grader scenarios`)")
+    parser.add_argument("--duration", type=float, metavar="S",
+                        help="simulated seconds (default: the scenario's)")
+    parser.add_argument("--json", metavar="FILE", help="write the run summary as JSON")
+    parser.add_argument("--record", metavar="FILE.gif", help="write a GIF replay of the run")
+    parser.add_argument("--gui", action="store_true", help="show the PyBullet window")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
+    return parser
+
+
+def _check(args: argparse.Namespace) -> tuple[Path, Any, float]:
+    path = Path(args.controller)
+    if not path.is_file():
+        raise UsageError(f"controller file not found: {args.controller}")
+    try:
+        scenario = find_scenario(args.scenario)
+    except UnknownScenario as exc:
+        raise UsageError(str(exc)) from None
+    duration = scenario.duration_s if args.duration is None else args.duration
+    if not duration > 0:
+        raise UsageError(f"--duration must be a positive number of seconds, not {duration:g}")
+    if args.gui and not os.environ.get("DISPLAY"):
+        raise UsageError("--gui needs a display (DISPLAY is not set)")
+    for option in ("json", "record"):
+        target = getattr(args, option)
+        if target and not Path(target).resolve().parent.is_dir():
+            raise UsageError(f"--{option}: folder does not exist: {Path(target).parent}")
+    return path, scenario, duration
+
+
+def _summary_lines(summary: dict[str, Any], episode: Any) -> list[str]:
+    def num(value: Any, fmt: str) -> str:
+        return "n/a" if value is None else format(value + 0.0, fmt)  # no "-0.0"
+
+    rtf = summary["realtime_factor"]
+    lines = [
+        f"{summary['scenario']}: {summary['sim_time_s']:.2f} s simulated in "
+        f"{summary['wall_time_s']:.2f} s ({num(rtf, '.0f')}x real time)",
+        f"controller: {summary['controller_status']} - {summary['controller_message']}",
+        f"forward speed {num(summary['forward_speed_bl_s'], '+.3f')} BL/s "
+        f"(body length {summary['body_length_m']:.3f} m), "
+        f"distance {num(summary['distance_m'], '.2f')} m, "
+        f"yaw rate {num(summary['yaw_rate_deg_s'], '+.1f')} deg/s (+ = anticlockwise)",
+        f"mode time: walk {summary['mode_time_s']['walk']:.2f} s, "
+        f"swim {summary['mode_time_s']['swim']:.2f} s; "
+        f"wall contacts: {summary['wall_contacts']} steps",
+    ]
+    if summary["final_position"] is not None:
+        x, y, z = summary["final_position"]
+        lines.append(f"final position (centre of mass): x {x:+.2f}, y {y:+.2f}, z {z:+.3f} m")
+    if episode.traceback:
+        lines.append("controller traceback (your code only):")
+        lines.extend("  " + line for line in episode.traceback.rstrip().splitlines())
+    return lines
+
+
+def run(args: argparse.Namespace) -> int:
+    try:
+        path, scenario, duration = _check(args)
+    except UsageError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    try:
+        from grader.analysis.locomotion import run_summary
+        from grader.episode import run_episode
+
+        replay = None
+        if args.record:
+            from grader.world.replay import ReplayOptions
+
+            replay = ReplayOptions(path=Path(args.record))
+        episode = run_episode(path, scenario.world, duration,
+                              sensor_script=scenario.sensor_script, replay=replay,
+                              gui=args.gui, seed=args.seed)
+        summary = run_summary(episode, scenario.name)
+        summary["seed"] = args.seed
+    except Exception as exc:
+        if os.environ.get("SALAMANDER_GRADER_DEBUG"):
+            raise
+        print(f"{PROG}: internal error while running {scenario.name!r}: "
+              f"{type(exc).__name__}: {exc} (set SALAMANDER_GRADER_DEBUG=1 for details)",
+              file=sys.stderr)
+        return 1
+    print("\n".join(_summary_lines(summary, episode)))
+    if args.record and episode.replay_path:
+        print(f"replay: {episode.replay_path}")
+    if args.json:
+        target = Path(args.json)
+        tmp = target.with_name(target.name + ".tmp")
+        tmp.write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+        tmp.replace(target)
+        print(f"summary: {target}")
+    return 0
