@@ -150,6 +150,7 @@ class _Sensor(Device):
     """Sampling-period bookkeeping shared by the sensors (times in whole milliseconds)."""
 
     _c_name = "sensor"
+    _c_getter = "get_value"
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
@@ -188,7 +189,7 @@ class _Sensor(Device):
         if self._period <= 0 and not self._warned_disabled:
             self._warned_disabled = True
             print(
-                f"Error: wb_{self._c_name}_get_value() called for a disabled device "
+                f"Error: wb_{self._c_name}_{self._c_getter}() called for a disabled device "
                 f"{self._name!r}! Please use: {self._name}.enable().",
                 file=sys.stderr,
             )
@@ -218,6 +219,7 @@ class GPS(_Sensor):
     """World position of the head, metres; index 2 is the elevation."""
 
     _c_name = "gps"
+    _c_getter = "get_values"
     LOCAL = 0
     WGS84 = 1
 
