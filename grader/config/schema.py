@@ -219,14 +219,11 @@ def validate(doc: YamlDocument, schema: dict[str, Any]) -> None:
     lines = []
     for err in errors:
         path = list(err.path)
+        if err.validator == "additionalProperties" and isinstance(err.instance, dict):
+            extra = sorted(set(err.instance) - set(err.schema.get("properties", {})), key=str)
+            path = [*path, extra[0]] if extra else path
         key = ".".join(str(p) for p in path) or "(top level)"
         line = doc.line_of(path)
         where = f"line {line}, " if line else ""
         lines.append(f"{where}at '{key}': {_describe(err)}")
-    first = errors[0]
-    raise ConfigError(
-        doc.path,
-        "; ".join(lines) if len(lines) > 1 else lines[0].split(": ", 1)[1],
-        key=".".join(str(p) for p in first.path) if len(lines) == 1 else "",
-        line=doc.line_of(list(first.path)) if len(lines) == 1 else None,
-    )
+    raise ConfigError(doc.path, "; ".join(lines))

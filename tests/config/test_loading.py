@@ -1,0 +1,129 @@
+"""Assignment and scenario files: the shipped set loads; bad files name file, key, line."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from grader.config import ConfigError, default_scenarios_dir, load_config, load_scenario
+from grader.config.task_specs import TASK_IDS
+
+
+def test_shipped_set_loads_with_the_handout_constants():
+    cfg = load_config()
+    c = cfg.assignment.constants
+    assert (c.CONTROL_STEP, c.FREQUENCY, c.SWIM_AMPL, c.WALK_AMPL, c.L, c.b, c.WATER_LEVEL) == (
+        32, 1.4, 1.0, 0.6, 5, 1, 0.0)
+    assert c.WALK_BODY_PROFILE == (1, 1, 1, 1, 1, 1)
+    assert tuple(cfg.assignment.tasks) == TASK_IDS
+    assert cfg.assignment.max_score == 100
+    points = {t: cfg.assignment.tasks[t].points for t in TASK_IDS}
+    assert points == {"swim_body_wave": 25, "swim_legs": 10, "walk_body": 15, "walk_legs": 20,
+                      "obstacle_avoidance": 20, "amphibious_course": 10}
+    assert cfg.assignment.tasks["obstacle_avoidance"].bang_bang_penalty == 0
+
+
+def test_bench_scripted_sensors_fix_mode_and_play_obstacles():
+    cfg = load_config()
+    swim = cfg.scenarios["bench_swim"].sensors
+    assert swim.gps(1.0)[2] == -0.1 and swim.eyes(2.0) == (0.7, 0.7)
+    eyes = cfg.scenarios["bench_swim_eyes"].sensors.eyes
+    assert eyes(0.2) == (0.7, 0.7)
+    assert eyes(1.0) == (0.5, 0.7) and eyes(3.0) == (0.1, 0.7) and eyes(6.0) == (0.7, 0.1)
+
+
+def _copy_set(tmp_path: Path) -> Path:
+    d = tmp_path / "set"
+    shutil.copytree(default_scenarios_dir(), d)
+    return d
+
+
+def _edit(path: Path, old: str, new: str) -> None:
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+
+
+def test_unknown_key_names_file_line_key_and_allowed_keys(tmp_path):
+    d = _copy_set(tmp_path)
+    _edit(d / "bench_swim.yaml", "duration_s: 3.0", "duration_s: 3.0\ndurration: 4")
+    with pytest.raises(ConfigError) as err:
+        load_config(d)
+    text = str(err.value)
+    assert "bench_swim.yaml" in text and "line 6" in text
+    assert "unknown key 'durration'" in text and "duration_s" in text
+
+
+def test_wrong_type_in_assignment_names_key_path(tmp_path):
+    d = _copy_set(tmp_path)
+    _edit(d / "assignment.yaml", "FREQUENCY: 1.4", "FREQUENCY: fast")
+    with pytest.raises(ConfigError) as err:
+        load_config(d)
+    assert "assignment.yaml" in str(err.value)
+    assert "constants.FREQUENCY" in str(err.value) and "expected number" in str(err.value)
+
+
+def test_unknown_tolerance_key_is_an_error(tmp_path):
+    d = _copy_set(tmp_path)
+    _edit(d / "assignment.yaml", "lag_deg: 12", "lag_degrees: 12")
+    with pytest.raises(ConfigError, match="unknown key 'lag_degrees'"):
+        load_config(d)
+
+
+def test_yaml_syntax_error_gives_line(tmp_path):
+    p = tmp_path / "broken.yaml"
+    p.write_text("world: bench\nduration_s: [3\nfeeds: [swim_legs]\n")
+    with pytest.raises(ConfigError) as err:
+        load_scenario(p)
+    assert "broken.yaml, line" in str(err.value) and "YAML syntax error" in str(err.value)
+
+
+def test_duplicate_key_is_an_error(tmp_path):
+    p = tmp_path / "dup.yaml"
+    p.write_text("world: bench\nduration_s: 3\nduration_s: 4\nfeeds: [swim_legs]\n")
+    with pytest.raises(ConfigError, match=r"line 3.*duplicate key 'duration_s'"):
+        load_scenario(p)
+
+
+def test_unknown_world_lists_known_worlds(tmp_path):
+    p = tmp_path / "s.yaml"
+    p.write_text("world: moon\nduration_s: 3\nfeeds: [swim_legs]\n")
+    with pytest.raises(ConfigError, match=r"unknown world 'moon'; known worlds: .*bench"):
+        load_scenario(p)
+
+
+def test_eye_reading_out_of_range(tmp_path):
+    p = tmp_path / "s.yaml"
+    p.write_text("world: bench\nduration_s: 3\nfeeds: [obstacle_avoidance]\n"
+                 "sensors:\n  eyes: {left: 0.9, right: 0.7}\n")
+    with pytest.raises(ConfigError, match="0 to 0.7"):
+        load_scenario(p)
+
+
+def test_hidden_set_without_assignment_uses_the_default(tmp_path):
+    d = tmp_path / "hidden"
+    d.mkdir()
+    for name in ("bench_swim", "bench_walk", "bench_swim_eyes", "webots_world"):
+        shutil.copy(default_scenarios_dir() / f"{name}.yaml", d)
+    cfg = load_config(d)
+    assert sorted(cfg.scenarios) == ["bench_swim", "bench_swim_eyes", "bench_walk",
+                                     "webots_world"]
+    assert cfg.assignment.max_score == 100
+
+
+def test_task_without_scenario_is_an_error(tmp_path):
+    d = tmp_path / "hidden"
+    d.mkdir()
+    shutil.copy(default_scenarios_dir() / "bench_swim.yaml", d)
+    with pytest.raises(ConfigError, match="no scenario feeds task 'walk_body'"):
+        load_config(d)
+
+
+def test_prerequisite_must_be_a_task(tmp_path):
+    d = _copy_set(tmp_path)
+    _edit(d / "assignment.yaml", "prerequisites: [swim_body_wave, walk_body, walk_legs]",
+          "prerequisites: [swim_body_wav]")
+    with pytest.raises(ConfigError, match="tasks.obstacle_avoidance.prerequisites"):
+        load_config(d)
