@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from grader.analysis.waveform import fit_sine
+from grader.analysis.waveform import estimate_frequency, fit_sine
 
 EYE_RANGE = 0.7
 
@@ -64,7 +64,8 @@ def eye_segments(t: np.ndarray, eyes: np.ndarray, body: np.ndarray, frequency: f
     out = []
     for a, b in zip(starts, ends, strict=True):
         lo, hi = a + 1 + skip_steps, min(b + 1, n)
-        if hi - lo < 3 or t[hi - 1] - t[lo] < min_duration_s or t[lo] < after_s:
+        lo = max(lo, int(np.searchsorted(t, after_s)))
+        if hi - lo < 3 or t[hi - 1] - t[lo] < min_duration_s:
             continue
         tt = t[lo:hi]
         offsets = np.array([_offset(tt, body[lo:hi, j], frequency, limit)
@@ -72,6 +73,18 @@ def eye_segments(t: np.ndarray, eyes: np.ndarray, body: np.ndarray, frequency: f
         out.append(EyeSegment(float(t[lo]), float(t[hi - 1]), float(eyes[a, 0]),
                               float(eyes[a, 1]), offsets))
     return out
+
+
+def wave_frequency(t: np.ndarray, body: np.ndarray) -> float:
+    """The body wave's frequency in a run whose offset steps with the eyes.
+
+    Estimated on the step-to-step differences: an offset step becomes one short spike
+    (spread over all frequencies) instead of a slow square wave that could outweigh a
+    small wave.
+    """
+    if len(t) < 10:
+        return 0.0
+    return estimate_frequency(t[1:], np.diff(body, axis=0))
 
 
 def _offset(t: np.ndarray, y: np.ndarray, frequency: float, limit: float | None) -> float:

@@ -150,13 +150,16 @@ class Alignment:
 def align(ref: Reference, t: np.ndarray, y: np.ndarray, columns: list[int] | slice) -> Alignment:
     """Shift ``ref`` (a phase, rad) to best match ``y`` on ``columns``; return it aligned.
 
+    The match ignores each column's mean (an offset is judged elsewhere).
+
     ``y`` is (N, 10). A grid of 2-degree steps then a local refinement: deterministic.
     """
-    y_sel = y[:, columns]
+    # constant offsets (spine_offset) are the obstacle task's business, not the wave's
+    y_sel = y[:, columns] - y[:, columns].mean(axis=0)
 
     def err(shift: float) -> float:
         r = ref.at(t, shift)[:, columns]
-        return float(np.mean((y_sel - r) ** 2))
+        return float(np.mean((y_sel - (r - r.mean(axis=0))) ** 2))
 
     grid = np.linspace(0, 2 * math.pi, 180, endpoint=False)
     errors = np.array([err(s) for s in grid])
@@ -167,7 +170,7 @@ def align(ref: Reference, t: np.ndarray, y: np.ndarray, columns: list[int] | sli
         candidates = (best - step, best, best + step)
         best = min(candidates, key=err)
     full = ref.at(t, best)
-    r = full[:, columns]
+    r = full[:, columns] - full[:, columns].mean(axis=0)
     denom = float(np.sqrt(np.mean((r - r.mean(axis=0)) ** 2)))
     nrmse = float(np.sqrt(np.mean((y_sel - r) ** 2))) / denom if denom > 0 else math.inf
     return Alignment(best % (2 * math.pi), full, nrmse)

@@ -10,8 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from grader.analysis.avoidance import EyeSegment, eye_segments
-from grader.analysis.waveform import estimate_frequency
+from grader.analysis.avoidance import EyeSegment, eye_segments, wave_frequency
 from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
@@ -37,7 +36,7 @@ def _segments(ctx: TaskContext, run: ScenarioRun) -> list[tuple[str, EyeSegment]
     assert rec is not None
     w = run.window(ctx.settle_s)
     body = rec.commanded[:, :6]
-    f = estimate_frequency(rec.t[w], body[w]) if len(rec.t[w]) > 8 else 0.0
+    f = wave_frequency(rec.t[w], body[w])
     mode = MODE_NAMES.get(run.main_mode(ctx.settle_s) or 0, "walk")
     segs = eye_segments(rec.t, rec.eyes, body, f, after_s=ctx.settle_s, limit=BODY_LIMIT_RAD)
     return [(mode, s) for s in segs]
@@ -170,8 +169,14 @@ def grade(ctx: TaskContext) -> TaskResult:
             severity="warning" if penalty else "info"))
 
     # on all joints
+    # judged on the weakest response per mode and side: the least clipped by the limits
     partial_joints: set[int] = set()
-    for _, s in responding:
+    weakest: dict[tuple[str, str], EyeSegment] = {}
+    for m, s in responding:
+        key = (m, s.side)
+        if key not in weakest or abs(s.mean_offset) < abs(weakest[key].mean_offset):
+            weakest[key] = s
+    for s in weakest.values():
         mags = np.abs(s.offsets)
         top = float(mags.max())
         for j in range(6):

@@ -98,7 +98,7 @@ def test_eye_reading_out_of_range(tmp_path):
     p = tmp_path / "s.yaml"
     p.write_text("world: bench\nduration_s: 3\nfeeds: [obstacle_avoidance]\n"
                  "sensors:\n  eyes: {left: 0.9, right: 0.7}\n")
-    with pytest.raises(ConfigError, match="0 to 0.7"):
+    with pytest.raises(ConfigError, match=r"0 to 0\.7"):
         load_scenario(p)
 
 
@@ -125,5 +125,5 @@ def test_prerequisite_must_be_a_task(tmp_path):
     d = _copy_set(tmp_path)
     _edit(d / "assignment.yaml", "prerequisites: [swim_body_wave, walk_body, walk_legs]",
           "prerequisites: [swim_body_wav]")
-    with pytest.raises(ConfigError, match="tasks.obstacle_avoidance.prerequisites"):
+    with pytest.raises(ConfigError, match=r"tasks\.obstacle_avoidance\.prerequisites"):
         load_config(d)
