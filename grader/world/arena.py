@@ -94,8 +94,10 @@ def build(client: int, arena: ArenaSpec) -> list[int]:
     for part in arena.parts:
         if isinstance(part, Plane):
             col = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client)
-            vis = pb.createVisualShape(pb.GEOM_PLANE, rgbaColor=(0.55, 0.7, 0.45, 1.0),
-                                       physicsClientId=client)
+            # a plane has no visual in PyBullet (it prints a warning); a thin box does
+            vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(30.0, 30.0, 0.001),
+                                       visualFramePosition=(0.0, 0.0, -0.001),
+                                       rgbaColor=(0.55, 0.7, 0.45, 1.0), physicsClientId=client)
             body = pb.createMultiBody(0.0, col, vis, (0.0, 0.0, part.z), physicsClientId=client)
         else:
             body = _add_box(client, part)

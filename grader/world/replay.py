@@ -54,7 +54,7 @@ class GifRecorder:
             return None
         path = Path(self.options.path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        duration_ms = int(round(1000 / self.options.fps))
+        duration_ms = round(1000 / self.options.fps)
         self.frames[0].save(path, save_all=True, append_images=self.frames[1:],
                             duration=duration_ms, loop=0, optimize=True)
         return path

@@ -1,18 +1,22 @@
 """The salamander in a PyBullet client: loading, motors, and reading its state.
 
 Motor model. Webots drives a position-controlled RotationalMotor with a P controller
-on velocity (``controlPID`` 10, 0, 0), capped at ``maxVelocity`` and ``maxTorque``.
-PyBullet's POSITION_CONTROL computes a velocity target ``kp * error / dt + kd *
-(v_target - v)`` and enforces it with a constraint limited by ``force``. We set:
+on velocity (``controlPID`` 10, 0, 0: velocity = 10 * error), capped at
+``maxVelocity`` and ``maxTorque``. PyBullet's POSITION_CONTROL asks its motor
+constraint for the velocity ``kp * error / dt + v + kd * (v_target - v)`` (v the
+current velocity), limited by ``force``. So:
 
-- ``positionGain`` = :data:`POSITION_GAIN`: PyBullet's default 0.1 makes a joint
-  lag a 1.4 Hz, 1 rad wave by ~0.35 rad (about omega*dt/kp); Webots' servo tracks a
-  32 ms step-wise target much more closely, so we use a stiffer gain that still
-  keeps the 4 ms solver stable with the legs' very small inertia;
-- ``velocityGain`` = :data:`VELOCITY_GAIN` with the target's own rate as
-  ``targetVelocity``: with PyBullet's default (1, target velocity 0) the damping term
-  pulls every moving joint toward rest and adds lag;
-- ``force`` = the proto's ``maxTorque`` (100 N m) and ``maxVelocity`` 10 rad/s
+- ``velocityGain`` = :data:`VELOCITY_GAIN` = 1 with ``targetVelocity`` 0: the motor
+  then asks for exactly ``kp / dt * error``, a P servo on velocity as in Webots.
+  (With a gain of 0 the current velocity is never resisted and the joints ring.)
+- ``positionGain`` = :data:`POSITION_GAIN` = 15 * 0.004 s: a P of 15 per second at our
+  4 ms step, a little stiffer than Webots' default 10 (PyBullet's default 0.1 is 25).
+  Measured on this port (benchmarks/bench_world.py prints the facts): with 10 the
+  handout's wave swims 0.29 BL/s and its walk drifts sideways; with 15 it swims
+  0.30 BL/s and walks straight ahead; at 25 and above the floating robot bobs out of
+  swim mode. Walking on land is sensitive to this gain (the C-shaped walking body of
+  the handout makes the contacts chaotic): change it only with the physics tests.
+- ``force`` = the proto's ``maxTorque`` (100 N m) and ``maxJointVelocity`` 10 rad/s
   (body, Webots' default) or 20 rad/s (legs, the proto's).
 """
 
@@ -26,8 +30,8 @@ import pybullet as pb
 from grader.world import robot_model as m
 from grader.world.robot_urdf import urdf_path
 
-POSITION_GAIN = 0.04
-VELOCITY_GAIN = 0.0
+POSITION_GAIN = 15.0 * 0.004
+VELOCITY_GAIN = 1.0
 #: The motors' limits as Webots reports them (0, 0 = unlimited), in target order.
 MOTOR_LIMITS: tuple[tuple[float, float], ...] = tuple(
     [(-m.BODY_JOINT_LIMIT, m.BODY_JOINT_LIMIT)] * len(m.BODY_MOTORS)
@@ -85,7 +89,8 @@ class SalamanderBody:
                               physicsClientId=client)
         for j, vmax in zip(self.motor_joints, self._max_velocity, strict=True):
             pb.changeDynamics(self.id, j, maxJointVelocity=vmax, physicsClientId=client)
-        self._previous = np.zeros(len(self.motor_joints))
+        n = len(self.motor_joints)
+        self._zeros, self._kp, self._kd = [0.0] * n, [POSITION_GAIN] * n, [VELOCITY_GAIN] * n
         # PyBullet puts the base at its principal axes of inertia (the proto's inertia
         # has an xz term), so the pose it reports for the root is not the head's frame:
         # keep the inverse of that offset to recover the head frame.
@@ -103,21 +108,14 @@ class SalamanderBody:
         inv_pos, inv_orn = pb.invertTransform(*self._to_head)
         return pb.multiplyTransforms(inv_pos, inv_orn, point, (0, 0, 0, 1))[0]
 
-    def drive(self, targets: np.ndarray, control_step: float) -> None:
+    def drive(self, targets: np.ndarray) -> None:
         """Command the 10 motors toward ``targets`` (already clamped) for the next step."""
-        rates = np.clip((targets - self._previous) / control_step,
-                        -np.asarray(self._max_velocity), np.asarray(self._max_velocity))
-        self._previous = targets.copy()
-        n = len(self.motor_joints)
         pb.setJointMotorControlArray(
             self.id, self.motor_joints, pb.POSITION_CONTROL,
-            targetPositions=targets.tolist(), targetVelocities=rates.tolist(),
-            forces=self._max_force, positionGains=[POSITION_GAIN] * n,
-            velocityGains=[VELOCITY_GAIN] * n, physicsClientId=self.client,
+            targetPositions=targets.tolist(), targetVelocities=self._zeros,
+            forces=self._max_force, positionGains=self._kp, velocityGains=self._kd,
+            physicsClientId=self.client,
         )
-
-    def set_initial_targets(self, targets: np.ndarray) -> None:
-        self._previous = targets.copy()
 
     def joint_angles(self) -> np.ndarray:
         states = pb.getJointStates(self.id, self.motor_joints, physicsClientId=self.client)

@@ -82,7 +82,7 @@ GIRDLE_SEGMENT = SegmentShape(
 
 @dataclass(frozen=True)
 class Hydro:
-    """Webots ImmersionProperties of one body: drag coefficients (axial x, lateral y, vertical z)."""
+    """Webots ImmersionProperties of one body: drag coefficients (axial x, lateral y, up z)."""
 
     drag: tuple[float, float, float]
     viscous_torque: float = 0.0

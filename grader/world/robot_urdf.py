@@ -109,7 +109,8 @@ def _leg_link(name: str, side: int) -> str:
 
 def _joint(name: str, kind: str, parent: str, child: str, xyz: tuple[float, float, float],
            axis: tuple[float, float, float] = (0.0, 0.0, 1.0), limit: str = "") -> str:
-    return (f"  <joint name={quoteattr(name)} type={quoteattr(kind)}><parent link={quoteattr(parent)}/>"
+    return (f"  <joint name={quoteattr(name)} type={quoteattr(kind)}>"
+            f"<parent link={quoteattr(parent)}/>"
             f"<child link={quoteattr(child)}/><origin xyz=\"{_fmt(*xyz)}\" rpy=\"0 0 0\"/>"
             f"<axis xyz=\"{_fmt(*axis)}\"/>{limit}</joint>")
 

@@ -49,7 +49,7 @@ class Simulation:
         self.sensor_script = sensor_script
         self.replay_options = replay
         self.gui = gui
-        self.n_steps = int(math.floor(self.duration_s / CONTROL_STEP + 1e-9))
+        self.n_steps = math.floor(self.duration_s / CONTROL_STEP + 1e-9)
         self.client = -1
         self.recording = Recording(capacity=self.n_steps)
         self.motor_limits = list(MOTOR_LIMITS)
@@ -98,7 +98,6 @@ class Simulation:
         self.recording = rec
         self._k = 0
         self._targets = np.zeros(N_MOTORS)
-        self.robot.set_initial_targets(self._targets)
         self.gif = (GifRecorder(self.replay_options, c) if self.replay_options else None)
         self.time = 0.0
         readings = self._read_sensors()
@@ -130,7 +129,7 @@ class Simulation:
             raise RuntimeError("the run is over")
         commanded = np.asarray(targets, dtype=float)
         applied = clamp_to_limits(commanded)
-        self.robot.drive(applied, CONTROL_STEP)
+        self.robot.drive(applied)
         c = self.client
         for _ in range(SUBSTEPS):
             if self.water is not None:

@@ -1,0 +1,89 @@
+"""The world's physics facts, driven by the handout's formulas (issue 2).
+
+Each test states one fact a correct controller depends on; if one of these fails,
+every score built on the world is suspect.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from grader.analysis.locomotion import forward_speed_bl_s, yaw_rate_deg_s
+from grader.world.recording import SWIM
+from tests.world.handout_driver import Gait, drive
+
+SWIM_S = 8.0
+
+
+@pytest.fixture(scope="module")
+def swim() -> object:
+    return drive("swim_open_water", SWIM_S)
+
+
+def test_swims_forward_afloat_and_in_swim_mode(swim) -> None:
+    assert forward_speed_bl_s(swim) >= 0.3
+    # afloat: the head never sinks more than a few centimetres, never leaves the water
+    assert swim.gps[:, 2].min() > -0.06
+    assert np.all(swim.mode == SWIM), "the GPS rule left swim mode in open water"
+
+
+def test_reversed_wave_swims_backward() -> None:
+    rec = drive("swim_open_water", SWIM_S, Gait(direction=+1))
+    assert forward_speed_bl_s(rec) < -0.1
+
+
+def test_swimming_speed_rises_with_frequency(swim) -> None:
+    slow = forward_speed_bl_s(drive("swim_open_water", SWIM_S, Gait(frequency=1.0)))
+    fast = forward_speed_bl_s(drive("swim_open_water", SWIM_S, Gait(frequency=1.8)))
+    assert slow < forward_speed_bl_s(swim) < fast
+
+
+@pytest.mark.parametrize(("offset", "sign"), [(0.1, -1), (-0.1, +1)])
+def test_spine_offset_turns_the_robot(offset: float, sign: int) -> None:
+    """Positive offset turns clockwise seen from above (negative yaw rate), as in Webots."""
+    rate = yaw_rate_deg_s(drive("swim_open_water", SWIM_S, Gait(spine_offset=offset)))
+    assert sign * rate > 8.0
+
+
+def test_no_offset_keeps_it_straight(swim) -> None:
+    assert abs(yaw_rate_deg_s(swim)) < 5.0
+
+
+def test_eyes_turn_it_away_from_the_wall_in_water() -> None:
+    avoiding = drive("swim_wall", 12.0, Gait(spine_offset=None))
+    assert avoiding.wall_contacts.sum() == 0
+    assert yaw_rate_deg_s(avoiding) > 0  # the wall is ahead-right: it turns left
+    blind = drive("swim_wall", 12.0, Gait(spine_offset=0.0))
+    assert blind.wall_contacts.sum() > 0
+
+
+def test_legs_turning_backward_walk_forward() -> None:
+    """Leg targets decreasing in time (the phase decreases) move the robot forward."""
+    forward = drive("walk_flat", 6.0, Gait(mode="walk", walk_body=False))
+    backward = drive("walk_flat", 6.0, Gait(mode="walk", walk_body=False, direction=+1))
+    assert forward_speed_bl_s(forward) > 0.05
+    assert forward_speed_bl_s(backward) < -0.05
+
+
+def test_walks_forward_upright_with_the_handout_gait() -> None:
+    rec = drive("walk_flat", 10.0, Gait(mode="walk"))
+    assert forward_speed_bl_s(rec) >= 0.1
+    assert rec.spine_up_z.min() > 0.7
+
+
+def test_same_input_gives_identical_recordings() -> None:
+    a = drive("swim_wall", 3.0, Gait(spine_offset=None))
+    b = drive("swim_wall", 3.0, Gait(spine_offset=None))
+    for name in ("commanded", "measured", "base_pos", "base_quat", "com_pos", "eyes", "gps"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+
+
+@pytest.mark.xfail(strict=True, reason="open in issue 2: on the slope the handout's walking "
+                   "gait wanders near the start and does not reach the pool within 60 s")
+def test_webots_world_walks_down_to_the_pool_and_swims_on() -> None:
+    rec = drive("webots_world", 60.0, Gait(mode="auto", spine_offset=None))
+    assert rec.mode.any(), "never switched to swimming"
+    first_swim = int(np.argmax(rec.mode == SWIM))
+    assert rec.gps[first_swim, 1] > -0.5  # reached the shore (y = 0) walking
+    assert rec.mode[first_swim:].mean() > 0.9

@@ -1,0 +1,100 @@
+"""Conventions of the robot and its sensors that the handout and the grader rely on."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as pb
+import pytest
+
+from grader.world import robot_model as m
+from grader.world.arena import ArenaSpec, Box
+from grader.world.simulation import Simulation
+from grader.world.worlds import get_world
+
+
+def _bench(**kw) -> Simulation:
+    sim = Simulation("bench", duration_s=4.0, **kw)
+    sim.reset()
+    return sim
+
+
+def test_model_matches_the_proto() -> None:
+    assert m.total_mass() == pytest.approx(1.85, abs=0.01)
+    assert m.body_length() == pytest.approx(0.82, abs=0.01)
+    assert len(m.BODY_MOTORS) == 6 and len(m.LEG_MOTORS) == 4
+
+
+@pytest.mark.parametrize("angle", [0.0, 2 * math.pi, -4 * math.pi])
+def test_leg_at_zero_mod_two_pi_points_backwards(angle: float) -> None:
+    sim = _bench()
+    for _ in range(40):  # two full turns at 20 rad/s take 0.63 s
+        sim.step(np.array([0.0] * 6 + [angle] * 4))
+    body = sim.robot
+    head = np.array(sim.recording.base_pos[sim.recording.n - 1])
+    for leg in body.leg_links:
+        hinge = np.array(pb.getLinkState(body.id, leg, computeForwardKinematics=1,
+                                         physicsClientId=sim.client)[4])
+        aabb_min, _aabb_max = pb.getAABB(body.id, leg, physicsClientId=sim.client)
+        tip_x = aabb_min[0]  # facing +x: backwards is -x
+        assert tip_x < hinge[0] - 0.03, "leg does not reach backwards"
+        assert aabb_min[2] > hinge[2] - 0.015, "leg points down, not backwards"
+        assert hinge[0] < head[0]
+    sim.close()
+
+
+def test_positive_body_angle_swings_the_tail_to_the_right() -> None:
+    """Positive joint angles bend the tail toward -y (and the robot turns clockwise)."""
+    sim = _bench()
+    for _ in range(30):
+        sim.step(np.array([0.3] * 6 + [0.0] * 4))
+    tail = sim.recording.spine[sim.recording.n - 1, -1]
+    assert tail[1] < -0.1
+    sim.close()
+
+
+def test_eyes_read_range_in_open_space_and_never_see_the_robot() -> None:
+    sim = _bench()
+    for targets in ([1.13] * 6, [-1.13] * 6):
+        for _ in range(20):
+            r = sim.step(np.array(targets + [0.0] * 4))
+        assert (r.ds_left, r.ds_right) == (pytest.approx(0.7), pytest.approx(0.7))
+    sim.close()
+
+
+@pytest.mark.parametrize(("side", "eye"), [(+1, "ds_left"), (-1, "ds_right")])
+def test_an_eye_reads_the_distance_to_a_wall_on_its_side(side: int, eye: str) -> None:
+    # a wall perpendicular to the left (or right) eye's axis, 0.3 m from the eye
+    yaw = side * math.pi / 4
+    eye_pos = np.array([0.0, side * 0.02, 1.03])
+    centre = eye_pos + 0.3 * np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    centre += 0.025 * np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    wall = Box(centre=tuple(centre), size=(0.05, 2.0, 1.0), yaw=yaw)
+    spec = get_world("bench")
+    world = type(spec)(spec.name, spec.description, ArenaSpec(parts=(*spec.arena.parts, wall)),
+                       spec.start, spec.fluid, spec.fixed_base)
+    sim = Simulation(world, duration_s=1.0)
+    first = sim.reset()
+    seen = getattr(first, eye)
+    other = first.ds_right if eye == "ds_left" else first.ds_left
+    # the weighted mean of rays across +-0.4 rad is a little longer than the axis ray
+    assert 0.3 <= seen < 0.38
+    assert other == pytest.approx(0.7)
+    sim.close()
+
+
+def test_gps_gives_the_head_position() -> None:
+    sim = Simulation("walk_flat", duration_s=0.1)
+    r = sim.reset()
+    assert r.gps == pytest.approx((0.0, 0.0, 0.044), abs=1e-6)
+    sim.close()
+
+
+def test_the_robot_floats() -> None:
+    sim = Simulation("swim_open_water", duration_s=3.0)
+    sim.reset()
+    while not sim.done:
+        r = sim.step(np.zeros(10))
+    assert -0.03 < r.gps[2] < 0.0
+    sim.close()
