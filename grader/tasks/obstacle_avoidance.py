@@ -78,6 +78,14 @@ def grade(ctx: TaskContext) -> TaskResult:
         {"mode": m, "eyeL_val": s.left, "eyeR_val": s.right,
          "offset_rad": round(s.mean_offset, 4),
          "joint_offsets_rad": np.round(s.offsets, 4).tolist()} for m, s in segs]
+    bench = [r for r in ctx.runs.values() if r.scenario.is_bench and r.recording is not None
+             and r.recording.n]
+    if bench and all(float(np.ptp(r.recording.commanded[:, :6])) < 1e-9 for r in bench):
+        card.fail_all(Diagnostic(
+            "no_motion", "The body joints never move on the bench, whatever the eyes read: "
+            "write the body expressions with + spine_offset, and compute spine_offset from "
+            "eyeL_val and eyeR_val."))
+        return card.result()
     if not sided:
         card.fail_all(Diagnostic("no_avoidance", "No bench run showed an obstacle to the eyes; "
                                  "this scenario set cannot judge avoidance."))

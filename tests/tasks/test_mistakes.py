@@ -1,0 +1,142 @@
+"""End to end through the sandbox, on the bench: mistakes, correct alternatives, template.
+
+Each controller in tests/controllers/mistakes/ is the reference with one typical student
+mistake. On the bench scenarios (scripted sensors, the robot on a stand: the commands
+alone, independent of the closed-loop physics) each must lose at least half of its own
+task's points, with the diagnostic code naming the cause, and keep at least 90% on the
+other tasks. Correct alternatives get full marks; the template gets <= 10 with no_motion.
+Each controller is graded once per module (fixtures), on the bench tasks only.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from grader.config import default_scenarios_dir, load_config
+from grader.grading import grade
+
+ROOT = Path(__file__).resolve().parents[2]
+MISTAKES = ROOT / "tests" / "controllers" / "mistakes"
+CORRECT = ROOT / "tests" / "controllers" / "correct"
+BENCH_TASKS = ["swim_body_wave", "swim_legs", "walk_body", "walk_legs", "obstacle_avoidance"]
+
+#: mistake file -> {own task: diagnostic code naming the cause}
+EXPECTED = {
+    "phase_increasing": {"swim_body_wave": "wave_reversed", "walk_legs": "walks_backward"},
+    "wave_minus_phase": {"swim_body_wave": "wave_reversed"},
+    "frequency_doubled": {"swim_body_wave": "wrong_frequency"},
+    "no_envelope": {"swim_body_wave": "wrong_amplitude_envelope"},
+    "two_waves": {"swim_body_wave": "wrong_wavelength"},
+    "envelope_wrong_end": {"swim_body_wave": "wrong_amplitude_envelope"},
+    "walk_ampl_in_swim": {"swim_body_wave": "wrong_amplitude"},
+    "swim_legs_turning": {"swim_legs": "legs_not_parked"},
+    "swim_legs_webots_offset": {"swim_legs": "legs_wrong_angle"},
+    "walk_body_travelling": {"walk_body": "travelling_wave_in_walk"},
+    "walk_legs_in_phase": {"walk_legs": "wrong_gait_phase"},
+    "walk_legs_backward": {"walk_legs": "walks_backward"},
+    "walk_legs_swinging": {"walk_legs": "legs_not_rotating"},
+    "offset_sign_flipped": {"obstacle_avoidance": "turns_toward_obstacle"},
+    "no_avoidance": {"obstacle_avoidance": "no_avoidance"},
+    "offset_some_joints": {"obstacle_avoidance": "offset_not_on_all_joints"},
+}
+
+
+@pytest.fixture(scope="module")
+def bench_config(tmp_path_factory):
+    """The shipped set reduced to its bench scenarios (plus what amphibious needs to load)."""
+    d = tmp_path_factory.mktemp("bench_set")
+    for f in default_scenarios_dir().glob("*.yaml"):
+        text = f.read_text()
+        if f.name == "assignment.yaml" or "world: bench" in text or "amphibious" in text:
+            shutil.copy(f, d)
+    return load_config(d)
+
+
+@pytest.fixture(scope="module")
+def graded(bench_config):
+    cache: dict[Path, object] = {}
+
+    def get(path: Path):
+        if path not in cache:
+            cache[path] = grade(path, task_ids=BENCH_TASKS, config=bench_config)
+        return cache[path]
+
+    return get
+
+
+def test_every_mistake_file_has_an_expectation():
+    assert sorted(p.stem for p in MISTAKES.glob("*.py")) == sorted(EXPECTED)
+    assert len(EXPECTED) >= 12
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_mistake_loses_its_task_and_keeps_the_rest(graded, name):
+    report = graded(MISTAKES / f"{name}.py")
+    assert report.gradable
+    for task in report.tasks:
+        codes = [d.code for d in task.diagnostics]
+        if task.id in EXPECTED[name]:
+            assert task.score <= 0.5 * task.max_score, (task.id, task.score)
+            assert EXPECTED[name][task.id] in codes, (task.id, codes)
+        else:
+            assert task.score >= 0.9 * task.max_score, (task.id, task.score, codes)
+
+
+@pytest.mark.parametrize("path", sorted(CORRECT.glob("*.py")), ids=lambda p: p.stem)
+def test_correct_alternatives_get_full_marks(graded, path):
+    report = graded(path)
+    assert [(t.id, t.status) for t in report.tasks] == [(t, "passed") for t in BENCH_TASKS]
+    assert report.score == report.max_score
+
+
+def test_reference_full_marks_on_the_bench(graded):
+    report = graded(ROOT / "reference" / "salamander_reference.py")
+    assert report.score == report.max_score == 90
+
+
+def test_template_is_graded_low_with_no_motion(graded):
+    report = graded(ROOT / "student_template" / "salamander.py")
+    assert report.gradable
+    assert report.score <= 10
+    assert all(t.status != "error" for t in report.tasks)
+    assert all(t.diagnostics[0].code == "no_motion" for t in report.tasks)
+
+
+def test_same_check_twice_is_identical(graded, bench_config):
+    path = MISTAKES / "two_waves.py"
+    first = graded(path).to_dict()
+    second = grade(path, task_ids=BENCH_TASKS, config=bench_config, jobs=1).to_dict()
+    for key in ("wall_time_s",):
+        first.pop(key), second.pop(key)
+    for s in first["scenarios"] + second["scenarios"]:
+        s.pop("wall_time_s"), s.pop("realtime_factor")
+    assert first == second
+
+
+def test_syntax_error_is_ungradable(tmp_path, bench_config):
+    bad = tmp_path / "broken.py"
+    bad.write_text("from controller import Robot\nrobot = Robot(\n")
+    report = grade(bad, task_ids=["swim_legs"], config=bench_config)
+    assert not report.gradable and report.score == 0
+    assert "line" in report.reason.lower() or "syntax" in report.reason.lower()
+    assert report.tasks[0].status == "error"
+    assert report.tasks[0].diagnostics[0].code == "controller_error"
+
+
+def test_exception_in_walk_mode_errors_only_walk_tasks(tmp_path, bench_config):
+    ref = (ROOT / "reference" / "salamander_reference.py").read_text()
+    broken = ref.replace("target_angle[i] = WALK_AMPL * math.sin(phase) + spine_offset",
+                         "target_angle[i] = WALK_AMPL * math.sin(phase) + spine_ofset")
+    assert broken != ref
+    p = tmp_path / "walk_typo.py"
+    p.write_text(broken)
+    report = grade(p, task_ids=["swim_legs", "walk_body"], config=bench_config)
+    assert report.gradable
+    by_id = {t.id: t for t in report.tasks}
+    assert by_id["swim_legs"].status == "passed"
+    assert by_id["walk_body"].status == "error"
+    assert by_id["walk_body"].diagnostics[0].code == "controller_error"
+    assert "spine_ofset" in by_id["walk_body"].diagnostics[0].message
