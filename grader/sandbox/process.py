@@ -155,6 +155,7 @@ class ControllerProcess:
         self._report: tuple[int, str] | None = None
         self._first = True
         self._sim_time = 0.0
+        self._sent_at: float | None = None
         self._tmp: Path | None = None
         self._log_path: Path | None = None
 
@@ -234,7 +235,10 @@ class ControllerProcess:
     def request(self) -> Command | Ending:
         """Wait for the controller's next ``robot.step``; its targets, or how the run ended."""
         lim = self.limits
-        started = time.perf_counter()
+        # From the moment the readings were sent: on one core the child computes while
+        # the grader is still inside os.write.
+        started = self._sent_at if self._sent_at is not None else time.perf_counter()
+        self._sent_at = None
         per_step = lim.startup_s if self._first else lim.step_s
         budget = lim.wall_s - self.controller_wall_s
         deadline = started + min(per_step, budget)
@@ -268,6 +272,7 @@ class ControllerProcess:
     def send_readings(self, sim_time: float, ds_left: float, ds_right: float,
                       gps: Sequence[float]) -> None:
         self._sim_time = sim_time
+        self._sent_at = time.perf_counter()
         self._write(proto.TO_CHILD.pack(proto.READINGS, sim_time, ds_left, ds_right, *gps))
 
     def finish(self) -> Ending:
