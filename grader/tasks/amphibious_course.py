@@ -40,17 +40,17 @@ def grade(ctx: TaskContext) -> TaskResult:
     assert rec is not None
     card.metrics["scenario"] = run.name
     swim = rec.mode == SWIM
-    dist_total = float(np.sum(np.linalg.norm(np.diff(rec.base_pos[:, :2], axis=0), axis=1)))
-    card.metrics["path_length_m"] = round(dist_total, 3)
+    dist_total = float(np.linalg.norm(rec.base_pos[-1, :2] - rec.base_pos[0, :2]))
+    card.metrics["displacement_m"] = round(dist_total, 3)
     if not swim.any() or float(rec.t[int(np.argmax(swim))]) > tol["reach_water_within_s"]:
         where = rec.base_pos[-1]
         card.check("reached_water", False, Diagnostic(
             "never_reached_water" if dist_total >= 0.1 else "no_motion",
             f"The robot did not reach the water within {tol['reach_water_within_s']:g} s: it "
             f"ended at x = {where[0]:.2f}, y = {where[1]:.2f} m, elevation {rec.gps[-1, 2]:+.3f} m "
-            f"after {dist_total:.2f} m of path. Walking must carry it down the slope.",
+            f"{dist_total:.2f} m from its start. Walking must carry it down the slope.",
             measured={"final_position": np.round(where, 3).tolist(),
-                      "path_length_m": round(dist_total, 3)},
+                      "displacement_m": round(dist_total, 3)},
             expected={"reach_water_within_s": tol["reach_water_within_s"]}))
         for name in ("mode_transition", "swims_on", "avoids_walls"):
             card.check(name, False)

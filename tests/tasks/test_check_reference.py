@@ -1,0 +1,46 @@
+"""The full check (bench and world scenarios) of the reference: 100 points, as CI requires.
+
+Also that the closed-loop components catch what only the world shows. This depends on
+the physics layer (grader/world) reproducing the sample's physics facts.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from grader.grading import grade
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def reference_report():
+    return grade(ROOT / "reference" / "salamander_reference.py")
+
+
+def test_reference_gets_full_marks(reference_report):
+    failed = {t.id: [d.message for d in t.diagnostics] for t in reference_report.tasks
+              if t.status != "passed"}
+    assert failed == {}
+    assert reference_report.score == reference_report.max_score == 100
+
+
+def test_report_has_the_check_json_keys(reference_report):
+    data = reference_report.to_dict()
+    for key in ("controller", "score", "max_score", "gradable", "tasks", "scenarios",
+                "assignment", "grader_version", "wall_time_s"):
+        assert key in data
+    assert data["assignment"]["FREQUENCY"] == 1.4
+    names = sorted(s["scenario"] for s in data["scenarios"])
+    assert "webots_world" in names and "bench_swim" in names
+    assert all(s["controller_status"] == "ok" for s in data["scenarios"])
+
+
+def test_no_avoidance_touches_a_wall():
+    report = grade(ROOT / "tests" / "controllers" / "mistakes" / "no_avoidance.py",
+                   task_ids=["obstacle_avoidance"])
+    codes = [d.code for d in report.tasks[0].diagnostics]
+    assert "no_avoidance" in codes
+    assert report.tasks[0].metrics.get("swim_wall_wall_contact_steps", 0) > 0
