@@ -72,6 +72,7 @@ def grade(ctx: TaskContext) -> TaskResult:
             segs.extend(_segments(ctx, run))
             if not run.eyes_clear(ctx.settle_s):
                 card.figures.append(_eye_figure(run))
+    _world_runs(ctx, card)
     clear = [(m, s) for m, s in segs if s.side == "none"]
     sided = [(m, s) for m, s in segs if s.side != "none"]
     card.metrics["bench_segments"] = [
@@ -198,7 +199,12 @@ def grade(ctx: TaskContext) -> TaskResult:
         "target_angle[i], i = 0..5, in both the swimming and the walking expressions.",
         measured={"joints_without_offset": missing}))
 
-    # closed loop in walled worlds
+    return card.result()
+
+
+def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
+    """Closed loop in walled worlds: the robot moves and never touches a wall."""
+    tol = ctx.config.tolerances
     for world in ctx.world_runs():
         rec = world.recording
         if rec is None or rec.n == 0:
@@ -227,4 +233,3 @@ def grade(ctx: TaskContext) -> TaskResult:
         fig = path_figure(world)
         if fig is not None:
             card.figures.append(fig)
-    return card.result()

@@ -37,10 +37,10 @@ class Scorecard:
     penalty: float = 0.0
 
     def check(self, name: str, passed: bool, diagnostic: Diagnostic | None = None) -> bool:
-        """Record component ``name``; add ``diagnostic`` when it failed."""
+        """Record component ``name`` (checked again, e.g. per world: all must pass)."""
         if name not in self.ctx.config.weights:
             raise KeyError(f"task {self.ctx.config.id} has no component {name!r}")
-        self.components[name] = bool(passed)
+        self.components[name] = self.components.get(name, True) and bool(passed)
         if not passed and diagnostic is not None:
             self.diagnostics.append(diagnostic)
         return bool(passed)
