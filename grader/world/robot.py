@@ -9,13 +9,12 @@ current velocity), limited by ``force``. So:
 - ``velocityGain`` = :data:`VELOCITY_GAIN` = 1 with ``targetVelocity`` 0: the motor
   then asks for exactly ``kp / dt * error``, a P servo on velocity as in Webots.
   (With a gain of 0 the current velocity is never resisted and the joints ring.)
-- ``positionGain`` = :data:`POSITION_GAIN` = 15 * 0.004 s: a P of 15 per second at our
-  4 ms step, a little stiffer than Webots' default 10 (PyBullet's default 0.1 is 25).
-  Measured on this port (benchmarks/bench_world.py prints the facts): with 10 the
-  handout's wave swims 0.29 BL/s and its walk drifts sideways; with 15 it swims
-  0.30 BL/s and walks straight ahead; at 25 and above the floating robot bobs out of
-  swim mode. Walking on land is sensitive to this gain (the C-shaped walking body of
-  the handout makes the contacts chaotic): change it only with the physics tests.
+- ``positionGain`` = :data:`POSITION_GAIN` = 10 * 0.004 s: Webots' P of 10 per second
+  at our 4 ms step (PyBullet's default 0.1 would be 2.5 times stiffer). A 1.4 Hz wave
+  is then followed at 0.76 of its amplitude, 34 deg behind, as the sample's servo
+  does (0.75 and 41 deg by the first-order formula). Walking on land with the
+  handout's C-shaped body wave is sensitive to this gain: P 8 or 11 to 15 turn its
+  forward walk into a sideways or backward one, so keep it at Webots' value.
 - ``force`` = the proto's ``maxTorque`` (100 N m) and ``maxJointVelocity`` 10 rad/s
   (body, Webots' default) or 20 rad/s (legs, the proto's).
 """
@@ -30,7 +29,7 @@ import pybullet as pb
 from grader.world import robot_model as m
 from grader.world.robot_urdf import urdf_path
 
-POSITION_GAIN = 15.0 * 0.004
+POSITION_GAIN = 10.0 * 0.004
 VELOCITY_GAIN = 1.0
 #: The motors' limits as Webots reports them (0, 0 = unlimited), in target order.
 MOTOR_LIMITS: tuple[tuple[float, float], ...] = tuple(

@@ -143,9 +143,10 @@ class LegGeometry:
     tibia_radius: float = 0.00575
     tibia_mass: float = 0.0045704
     tibia_bend: float = math.radians(60.0)
-    #: the proto's foot is a disc r 0.013; a small sphere at the tibia's tip rolls and
-    #: slides cleanly on PyBullet's contact model and reaches as far down (0.044 m)
-    foot_radius: float = 0.0055
+    #: the proto's foot: a disc at the tibia's tip, flat on the ground when the leg
+    #: points down (its lowest point 0.043 m below the hinge, the proto's 0.044 stance)
+    foot_radius: float = 0.013
+    foot_thickness: float = 0.0075
 
 
 LEG = LegGeometry()

@@ -75,7 +75,7 @@ def tibia_direction(side: int) -> tuple[float, float, float]:
 
 
 def foot_position(side: int) -> tuple[float, float, float]:
-    """Centre of the foot sphere in the leg frame at joint angle 0."""
+    """Centre of the foot disc in the leg frame at joint angle 0."""
     leg = m.LEG
     d = tibia_direction(side)
     return (leg.tibia_length * d[0], side * leg.femur_length + leg.tibia_length * d[1], 0.0)
@@ -94,7 +94,9 @@ def _leg_link(name: str, side: int) -> str:
          (0.0, side * leg.femur_length / 2, 0.0), femur_rpy),
         ("capsule", (leg.tibia_radius, leg.tibia_length - 2 * leg.tibia_radius), tibia_mid,
          tibia_rpy),
-        ("sphere", (leg.foot_radius,), foot_position(side), (0.0, 0.0, 0.0)),
+        # the disc's axis along x in the leg frame: vertical when the leg points down
+        ("cylinder", (leg.foot_radius, leg.foot_thickness), foot_position(side),
+         (0.0, math.pi / 2, 0.0)),
     ]
     mass = leg.femur_mass + leg.tibia_mass
     femur_mid = (0.0, side * leg.femur_length / 2, 0.0)

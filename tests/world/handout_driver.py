@@ -14,6 +14,7 @@ import numpy as np
 from grader.world.gait_mode import GaitModeRule
 from grader.world.recording import SWIM, WALK, Recording
 from grader.world.simulation import CONTROL_STEP, Simulation
+from grader.world.worlds import WorldSpec
 
 L, B = 5.0, 1.0
 
@@ -32,7 +33,7 @@ class Gait:
     walk_body: bool = True
 
 
-def drive(world: str, duration_s: float, gait: Gait = Gait()) -> Recording:
+def drive(world: str | WorldSpec, duration_s: float, gait: Gait = Gait()) -> Recording:
     sim = Simulation(world, duration_s=duration_s)
     readings = sim.reset()
     rule = GaitModeRule()

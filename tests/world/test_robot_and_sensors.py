@@ -39,7 +39,8 @@ def test_leg_at_zero_mod_two_pi_points_backwards(angle: float) -> None:
         aabb_min, _aabb_max = pb.getAABB(body.id, leg, physicsClientId=sim.client)
         tip_x = aabb_min[0]  # facing +x: backwards is -x
         assert tip_x < hinge[0] - 0.03, "leg does not reach backwards"
-        assert aabb_min[2] > hinge[2] - 0.015, "leg points down, not backwards"
+        # pointing down it would reach 0.043 m below the hinge; the foot disc is 0.013
+        assert aabb_min[2] > hinge[2] - 0.02, "leg points down, not backwards"
         assert hinge[0] < head[0]
     sim.close()
 
