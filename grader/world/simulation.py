@@ -18,7 +18,7 @@ import pybullet as pb
 from grader.world import arena as arena_mod
 from grader.world import robot_model as m
 from grader.world.gait_mode import GaitModeRule
-from grader.world.recording import N_MOTORS, Recording
+from grader.world.recording import N_MOTORS, WALK, Recording
 from grader.world.replay import GifRecorder, ReplayOptions
 from grader.world.robot import MOTOR_LIMITS, SalamanderBody, clamp_to_limits
 from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
@@ -34,13 +34,29 @@ SOLVER_ITERATIONS = 10
 #: The controller's WATER_LEVEL: the GPS rule's reference, whatever the world.
 CONTROLLER_WATER_LEVEL = 0.0
 
+#: When the stand-in fixture holds the six body joints straight (see ``hold_body``).
+HOLD_BODY_CHOICES = ("never", "walking", "always")
+
 
 class Simulation:
     """A world with the salamander in it. See the module docstring."""
 
     def __init__(self, world: str | WorldSpec, *, duration_s: float, seed: int = 0,
                  sensor_script: SensorScript | None = None,
-                 replay: ReplayOptions | None = None, gui: bool = False) -> None:
+                 replay: ReplayOptions | None = None, gui: bool = False,
+                 hold_body: str = "never") -> None:
+        """``hold_body``: "walking" or "always" drive the six body joints to 0 (straight)
+        while the GPS rule says walk, or all the time, whatever the controller sends;
+        the recording keeps what it sent in ``commanded`` and what was driven in
+        ``applied``. The handout's walking body (the same bend on all six joints)
+        curls the robot into a C, and on land that makes the motion chaotic: 1e-9 rad
+        of difference in a command changes the walking speed from 0.2 to 0 BL/s. A
+        world run that is to judge the legs, or the walk from land into the water,
+        holds the body straight so that equal controllers get equal results.
+        """
+        if hold_body not in HOLD_BODY_CHOICES:
+            raise ValueError(f"hold_body must be one of {HOLD_BODY_CHOICES}, not {hold_body!r}")
+        self.hold_body = hold_body
         self.spec = get_world(world) if isinstance(world, str) else world
         self.duration_s = float(duration_s)
         #: The physics is deterministic; the seed is recorded for the reports and kept
@@ -129,6 +145,9 @@ class Simulation:
             raise RuntimeError("the run is over")
         commanded = np.asarray(targets, dtype=float)
         applied = clamp_to_limits(commanded)
+        if self.hold_body == "always" or (self.hold_body == "walking"
+                                          and self.mode_rule.mode == WALK):
+            applied[:6] = 0.0
         self.robot.drive(applied)
         c = self.client
         for _ in range(SUBSTEPS):

@@ -99,3 +99,35 @@ def test_the_robot_floats() -> None:
         r = sim.step(np.zeros(10))
     assert -0.03 < r.gps[2] < 0.0
     sim.close()
+
+
+@pytest.mark.parametrize(("hold", "held_in_walk"), [("never", False), ("always", True),
+                                                    ("walking", True)])
+def test_hold_body_drives_the_body_straight_and_keeps_the_commands(hold: str,
+                                                                   held_in_walk: bool) -> None:
+    sim = Simulation("walk_flat", duration_s=1.0, hold_body=hold)
+    sim.reset()
+    while not sim.done:
+        sim.step(np.array([0.5] * 6 + [0.0] * 4))
+    rec = sim.recording
+    assert np.all(rec.commanded[:, :6] == 0.5)
+    if held_in_walk:
+        assert np.all(rec.applied[:, :6] == 0.0)
+        assert np.abs(rec.measured[:, :6]).max() < 0.01
+    else:
+        assert rec.measured[-1, :6] == pytest.approx([0.5] * 6, abs=0.05)
+    sim.close()
+
+
+def test_hold_body_while_walking_lets_the_body_swim() -> None:
+    sim = Simulation("swim_open_water", duration_s=1.0, hold_body="walking")
+    sim.reset()
+    while not sim.done:
+        sim.step(np.array([0.5] * 6 + [0.0] * 4))
+    assert np.all(sim.recording.applied[:, :6] == 0.5)  # in swim mode from the start
+    sim.close()
+
+
+def test_hold_body_rejects_unknown_choices() -> None:
+    with pytest.raises(ValueError, match="hold_body"):
+        Simulation("walk_flat", duration_s=1.0, hold_body="sometimes")
