@@ -31,8 +31,12 @@ ASSIGNMENT_FILE = "assignment.yaml"
 
 
 def default_scenarios_dir() -> Path:
-    """The scenario set shipped with the grader (``scenarios/`` at the repository top)."""
-    return Path(__file__).resolve().parents[2] / "scenarios"
+    """The scenario set shipped with the grader.
+
+    In the repository ``grader/data/scenarios`` is a link to ``scenarios/`` at the top;
+    an installed package carries a copy of it.
+    """
+    return Path(__file__).resolve().parents[1] / "data" / "scenarios"
 
 
 def load_assignment(path: str | Path) -> Assignment:
@@ -152,6 +156,7 @@ def load_scenario(path: str | Path, task_ids: list[str] | None = None) -> Scenar
         start=start,
         sensors=_sensors(data.get("sensors")),
         reference_trace=trace,
+        hold_body=str(data.get("hold_body", "never")),
     )
 
 

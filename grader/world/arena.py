@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import pybullet as pb
 
+from grader.world.bullet import pb
 from grader.world.sensors import ENVIRONMENT_GROUP
 
 #: Friction of the ground: PyBullet multiplies the two bodies' coefficients, so with

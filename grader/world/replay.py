@@ -10,8 +10,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import pybullet as pb
 from PIL import Image
+
+from grader.world.bullet import pb
 
 
 @dataclass

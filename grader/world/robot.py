@@ -24,9 +24,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as pb
 
 from grader.world import robot_model as m
+from grader.world.bullet import pb
 from grader.world.robot_urdf import urdf_path
 
 POSITION_GAIN = 10.0 * 0.004

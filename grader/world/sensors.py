@@ -21,7 +21,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as pb
+
+from grader.world.bullet import pb
 
 EYE_RANGE = 0.7
 EYE_RAYS = 6

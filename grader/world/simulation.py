@@ -13,10 +13,10 @@ import math
 import os
 
 import numpy as np
-import pybullet as pb
 
 from grader.world import arena as arena_mod
 from grader.world import robot_model as m
+from grader.world.bullet import pb
 from grader.world.gait_mode import GaitModeRule
 from grader.world.recording import N_MOTORS, WALK, Recording
 from grader.world.replay import GifRecorder, ReplayOptions

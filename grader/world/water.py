@@ -25,9 +25,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as pb
 
 from grader.world import robot_model as m
+from grader.world.bullet import pb
 from grader.world.robot_urdf import foot_position, tibia_direction
 
 GRAVITY = 9.81

@@ -1,0 +1,1 @@
+"""Measurements from recordings (numpy only): waveforms, legs, avoidance, course, locomotion."""
