@@ -1,9 +1,9 @@
 """The one place PyBullet is imported.
 
-PyBullet's extension prints its build time on the C-level standard output when it is
-imported; that line would land in every ``run`` summary and, worse, in anything a
-tool reads from our stdout. The import is done here once with file descriptor 1
-pointed at /dev/null.
+PyBullet's extension prints its build time on the C-level standard error when it is
+imported; that line would land in every ``run`` summary and every student's log.
+The import is done here once with file descriptors 1 and 2 pointed at /dev/null
+(Python-level errors of the import still raise as usual).
 """
 
 from __future__ import annotations
@@ -25,23 +25,24 @@ def _flush_c_stdio() -> None:
 def _import_quietly() -> ModuleType:
     try:
         sys.stdout.flush()
-        saved = os.dup(1)
-    except (OSError, ValueError):  # no usable stdout: nothing to protect
+        sys.stderr.flush()
+        saved = (os.dup(1), os.dup(2))
+    except (OSError, ValueError):  # no usable standard streams: nothing to protect
         import pybullet
 
         return pybullet
     devnull = os.open(os.devnull, os.O_WRONLY)
     try:
         os.dup2(devnull, 1)
+        os.dup2(devnull, 2)
         import pybullet
 
-        # the line sits in C's stdout buffer when stdout is not a terminal: flush it
-        # into /dev/null now, or it would come out when the process exits
-        _flush_c_stdio()
+        _flush_c_stdio()  # C buffers the line when the stream is not a terminal
     finally:
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(devnull)
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in (*saved, devnull):
+            os.close(fd)
     return pybullet
 
 
