@@ -1,18 +1,23 @@
-"""The ``salamander-grader`` command line (placeholder; subcommands are added per issue)."""
+"""salamander-grader: grade a Webots salamander controller in a PyBullet port of its world.
+
+Students: `salamander-grader check salamander.py --report out` grades your file.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
+from grader.commands import check as check_command
 from grader.commands import run as run_command
 from grader.commands import scenarios as scenarios_command
 
-COMMANDS = {"run": run_command, "scenarios": scenarios_command}
+COMMANDS = {"check": check_command, "run": run_command, "scenarios": scenarios_command}
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="salamander-grader", description=__doc__)
+    parser = argparse.ArgumentParser(prog="salamander-grader", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for command in COMMANDS.values():
         command.add_parser(subparsers)

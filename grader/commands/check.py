@@ -1,0 +1,130 @@
+"""``salamander-grader check CONTROLLER``: grade one controller file, task by task.
+
+Runs the scenarios (in parallel), prints a table per task and the total, and writes
+what was asked for: ``--json`` (the machine-readable result), ``--report DIR`` (one
+self-contained HTML file with plots), ``--junit FILE`` (one test case per task),
+``--replays`` (an animated GIF per world scenario, embedded in the report).
+
+Exit status: 0 when the file was graded (whatever its score), 1 when ``--fail-under``
+is not met or the file could not be graded, 2 for a usage error (missing file, bad
+scenario folder, unknown task), with one line on stderr; 3 if the grader itself
+failed (a bug of ours: the message says so).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import traceback
+from pathlib import Path
+
+from grader.config.errors import ConfigError
+
+PROG = "salamander-grader check"
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported in one line, exit status 2."""
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(
+        "check", help="grade a controller file: a verdict per task, reports, plots",
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("controller", metavar="CONTROLLER", help="the controller file (.py)")
+    parser.add_argument("--task", action="append", dest="tasks", metavar="ID",
+                        help="grade only this task (repeatable; default: all)")
+    parser.add_argument("--scenarios", metavar="DIR",
+                        help="grade against this scenario folder (default: the shipped set)")
+    parser.add_argument("--json", metavar="FILE", help="write the result as JSON")
+    parser.add_argument("--report", metavar="DIR", help="write DIR/report.html")
+    parser.add_argument("--junit", metavar="FILE", help="write a JUnit XML file, a case per task")
+    parser.add_argument("--fail-under", type=float, metavar="SCORE",
+                        help="exit 1 when the total is below SCORE")
+    parser.add_argument("--jobs", type=int, metavar="N",
+                        help="scenarios run at once (default: the number of cores)")
+    parser.add_argument("--replays", action="store_true",
+                        help="record a GIF of each world scenario into the report")
+    parser.add_argument("--quiet", action="store_true", help="no progress line")
+    return parser
+
+
+def _validate(args: argparse.Namespace) -> Path:
+    path = Path(args.controller)
+    if not path.is_file():
+        raise UsageError(f"controller file not found: {args.controller}")
+    if args.scenarios is not None and not Path(args.scenarios).is_dir():
+        raise UsageError(f"--scenarios: not a folder: {args.scenarios}")
+    if args.jobs is not None and args.jobs < 1:
+        raise UsageError(f"--jobs must be 1 or more, not {args.jobs}")
+    for option in ("json", "junit"):
+        target = getattr(args, option)
+        if target and not Path(target).resolve().parent.is_dir():
+            raise UsageError(f"--{option}: folder does not exist: {Path(target).parent}")
+    return path
+
+
+class _ProgressLine:
+    """One line on stderr, rewritten in place: how many scenarios are done of how many."""
+
+    def __init__(self, enabled: bool) -> None:
+        self.enabled = enabled and sys.stderr.isatty()
+        self.started = 0
+
+    def __call__(self, event: str, scenario: str, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        if event == "start":
+            return
+        sys.stderr.write(f"\r  running scenarios: {done}/{total} (last: {scenario})\033[K")
+        if done == total:
+            sys.stderr.write("\r\033[K")
+        sys.stderr.flush()
+
+
+def run(args: argparse.Namespace) -> int:
+    from grader.grading import grade
+    from grader.reports.console import print_console
+    from grader.reports.outputs import ReportWriteError, write_outputs
+
+    try:
+        path = _validate(args)
+    except UsageError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    replays: bool | str = False
+    if args.replays:
+        replays = (str(Path(args.report) / "replays") if args.report
+                   else tempfile.mkdtemp(prefix="salamander-replays-"))
+    try:
+        report = grade(path, scenarios_dir=args.scenarios, task_ids=args.tasks, jobs=args.jobs,
+                       progress=_ProgressLine(not args.quiet), replays=replays)
+    except ConfigError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyError as exc:
+        print(f"{PROG}: error: {exc.args[0] if exc.args else exc}", file=sys.stderr)
+        return 2
+    except Exception:  # a bug of ours: say so, and where, without pretending a score
+        print(f"{PROG}: internal error: the grader failed, not your controller. "
+              "Please report this with the traceback below.", file=sys.stderr)
+        traceback.print_exc(file=sys.stderr)
+        return 3
+    print_console(report)
+    try:
+        written = write_outputs(report, json_path=args.json, report_dir=args.report,
+                                junit_path=args.junit)
+    except ReportWriteError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    for out in written:
+        print(f"wrote {os.path.relpath(out)}")
+    if not report.gradable:
+        return 1
+    if args.fail_under is not None and report.score + 1e-9 < args.fail_under:
+        print(f"score {report.score:g} is below --fail-under {args.fail_under:g}",
+              file=sys.stderr)
+        return 1
+    return 0
