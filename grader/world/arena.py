@@ -45,10 +45,17 @@ class Box:
 
 @dataclass(frozen=True)
 class Plane:
-    """Infinite flat ground at height ``z``."""
+    """Infinite flat ground at height ``z``.
+
+    ``solid=False`` makes it scenery only (drawn, never collided with): the floor of
+    deep water or under the bench, which the robot cannot reach. That matters for
+    speed: an infinite plane overlaps every link in PyBullet's broadphase, and the
+    narrowphase tests against it cost three quarters of a step even with no contact.
+    """
 
     z: float = 0.0
     name: str = "ground"
+    solid: bool = True
 
 
 def wall(start: tuple[float, float], end: tuple[float, float], *, height: float = 0.7,
@@ -93,12 +100,15 @@ def build(client: int, arena: ArenaSpec) -> list[int]:
     obstacles = []
     for part in arena.parts:
         if isinstance(part, Plane):
-            col = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client)
+            col = (pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client)
+                   if part.solid else -1)
             # a plane has no visual in PyBullet (it prints a warning); a thin box does
             vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(30.0, 30.0, 0.001),
                                        visualFramePosition=(0.0, 0.0, -0.001),
                                        rgbaColor=(0.55, 0.7, 0.45, 1.0), physicsClientId=client)
             body = pb.createMultiBody(0.0, col, vis, (0.0, 0.0, part.z), physicsClientId=client)
+            if not part.solid:
+                continue
         else:
             body = _add_box(client, part)
             if part.obstacle:
@@ -129,7 +139,8 @@ def ground_height(arena: ArenaSpec, x: float, y: float) -> float:
     best = -math.inf
     for part in arena.parts:
         if isinstance(part, Plane):
-            best = max(best, part.z)
+            if part.solid:
+                best = max(best, part.z)
         elif not part.obstacle:
             # top surface of a (possibly rolled) box, assuming (x, y) is within it
             local = np.array([x - part.centre[0], y - part.centre[1]])

@@ -31,6 +31,8 @@ from grader.world.bullet import pb
 from grader.world.robot_urdf import foot_position, tibia_direction
 
 GRAVITY = 9.81
+#: Physics steps between two computations of the water's forces (held in between).
+UPDATE_EVERY = 2
 
 
 @dataclass(frozen=True)
@@ -180,9 +182,41 @@ class Water:
         self._heave = fluid.heave_damping * fluid.density * el.waterplane
         self._links_e = [int(i) for i in el.link]
         self._base_to_head = pb.invertTransform(*base_inertial)
-        self._has_torque = el.viscous > 0.0
+        self._has_torque_list = (el.viscous > 0.0).tolist()
+        self._tick = -1
+        self._wet: list[int] = []
+        self._forces: list[list[float]] = []
+        self._torques: list[list[float]] = []
+        self._centres: list[list[float]] = []
 
     def apply(self) -> None:
+        """Apply the water's forces for the coming physics step.
+
+        They are recomputed every :data:`UPDATE_EVERY` physics steps (every 8 ms) and
+        held in between, like a zero-order hold: the fastest water time scale here,
+        a segment's lateral drag, is ~20 ms, and the hold halves the cost of water,
+        which was two thirds of the whole loop.
+        """
+        self._tick += 1
+        if self._tick % UPDATE_EVERY:
+            self._reapply()
+            return
+        self._compute()
+        self._reapply()
+
+    def _reapply(self) -> None:
+        c, b = self.client, self.body_id
+        apply_force, apply_torque = pb.applyExternalForce, pb.applyExternalTorque
+        world_frame = pb.WORLD_FRAME
+        forces, torques, centres = self._forces, self._torques, self._centres
+        links, has_torque = self._links_e, self._has_torque_list
+        for e in self._wet:
+            link = links[e]
+            apply_force(b, link, forces[e], centres[e], world_frame, physicsClientId=c)
+            if has_torque[e]:
+                apply_torque(b, link, torques[e], world_frame, physicsClientId=c)
+
+    def _compute(self) -> None:
         c, b = self.client, self.body_id
         pos, quat = pb.getBasePositionAndOrientation(b, physicsClientId=c)
         _, quat = pb.multiplyTransforms(pos, quat, *self._base_to_head)  # head frame axes
@@ -193,31 +227,24 @@ class Water:
         rows += [s[0] + s[6] + s[7] + gm(s[5]) for s in states]
         flat = np.array(rows)[self._row]  # (E, 18): com, v, w, R (row-major)
         rot = flat[:, 9:18].reshape(-1, 3, 3)
-        vw = flat[:, 3:9].reshape(-1, 2, 3)  # world v, w
-        local = np.einsum("eji,ekj->eki", rot, vw).reshape(-1, 6)  # R^T v, R^T w
-        vel = np.einsum("eij,ej->ei", self._m, local)
-        up = rot[:, 2, :]  # world z in the link frame (R^T z)
-        up_el = np.einsum("ej,ejk->ek", up, self._rel)  # world z in the element frame
-        centre_z = flat[:, 2] + np.einsum("ej,ej->e", up, self._d)
-        hz = np.einsum("ek,ek->e", np.abs(up_el), self._half)
-        frac = np.clip((self.fluid.level - centre_z + hz) / (2.0 * hz), 0.0, 1.0)
+        # (matmul rather than einsum: the same sums, a third of the call overhead)
+        local = (flat[:, 3:9].reshape(-1, 2, 3) @ rot).reshape(-1, 6)  # R^T v, R^T w
+        vel = (self._m @ local[:, :, None])[:, :, 0]  # element velocity, element frame
+        frame = rot @ self._rel  # element axes in the world
+        up_el = frame[:, 2, :]  # world z in the element frame
+        centre = flat[:, 0:3] + (rot @ self._d[:, :, None])[:, :, 0]
+        hz = (np.abs(up_el) * self._half).sum(axis=1)
+        frac = np.clip((self.fluid.level - centre[:, 2] + hz) / (2.0 * hz), 0.0, 1.0)
         wet = np.flatnonzero(frac)
-        if wet.size == 0:
+        self._wet = wet.tolist()
+        if not self._wet:
             return
         f_el = -self._ca_rho * vel * np.abs(vel) * frac[:, None]
-        force_link = np.einsum("eij,ej->ei", self._rel, f_el)
-        force = np.einsum("eij,ej->ei", rot, force_link)
-        vz = np.einsum("ej,ej->e", up_el, vel)  # vertical velocity of each centre
-        force[:, 2] += self._buoy * frac - self._heave * frac * vz
-        centre = flat[:, 0:3] + np.einsum("eij,ej->ei", rot, self._d)
-        torque = -(self._visc * frac)[:, None] * flat[:, 6:9]
+        force = (frame @ f_el[:, :, None])[:, :, 0]
+        vz = (up_el * vel).sum(axis=1)  # vertical velocity of each centre
+        force[:, 2] += frac * (self._buoy - self._heave * vz)
+        torque = (-self._visc * frac)[:, None] * flat[:, 6:9]
         # PyBullet's LINK_FRAME point for multibody links is not the centre of mass
         # frame one would expect; world-frame forces at world points are unambiguous.
-        apply_force, apply_torque = pb.applyExternalForce, pb.applyExternalTorque
-        world_frame = pb.WORLD_FRAME
-        forces, torques, centres = force.tolist(), torque.tolist(), centre.tolist()
-        for e in wet.tolist():
-            link = self._links_e[e]
-            apply_force(b, link, forces[e], centres[e], world_frame, physicsClientId=c)
-            if self._has_torque[e]:
-                apply_torque(b, link, torques[e], world_frame, physicsClientId=c)
+        self._forces, self._torques = force.tolist(), torque.tolist()
+        self._centres = centre.tolist()

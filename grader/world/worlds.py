@@ -42,7 +42,7 @@ def _wall_at_45(floor: tuple[Box | Plane, ...], base_z: float) -> tuple[Box | Pl
 
 
 def _open_water() -> tuple[Box | Plane, ...]:
-    return (Plane(z=-3.0, name="lake floor"),)
+    return (Plane(z=-3.0, name="lake floor", solid=False),)
 
 
 def _webots_arena() -> ArenaSpec:
@@ -51,7 +51,8 @@ def _webots_arena() -> ArenaSpec:
     slope_len = 2 * half_y / math.cos(slope)
     t = 0.2
     parts: list[Box | Plane] = [
-        Plane(z=-0.25, name="pool floor"),
+        Box(centre=(0.0, 4.43, -0.75), size=(8.0, 3.14, 1.0), obstacle=False,
+            name="pool floor", rgba=(0.45, 0.55, 0.6, 1)),
         Box(centre=(0.0, -(6 + half_y) / 2, 0.25 - 0.25), size=(8.0, 6 - half_y, 0.5),
             obstacle=False, name="land", rgba=(0.55, 0.7, 0.45, 1)),
         Box(centre=(0.0, 0.0, -t / 2 / math.cos(slope)), size=(8.0, slope_len, t),
@@ -74,7 +75,7 @@ def _pool_arena() -> ArenaSpec:
     x, y = 2.5, 1.75
     base = -0.6
     parts: tuple[Box | Plane, ...] = (
-        Plane(z=-0.5, name="pool floor"),
+        Plane(z=-0.5, name="pool floor", solid=False),
         wall((-x, -y), (x, -y), base_z=base), wall((x, -y), (x, y), base_z=base),
         wall((x, y), (-x, y), base_z=base), wall((-x, y), (-x, -y), base_z=base),
     )
@@ -116,7 +117,7 @@ _register(WorldSpec(
     _webots_arena(), start=(-3.15, -3.4, 0.294, math.pi / 2), fluid=Fluid()))
 _register(WorldSpec(
     "bench", "held on a stand in the air, clear of everything (use with scripted sensors)",
-    ArenaSpec(parts=(Plane(z=0.0),), bounds=(-1.0, -1.0, 1.0, 1.0)),
+    ArenaSpec(parts=(Plane(z=0.0, solid=False),), bounds=(-1.0, -1.0, 1.0, 1.0)),
     start=(0.0, 0.0, 1.0, 0.0), fixed_base=True))
 
 

@@ -33,8 +33,9 @@ class Gait:
     walk_body: bool = True
 
 
-def drive(world: str | WorldSpec, duration_s: float, gait: Gait = Gait()) -> Recording:
-    sim = Simulation(world, duration_s=duration_s)
+def drive(world: str | WorldSpec, duration_s: float, gait: Gait = Gait(),
+          hold_body: str = "never") -> Recording:
+    sim = Simulation(world, duration_s=duration_s, hold_body=hold_body)
     readings = sim.reset()
     rule = GaitModeRule()
     phase = 0.0

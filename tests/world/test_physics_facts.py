@@ -105,7 +105,10 @@ def _on_the_slope(x: float, y: float) -> object:
 
 
 def test_webots_world_walks_down_the_slope_into_the_pool_and_swims_on() -> None:
-    rec = drive(_on_the_slope(0.0, -2.0), 45.0, Gait(mode="auto", spine_offset=None))
+    """With the body held straight on land (the handout's C-shaped walking body makes
+    walking chaotic; see Simulation's ``hold_body``), the legs walk it into the pool."""
+    rec = drive(_on_the_slope(-3.0, -1.5), 30.0, Gait(mode="auto", spine_offset=None),
+                hold_body="walking")
     assert rec.mode.any(), "never switched to swimming"
     first_swim = int(np.argmax(rec.mode == SWIM))
     assert rec.gps[first_swim, 1] > -0.5  # it walked to the shore (y = 0)

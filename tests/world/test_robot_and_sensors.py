@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pybullet as pb
 import pytest
 
 from grader.world import robot_model as m
 from grader.world.arena import ArenaSpec, Box
+from grader.world.bullet import pb
 from grader.world.simulation import Simulation
 from grader.world.worlds import get_world
 
