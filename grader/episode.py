@@ -12,6 +12,7 @@ is always kept.
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -20,7 +21,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from grader.sandbox.limits import Limits
+from grader.sandbox.limits import LIMITS_ENV, Limits
 from grader.sandbox.process import Command, ControllerProcess, Ending, Status
 from grader.world.recording import Recording
 
@@ -80,13 +81,19 @@ def run_episode(
     replay: Any = None,
     gui: bool = False,
     seed: int = 0,
+    hold_body: str = "never",
 ) -> Episode:
-    """Run ``controller_path`` in ``world`` for ``duration_s`` simulated seconds."""
+    """Run ``controller_path`` in ``world`` for ``duration_s`` simulated seconds.
+
+    ``hold_body`` ("never", "walking", "always") is passed to the simulation: its fixture
+    holds the six body joints straight then, whatever the controller sends.
+    """
     from grader.world.simulation import Simulation
 
     def make() -> SimulationLike:
         return Simulation(world, duration_s=duration_s, seed=seed,
-                          sensor_script=sensor_script, replay=replay, gui=gui)
+                          sensor_script=sensor_script, replay=replay, gui=gui,
+                          hold_body=hold_body)
 
     return run_in_simulation(controller_path, make, world=world, duration_s=duration_s,
                              limits=limits, seed=seed)
@@ -102,7 +109,8 @@ def run_in_simulation(
     seed: int = 0,
 ) -> Episode:
     """The episode loop, for any simulation with :class:`SimulationLike`'s interface."""
-    limits = limits or Limits()
+    if limits is None:  # the defaults, or those a batch / run_autograder set in the env
+        limits = Limits.from_env() if os.environ.get(LIMITS_ENV) else Limits()
     started = time.perf_counter()
     sim = make_simulation()
     sim.reset()

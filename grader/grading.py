@@ -51,8 +51,9 @@ def run_scenario(controller_path: str, scenario: Scenario,
         replay = ReplayOptions(path=Path(replay_dir) / f"{scenario.name}.gif")
     episode = run_episode(controller_path, spec, scenario.duration_s,  # type: ignore[arg-type]
                           sensor_script=to_sensor_script(scenario.sensors), seed=scenario.seed,
-                          replay=replay)
+                          replay=replay, hold_body=scenario.hold_body)
     summary = run_summary(episode, scenario.name)
+    summary["hold_body"] = scenario.hold_body
     if episode.replay_path:
         summary["replay_path"] = episode.replay_path
     return ScenarioRun(scenario=scenario, status=episode.status, message=episode.message,

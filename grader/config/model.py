@@ -103,6 +103,11 @@ class Scenario:
     sensors: SensorScriptConfig | None = None
     #: resolved path of a recorded reference trace (CSV), if the scenario names one
     reference_trace: Path | None = None
+    #: when the world's fixture holds the six body joints straight: "never", "walking"
+    #: (while the GPS rule says walk) or "always". The handout's walking body makes
+    #: walking chaotic, so world runs that judge the legs or the walk into the water
+    #: hold it (see docs/grading.md).
+    hold_body: str = "never"
 
     @property
     def is_bench(self) -> bool:

@@ -143,6 +143,7 @@ SCENARIO_SCHEMA: dict[str, Any] = {
         "world": {"type": "string", "minLength": 1},
         "duration_s": {"type": "number", "exclusiveMinimum": 0, "maximum": 600},
         "seed": {"type": "integer", "minimum": 0},
+        "hold_body": {"enum": ["never", "walking", "always"]},
         "start": {
             "type": "object",
             "additionalProperties": False,
