@@ -62,7 +62,7 @@ tasks:
     tolerances:
       frequency_rel: 0.10
       gait_phase_deg: 30
-      min_walk_speed_bl_s: 0.05
+      min_walk_speed_bl_s: 0.07   # walk_flat, body held straight: the reference's legs make ~0.14
       min_up_z: 0.3
     # leg phases relative to motor_leg_1 (degrees) for motor_leg_1..4 (FL, FR, HL, HR)
     gaits:
@@ -73,8 +73,11 @@ tasks:
     title: "Obstacle avoidance"
     points: 20
     prerequisites: [swim_body_wave, walk_body, walk_legs]
+    # world_avoids_walls: swim_wall and swim_pool (swimming is deterministic).
+    # walking_avoids_walls: walk_wall, reported but 0 points by default: walking with the
+    # handout's C-shaped body is chaotic, so touching the wall or not is chance there.
     weights: {zero_when_clear: 1, turns_away: 1, grows_with_nearness: 1, all_joints: 1,
-              world_avoids_walls: 1}
+              world_avoids_walls: 1, walking_avoids_walls: 0}
     tolerances:
       clear_offset_rad: 0.05
       min_response_rad: 0.05
@@ -88,9 +91,16 @@ tasks:
     title: "Amphibious course"
     points: 10
     prerequisites: [swim_body_wave, swim_legs, walk_body, walk_legs, obstacle_avoidance]
-    weights: {reached_water: 1, mode_transition: 1, swims_on: 1, avoids_walls: 1}
+    # switch_elevation, legs_parked_at_switch, phase_handover: bench_mode_switch;
+    # the others: webots_world
+    weights: {switch_elevation: 1, legs_parked_at_switch: 1, phase_handover: 1,
+              reached_water: 1, mode_transition: 1, swims_on: 1, avoids_walls: 1}
     tolerances:
-      reach_water_within_s: 40
+      switch_rows: 2            # control steps a switch may come early or late
+      mode_feature_rad: 0.05    # legs/body equal within this to tell the mode from commands
+      park_angle_rad: 0.35      # parked legs' distance from backward (0 mod 2*pi)
+      handover_jump_rad: 0.2    # jump of target_angle[6] at SWIM -> WALK beyond one step of phase
+      reach_water_within_s: 15  # webots_world from the slope; the reference needs ~7.5 s
       min_swim_s: 4
       min_swim_distance_m: 0.5
       max_wall_contacts: 0

@@ -90,7 +90,8 @@ TASK_SPECS: dict[str, TaskSpec] = {
             tolerances={
                 "frequency_rel": (0.10, "relative error allowed on turns per second"),
                 "gait_phase_deg": (30.0, "error allowed on each leg's phase in the gait"),
-                "min_walk_speed_bl_s": (0.05, "forward speed in walk_flat (BL/s)"),
+                "min_walk_speed_bl_s": (0.07, "forward speed in walk_flat, body held straight "
+                                        "(BL/s; the reference's legs make about 0.14)"),
                 "min_up_z": (0.3, "lowest allowed up-axis z of any spine body (1 = upright)"),
             },
             extras={
@@ -108,7 +109,11 @@ TASK_SPECS: dict[str, TaskSpec] = {
                 "turns_away": 1,
                 "grows_with_nearness": 1,
                 "all_joints": 1,
+                # swimming worlds (deterministic): no wall contact
                 "world_avoids_walls": 1,
+                # walking worlds: reported, no points by default (walking with the
+                # handout's C-shaped body is chaotic: contact or not is chance)
+                "walking_avoids_walls": 0,
             },
             tolerances={
                 "clear_offset_rad": (0.05, "largest offset allowed when both eyes read 0.7"),
@@ -131,9 +136,23 @@ TASK_SPECS: dict[str, TaskSpec] = {
                 "walk_legs",
                 "obstacle_avoidance",
             ),
-            weights={"reached_water": 1, "mode_transition": 1, "swims_on": 1, "avoids_walls": 1},
+            weights={
+                # bench_mode_switch: from the commands, scripted GPS elevation
+                "switch_elevation": 1,
+                "legs_parked_at_switch": 1,
+                "phase_handover": 1,
+                # webots_world, closed loop
+                "reached_water": 1,
+                "mode_transition": 1,
+                "swims_on": 1,
+                "avoids_walls": 1,
+            },
             tolerances={
-                "reach_water_within_s": (40.0, "time allowed to reach the water (s)"),
+                "switch_rows": (2.0, "control steps a switch may come early or late"),
+                "mode_feature_rad": (0.05, "legs/body equal within this to tell the mode"),
+                "park_angle_rad": (0.35, "parked legs' distance from backward (0 mod 2*pi)"),
+                "handover_jump_rad": (0.2, "leg 1 jump at SWIM->WALK beyond a phase step"),
+                "reach_water_within_s": (15.0, "time allowed to reach the water (s)"),
                 "min_swim_s": (4.0, "time to spend swimming after the switch (s)"),
                 "min_swim_distance_m": (0.5, "distance to swim after the switch (m)"),
                 "max_wall_contacts": (0.0, "control steps in contact with a wall or island"),

@@ -1,8 +1,16 @@
-"""Task amphibious_course: the Webots sample world from start to swimming.
+"""Task amphibious_course: the switch between walking and swimming, and the sample world.
 
-The robot starts on land facing the slope; it must walk down to the water (the GPS rule
-puts it in swim mode), switch to swimming (its commands become a travelling wave) and
-swim on without touching the islands or the walls.
+Two kinds of run feed it. On the stand (``bench_mode_switch``) the GPS elevation is
+scripted to sink through WATER_LEVEL - 0.015 and rise back through WATER_LEVEL - 0.003:
+from the commands alone, the controller must switch at those elevations (the sample's
+hysteresis), park the legs backward at the switch to swimming, and hand the phase over
+to the walking legs at the switch back (target_angle[6] carries on without a jump).
+In ``webots_world`` (started on the slope, the body held straight while walking: see
+docs/grading.md) the robot must walk down to the water, switch to swimming (its commands
+become a travelling wave) and swim on without touching the islands or the walls.
+
+A component whose behaviour a failed prerequisite already grades (the parked legs:
+swim_legs; the walking legs: walk_legs) is not judged again here.
 """
 
 from __future__ import annotations
@@ -11,34 +19,208 @@ import math
 
 import numpy as np
 
+from grader.analysis.legs import circular_distance
+from grader.analysis.mode_switch import (
+    Switch,
+    command_modes,
+    expected_modes,
+    parked_rows,
+    switches,
+)
 from grader.analysis.waveform import fit_body
-from grader.tasks.context import TaskContext
+from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.figures import path_figure
-from grader.tasks.result import Diagnostic, TaskResult
+from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
 from grader.tasks.scoring import Scorecard, ending_result
-from grader.world.recording import SWIM
+from grader.world.gait_mode import TO_SWIM_BELOW_SURFACE, TO_WALK_BELOW_SURFACE
+from grader.world.recording import MODE_NAMES, SWIM, WALK
 
 DESCRIPTION = (
-    "In webots_world (the sample's arena) the robot must walk down the slope to the water "
-    "within the time limit, switch to swimming there (a travelling body wave), swim on, and "
-    "never touch the islands or the walls."
+    "On the stand, with the GPS elevation scripted to sink below WATER_LEVEL - 0.015 and "
+    "rise back above WATER_LEVEL - 0.003, the commands must switch to swimming and back at "
+    "those elevations (the given mode switch, with its hysteresis), the legs must be parked "
+    "backward at the switch to swimming, and at the switch back the walking legs must carry "
+    "on from target_angle[6] (phase = target_angle[6]) without a jump. In webots_world, "
+    "started on the slope, the robot must walk down to the water within the time limit, "
+    "switch to swimming there (a travelling body wave), swim on, and never touch the "
+    "islands or the walls. While it walks there the body is held straight by the stand-in "
+    "fixture: walking with the handout's C-shaped body is chaotic, and a course equal "
+    "controllers pass or fail by chance would be unfair."
 )
 
+#: rows after the switch to swimming over which the legs must stay parked
+PARKED_ROWS = 4
+#: shortest run (rows) of one mode that counts as a switch in the commands
+MIN_MODE_ROWS = 4
 
 def grade(ctx: TaskContext) -> TaskResult:
     ended = ending_result(ctx, DESCRIPTION)
     if ended is not None:
         return ended
     card = Scorecard(ctx, DESCRIPTION)
-    tol = ctx.config.tolerances
+    benches = [r for r in ctx.runs.values()
+               if r.scenario.is_bench and r.recording is not None and r.recording.n]
     worlds = [r for r in ctx.world_runs() if r.recording is not None and r.recording.n]
-    if not worlds:
-        card.fail_all(Diagnostic("no_motion", "No world run to judge the course on."))
+    if not benches and not worlds:
+        card.fail_all(Diagnostic("no_motion", "No run to judge the course on."))
         return card.result()
-    run = worlds[0]
+    if benches:
+        _bench_switch(ctx, card, benches[0])
+    if worlds:
+        _course(ctx, card, worlds[0])
+    return card.result()
+
+
+def _switch_text(s: Switch) -> str:
+    return (f"to {MODE_NAMES[s.to_mode].upper()} at t = {s.t:.2f} s, elevation "
+            f"{s.elevation:+.4f} m")
+
+
+def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
+    """The mode switch from the commands, GPS elevation scripted (bench_mode_switch)."""
+    tol = ctx.config.tolerances
+    c = ctx.assignment.constants
+    rec = run.recording
+    assert rec is not None
+    cmd = rec.commanded
+    z = rec.gps[:, 2]
+    card.metrics["switch_scenario"] = run.name
+    if float(np.max(np.ptp(cmd, axis=0))) < 1e-6:
+        diag = Diagnostic("no_motion", f"In {run.name} the commands never change: nothing "
+                          "shows a switch between walking and swimming.")
+        card.check("switch_elevation", False, diag)
+        card.check("legs_parked_at_switch", False)
+        card.check("phase_handover", False)
+        return
+    expected_rows = expected_modes(rec.mode)
+    modes, feature = command_modes(cmd, expected_rows, c.WALK_BODY_PROFILE,
+                                   tol["mode_feature_rad"])
+    wanted = switches(expected_rows, rec.t, z, min_rows=1)
+    found = switches(modes, rec.t, z, min_rows=MIN_MODE_ROWS)
+    card.metrics["switch_feature"] = feature
+    card.metrics["expected_switches"] = [
+        {"to": MODE_NAMES[s.to_mode], "t_s": round(s.t, 3), "elevation_m": round(s.elevation, 4)}
+        for s in wanted]
+    card.metrics["switches"] = [
+        {"to": MODE_NAMES[s.to_mode], "t_s": round(s.t, 3), "elevation_m": round(s.elevation, 4)}
+        for s in found]
+    card.figures.append(_switch_figure(run, modes, expected_rows))
+    to_swim = f"WATER_LEVEL - {TO_SWIM_BELOW_SURFACE:g}"
+    to_walk = f"WATER_LEVEL - {TO_WALK_BELOW_SURFACE:g}"
+
+    matched: dict[int, Switch | None] = {}
+    for want in wanted:
+        same = [s for s in found if s.to_mode == want.to_mode]
+        best = min(same, key=lambda s: abs(s.row - want.row), default=None)
+        ok = best is not None and abs(best.row - want.row) <= tol["switch_rows"]
+        matched[want.to_mode] = best if ok else None
+    if not found:
+        card.check("switch_elevation", False, Diagnostic(
+            "no_mode_transition",
+            f"In {run.name} the GPS elevation sinks from +0.05 m to -0.03 m and rises back to "
+            "+0.02 m, but the commands never change between walking and swimming "
+            f"(judged from the {feature}). Keep the given mode switch: SWIM when the "
+            f"elevation is below {to_swim}, WALK again when it is above {to_walk}, and "
+            "let locomotion choose the swimming or the walking expressions.",
+            measured={"switches": []},
+            expected={"switches": card.metrics["expected_switches"]}))
+    else:
+        wrong = len(found) != len(wanted) or any(m is None for m in matched.values())
+        card.check("switch_elevation", not wrong, Diagnostic(
+            "wrong_switch_elevation",
+            f"In {run.name} the commands switch "
+            + "; ".join(_switch_text(s) for s in found)
+            + ". Expected "
+            + "; ".join(_switch_text(s) for s in wanted)
+            + f": SWIM when the elevation falls below {to_swim}, WALK only when it rises "
+            f"above {to_walk} (the hysteresis keeps a robot bobbing at the surface from "
+            "switching back and forth). Keep the given thresholds.",
+            measured={"switches": card.metrics["switches"]},
+            expected={"switches": card.metrics["expected_switches"],
+                      "tolerance_rows": tol["switch_rows"]}))
+
+    # legs parked backward at the switch to swimming
+    into_swim = matched.get(SWIM)
+    if "swim_legs" in ctx.failed_prerequisites:
+        card.not_judged("legs_parked_at_switch",
+                        "The parked legs at the switch are not judged again here: swim_legs "
+                        "did not pass; fix that first.")
+    elif into_swim is None:
+        card.not_judged("legs_parked_at_switch",
+                        "No switch to swimming at the right elevation to look at the legs.")
+    else:
+        k = into_swim.row
+        rows = slice(k, min(k + PARKED_ROWS, rec.n))
+        legs = cmd[rows, 6:]
+        held = bool(np.all(parked_rows(cmd[:, 6:], tol["mode_feature_rad"])[rows]))
+        away = float(np.max(circular_distance(legs, 0.0))) if len(legs) else math.pi
+        card.metrics["legs_at_switch_rad"] = np.round(cmd[k, 6:], 4).tolist()
+        card.metrics["legs_at_switch_from_backward_rad"] = round(away, 4)
+        card.check("legs_parked_at_switch", held and away <= tol["park_angle_rad"], Diagnostic(
+            "legs_not_parked",
+            f"At the switch to swimming (t = {into_swim.t:.2f} s) the leg targets are "
+            f"{np.round(cmd[k, 6:], 3).tolist()} rad"
+            + ("" if held else ", and they do not stay put")
+            + f"; all four must be parked pointing backward (0 modulo 2*pi; up to "
+            f"{away:.2f} rad away): phase - fmod(phase, 2*pi), as the given switch does.",
+            measured={"legs_rad": np.round(cmd[k, 6:], 4).tolist(), "held": held,
+                      "from_backward_rad": round(away, 4)},
+            expected={"from_backward_rad": tol["park_angle_rad"]}))
+
+    # phase handed over to the walking legs at the switch back
+    into_walk = matched.get(WALK)
+    if "walk_legs" in ctx.failed_prerequisites:
+        card.not_judged("phase_handover",
+                        "The walking legs after the switch back are not judged again here: "
+                        "walk_legs did not pass; fix that first.")
+    elif into_walk is None:
+        card.not_judged("phase_handover",
+                        "No switch back to walking at the right elevation to look at the legs.")
+    else:
+        k = into_walk.row
+        # the leg carries on from where it is: it moves at most one control step of
+        # phase (the reference: exactly one; updating phase before the switch: none)
+        jump = float(cmd[k, 6] - cmd[k - 1, 6])
+        allowed = c.phase_step + tol["handover_jump_rad"]
+        card.metrics["handover_step_rad"] = round(jump, 4)
+        card.check("phase_handover", abs(jump) <= allowed, Diagnostic(
+            "no_phase_handover",
+            f"At the switch back to walking (t = {into_walk.t:.2f} s) target_angle[6] goes "
+            f"from {cmd[k - 1, 6]:.3f} to {cmd[k, 6]:.3f} rad: a jump of {jump:+.3f} rad "
+            f"where at most one control step of phase ({c.phase_step:.3f} rad) is expected, "
+            "so the leg motors spin to catch up. Keep phase = target_angle[6] in the given "
+            "switch and target_angle[6] = phase in the walking legs.",
+            measured={"step_rad": round(jump, 4)},
+            expected={"max_step_rad": round(allowed, 4)}))
+
+
+def _switch_figure(run: ScenarioRun, modes: np.ndarray, expected_rows: np.ndarray) -> Figure:
+    rec = run.recording
+    assert rec is not None
+    return Figure(
+        title=f"{run.name}: GPS elevation and the mode switch",
+        kind="timeseries",
+        panels=[
+            [Series("GPS elevation (scripted)", rec.t, rec.gps[:, 2], "other"),
+             Series("switch to SWIM below", rec.t, np.full(rec.n, -TO_SWIM_BELOW_SURFACE),
+                    "reference"),
+             Series("switch to WALK above", rec.t, np.full(rec.n, -TO_WALK_BELOW_SURFACE),
+                    "reference")],
+            [Series("mode of your commands (1 = swim)", rec.t, modes.astype(float), "student"),
+             Series("expected mode", rec.t, expected_rows.astype(float), "reference")],
+            [Series("target_angle[6] (yours)", rec.t, rec.commanded[:, 6], "student")],
+        ],
+        panel_titles=["elevation (m)", "mode", "motor_leg_1 target (rad)"],
+    )
+
+
+def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
+    """webots_world: down the slope, into the water, swimming on, no contact."""
+    tol = ctx.config.tolerances
     rec = run.recording
     assert rec is not None
     card.metrics["scenario"] = run.name
+    card.metrics["hold_body"] = run.scenario.hold_body
     swim = rec.mode == SWIM
     dist_total = float(np.linalg.norm(rec.base_pos[-1, :2] - rec.base_pos[0, :2]))
     card.metrics["displacement_m"] = round(dist_total, 3)
@@ -47,7 +229,8 @@ def grade(ctx: TaskContext) -> TaskResult:
         card.check("reached_water", False, Diagnostic(
             "never_reached_water" if dist_total >= 0.1 else "no_motion",
             f"The robot did not reach the water within {tol['reach_water_within_s']:g} s: it "
-            f"ended at x = {where[0]:.2f}, y = {where[1]:.2f} m, elevation {rec.gps[-1, 2]:+.3f} m "
+            f"ended at x = {where[0]:.2f}, y = {where[1]:.2f} m, "
+            f"elevation {rec.gps[-1, 2]:+.3f} m, "
             f"{dist_total:.2f} m from its start. Walking must carry it down the slope.",
             measured={"final_position": np.round(where, 3).tolist(),
                       "displacement_m": round(dist_total, 3)},
@@ -57,7 +240,7 @@ def grade(ctx: TaskContext) -> TaskResult:
         fig = path_figure(run)
         if fig is not None:
             card.figures.append(fig)
-        return card.result()
+        return
     k = int(np.argmax(swim))
     t_water = float(rec.t[k])
     card.metrics["reached_water_s"] = round(t_water, 3)
@@ -105,4 +288,3 @@ def grade(ctx: TaskContext) -> TaskResult:
     fig = path_figure(run)
     if fig is not None:
         card.figures.append(fig)
-    return card.result()

@@ -15,7 +15,7 @@ from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
 from grader.tasks.scoring import Scorecard, ending_result
-from grader.world.recording import MODE_NAMES, MOTOR_NAMES
+from grader.world.recording import MODE_NAMES, MOTOR_NAMES, WALK
 
 #: body joint limit (rad), as Webots reports it for motor_1..6; the template clamps to it
 BODY_LIMIT_RAD = 1.13446
@@ -24,8 +24,11 @@ DESCRIPTION = (
     "On the stand, with scripted eye readings, spine_offset (added to every body joint "
     "target_angle[0..5]) must be 0 when both eyes read 0.7 (nothing in sight), positive "
     "(turn right) with an obstacle on the left and negative with one on the right, at least "
-    "as large when the obstacle is nearer, and the same on all six joints. In swim_wall, "
-    "walk_wall and the walled pool the robot must turn away and never touch a wall. An "
+    "as large when the obstacle is nearer, and the same on all six joints. In swim_wall "
+    "and the walled pool (swim_pool) the robot must turn away and never touch a wall. "
+    "walk_wall is shown (path, contacts) but carries no points by default: walking with "
+    "the handout's C-shaped body is chaotic, so whether the robot meets the wall there is "
+    "chance; the avoidance law in walk mode is judged on the stand instead. An "
     "if-based (bang-bang) response gets an advisory note: the handout's hint is to do "
     "without if statements."
 )
@@ -203,33 +206,44 @@ def grade(ctx: TaskContext) -> TaskResult:
 
 
 def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
-    """Closed loop in walled worlds: the robot moves and never touches a wall."""
+    """Closed loop in walled worlds: the robot moves and never touches a wall.
+
+    Swimming worlds count for ``world_avoids_walls``; walking worlds for
+    ``walking_avoids_walls``, of weight 0 by default (advisory): with the handout's
+    walking body the walk is chaotic, so whether it meets the wall is chance.
+    """
     tol = ctx.config.tolerances
     for world in ctx.world_runs():
         rec = world.recording
         if rec is None or rec.n == 0:
             continue
+        walking = world.main_mode(ctx.settle_s) == WALK
+        component = "walking_avoids_walls" if walking else "world_avoids_walls"
+        why = (" Walking with the handout's C-shaped body is chaotic: where the robot gets "
+               "to in a walking world is partly chance, so the avoidance law in walk mode "
+               "is judged on the stand (bench_walk_eyes)." if walking else "")
         contacts = int(np.sum(rec.wall_contacts > 0))
         dist = float(np.linalg.norm(rec.base_pos[-1, :2] - rec.base_pos[0, :2]))
         card.metrics[f"{world.name}_wall_contact_steps"] = contacts
         card.metrics[f"{world.name}_distance_m"] = round(dist, 3)
         if dist < 0.2:
-            card.check("world_avoids_walls", False, Diagnostic(
+            card.check(component, False, Diagnostic(
                 "no_motion",
                 f"In {world.name} the robot hardly moved ({dist:.2f} m), so avoiding the walls "
-                "could not be shown: make it swim and walk first.",
+                "could not be shown" + (f".{why}" if walking else ": make it swim first."),
                 measured={"distance_m": round(dist, 3)}, expected={"min_distance_m": 0.2}))
         elif contacts > tol["max_wall_contacts"]:
             k = int(np.argmax(rec.wall_contacts > 0))
-            card.check("world_avoids_walls", False, Diagnostic(
+            card.check(component, False, Diagnostic(
                 "wall_contact",
                 f"In {world.name} the robot touched a wall at t = {rec.t[k]:.1f} s "
                 f"({contacts} control steps in contact); eyes then read eyeL_val = "
-                f"{rec.eyes[max(k - 1, 0), 0]:.2f}, eyeR_val = {rec.eyes[max(k - 1, 0), 1]:.2f}.",
+                f"{rec.eyes[max(k - 1, 0), 0]:.2f}, eyeR_val = {rec.eyes[max(k - 1, 0), 1]:.2f}."
+                + why,
                 measured={"wall_contact_steps": contacts, "first_contact_s": float(rec.t[k])},
                 expected={"max_wall_contact_steps": tol["max_wall_contacts"]}))
         else:
-            card.check("world_avoids_walls", True)
+            card.check(component, True)
         fig = path_figure(world)
         if fig is not None:
             card.figures.append(fig)

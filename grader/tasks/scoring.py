@@ -10,7 +10,7 @@ for what works.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from grader.tasks.context import TaskContext
@@ -37,13 +37,34 @@ class Scorecard:
     penalty: float = 0.0
 
     def check(self, name: str, passed: bool, diagnostic: Diagnostic | None = None) -> bool:
-        """Record component ``name`` (checked again, e.g. per world: all must pass)."""
+        """Record component ``name`` (checked again, e.g. per world: all must pass).
+
+        A component of weight 0 is advisory: it is reported (its diagnostic as "info",
+        saying it carries no points) but does not count toward the score or the status.
+        """
         if name not in self.ctx.config.weights:
             raise KeyError(f"task {self.ctx.config.id} has no component {name!r}")
         self.components[name] = self.components.get(name, True) and bool(passed)
         if not passed and diagnostic is not None:
+            if self.ctx.config.weights[name] <= 0:
+                diagnostic = replace(
+                    diagnostic, severity="info",
+                    message=diagnostic.message + f" Advisory: '{name}' carries no points "
+                    "(weight 0 in assignment.yaml).")
             self.diagnostics.append(diagnostic)
         return bool(passed)
+
+    def not_judged(self, name: str, reason: str) -> None:
+        """Leave component ``name`` out of this task's score, saying why (an info note).
+
+        Used when the behaviour it checks is already graded, and failed, in a
+        prerequisite task: one mistake costs points in the one task that checks it.
+        """
+        if name not in self.ctx.config.weights:
+            raise KeyError(f"task {self.ctx.config.id} has no component {name!r}")
+        self.metrics.setdefault("not_judged", {})[name] = reason
+        self.diagnostics.append(Diagnostic("not_judged", reason, severity="info",
+                                           measured={"component": name}))
 
     def add(self, diagnostic: Diagnostic) -> None:
         self.diagnostics.append(diagnostic)

@@ -71,5 +71,5 @@ while robot.step(CONTROL_STEP) != -1:
         target_angle += [parked_leg(phase)] * 4
     else:
         target_angle = [walk_body(phase, spine_offset)] * 6 + trot(phase)
-    for motor, angle, (low, high) in zip(motors, target_angle, limits):
+    for motor, angle, (low, high) in zip(motors, target_angle, limits, strict=True):
         motor.setPosition(clamp(angle, low, high))

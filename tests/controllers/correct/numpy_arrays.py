@@ -57,6 +57,6 @@ while robot.step(CONTROL_STEP) != -1:
         target[:6] = WALK_AMPL * np.sin(phase) + offset
         target[6:] = phase + leg_offsets
     sent = np.where(limited, np.clip(target, low, high), target)
-    for m, a in zip(motors, sent):
+    for m, a in zip(motors, sent, strict=True):
         m.setPosition(float(a))
 _ = math

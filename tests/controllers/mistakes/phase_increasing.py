@@ -1,4 +1,5 @@
-"""Mistake "phase_increasing": The phase update adds instead of subtracting: the swimming wave runs tail to head and the walking legs turn backward.
+"""Mistake "phase_increasing": The phase update adds instead of subtracting: the swimming wave
+runs tail to head and the walking legs turn backward.
 
 The reference solution with this one change (tests/tasks/test_mistakes.py).
 """

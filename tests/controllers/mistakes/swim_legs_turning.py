@@ -1,4 +1,5 @@
-"""Mistake "swim_legs_turning": The swimming legs follow phase: they turn continuously instead of being parked.
+"""Mistake "swim_legs_turning": The swimming legs follow phase: they turn continuously instead
+of being parked.
 
 The reference solution with this one change (tests/tasks/test_mistakes.py).
 """

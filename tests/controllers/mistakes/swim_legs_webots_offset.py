@@ -1,4 +1,5 @@
-"""Mistake "swim_legs_webots_offset": The swimming legs copy the Webots sample's -pi/2 (its leg 0 points down): parked pointing down, not backward.
+"""Mistake "swim_legs_webots_offset": The swimming legs copy the Webots sample's -pi/2 (its leg
+0 points down): parked pointing down, not backward.
 
 The reference solution with this one change (tests/tasks/test_mistakes.py).
 """

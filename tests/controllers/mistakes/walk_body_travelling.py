@@ -1,4 +1,5 @@
-"""Mistake "walk_body_travelling": The walking body uses the swimming travelling wave instead of a standing wave.
+"""Mistake "walk_body_travelling": The walking body uses the swimming travelling wave instead
+of a standing wave.
 
 The reference solution with this one change (tests/tasks/test_mistakes.py).
 """

@@ -1,4 +1,5 @@
-"""Mistake "walk_legs_swinging": The walking legs swing back and forth (sin(phase)) instead of turning.
+"""Mistake "walk_legs_swinging": The walking legs swing back and forth (sin(phase)) instead of
+turning.
 
 The reference solution with this one change (tests/tasks/test_mistakes.py).
 """

@@ -1,4 +1,5 @@
-"""Mistake "wave_minus_phase": The swimming wave subtracts phase: sin(2*pi*i/L - phase) runs tail to head.
+"""Mistake "wave_minus_phase": The swimming wave subtracts phase: sin(2*pi*i/L - phase) runs
+tail to head.
 
 The reference solution with this one change (tests/tasks/test_mistakes.py).
 """
