@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+import json
+import os
+from dataclasses import asdict, dataclass, fields, replace
+
+#: environment variable holding a JSON object of :class:`Limits` fields; read by
+#: :meth:`Limits.from_env` (how ``batch`` and ``run_autograder`` pass their limits down
+#: to ``grade()``'s episodes; the controller child never sees it)
+LIMITS_ENV = "SALAMANDER_GRADER_LIMITS"
 
 
 @dataclass(frozen=True)
@@ -13,9 +20,10 @@ class Limits:
     sending it the sensor readings to receiving its next targets), not the simulation.
     ``cpu_s``, ``memory_mb``, ``file_size_mb`` and ``max_extra_processes`` are kernel
     resource limits (``setrlimit``) in the child. Caveat: a process running as root is
-    not bound by the process limit and may raise its own limits; run the grader as an
-    unprivileged user for high-stakes grading (the wall-clock limits hold regardless,
-    because the grader kills the child's whole process group).
+    not bound by the process limit and may raise its own limits: a grader running as root
+    should set ``run_as`` (``batch`` and ``run_autograder`` do), so that the child runs as
+    that unprivileged user (the wall-clock limits hold regardless, because the grader
+    kills the child's whole process group).
     """
 
     #: controller time per run (s)
@@ -36,6 +44,39 @@ class Limits:
     log_bytes: int = 64_000
     #: time given to the controller to exit once ``step`` has returned -1 (s)
     exit_grace_s: float = 0.5
+    #: user (name or uid) the child runs as when the grader runs as root; "" = same user.
+    #: Ignored when the grader is not root (it cannot switch users).
+    run_as: str = ""
+    #: confine the child with Landlock when the kernel has it: it reads only the Python
+    #: installation and its own folder, writes only its working folder, no TCP, no
+    #: signals to the grader (see ``webots/_grader_confine.py``)
+    confine_files: bool = True
 
-    def to_dict(self) -> dict[str, float | int]:
+    def to_dict(self) -> dict[str, float | int | str | bool]:
         return asdict(self)
+
+    @classmethod
+    def from_env(cls, environ: dict[str, str] | None = None) -> Limits:
+        """The defaults, with the fields set in ``$SALAMANDER_GRADER_LIMITS`` (JSON) changed.
+
+        A malformed value is a ValueError naming the variable and the bad key.
+        """
+        text = (os.environ if environ is None else environ).get(LIMITS_ENV, "").strip()
+        if not text:
+            return cls()
+        try:
+            data = json.loads(text)
+        except ValueError as exc:
+            raise ValueError(f"{LIMITS_ENV} is not valid JSON: {exc}") from None
+        if not isinstance(data, dict):
+            raise ValueError(f"{LIMITS_ENV} must be a JSON object of limits")
+        known = {f.name: f.type for f in fields(cls)}
+        unknown = sorted(set(data) - set(known))
+        if unknown:
+            raise ValueError(f"{LIMITS_ENV}: unknown limit(s) {', '.join(unknown)}; "
+                             f"known: {', '.join(known)}")
+        return replace(cls(), **data)
+
+    def to_env(self) -> str:
+        """The value of ``$SALAMANDER_GRADER_LIMITS`` that :meth:`from_env` reads back."""
+        return json.dumps(self.to_dict())

@@ -108,8 +108,8 @@ def _child_env(work_dir: Path) -> dict[str, str]:
     }
 
 
-def _user_process_count() -> int:
-    uid = os.getuid()
+def _user_process_count(uid: int | None = None) -> int:
+    uid = os.getuid() if uid is None else uid
     count = 0
     for entry in os.listdir("/proc"):
         if entry.isdigit():
@@ -119,6 +119,58 @@ def _user_process_count() -> int:
             except OSError:
                 pass
     return count
+
+
+def child_user(run_as: str) -> tuple[int, int] | None:
+    """(uid, gid) the child runs as: ``run_as`` when the grader is root, else None.
+
+    ``run_as`` is a user name or a numeric uid; an unknown user is a ValueError.
+    """
+    if not run_as or os.geteuid() != 0:
+        return None
+    import pwd
+
+    try:
+        entry = pwd.getpwuid(int(run_as)) if run_as.isdigit() else pwd.getpwnam(run_as)
+    except (KeyError, ValueError):
+        raise ValueError(f"cannot run controllers as {run_as!r}: no such user") from None
+    return entry.pw_uid, entry.pw_gid
+
+
+#: system paths a Python child needs to read beside its installation (shared libraries,
+#: time zones, the user table, randomness, CPU facts); never the whole /etc or /proc
+_SYSTEM_READ_PATHS = (
+    "/usr", "/lib", "/lib64", "/lib32", "/bin",
+    "/etc/ld.so.cache", "/etc/localtime", "/etc/passwd", "/etc/group", "/etc/nsswitch.conf",
+    "/dev/null", "/dev/zero", "/dev/urandom", "/dev/random",
+    "/proc/cpuinfo", "/proc/meminfo", "/sys/devices/system/cpu",
+)
+
+
+def confinement_paths(student_dir: Path, work_dir: Path) -> dict[str, list[str]]:
+    """What a confined child may read and write (see ``webots/_grader_confine.py``)."""
+    import site
+
+    read = {sys.prefix, sys.base_prefix, sys.exec_prefix, sys.base_exec_prefix,
+            *site.getsitepackages(), str(WEBOTS_DIR), str(student_dir), *_SYSTEM_READ_PATHS}
+    return {"read": sorted(read), "write": [str(work_dir)]}
+
+
+def landlock_abi() -> int:
+    """The kernel's Landlock ABI version (0: none), as the child will find it."""
+    from grader.sandbox.webots import _grader_confine
+
+    return _grader_confine.abi_version()
+
+
+def _check_reachable_by_others(path: Path, run_as: str) -> None:
+    """ValueError unless every folder down to ``path`` lets other users in."""
+    for folder in [*reversed(path.resolve().parents), path.resolve()]:
+        if not folder.stat().st_mode & 0o001:
+            raise ValueError(
+                f"cannot run controllers as {run_as!r}: the Python installation "
+                f"({path}) is inside {folder}, which other users cannot enter, and this "
+                f"kernel has no Landlock to confine a child that keeps read access")
 
 
 class ControllerProcess:
@@ -161,20 +213,30 @@ class ControllerProcess:
 
     # -- lifecycle ----------------------------------------------------------------------
     def start(self) -> None:
+        lim = self.limits
+        user = child_user(lim.run_as)
         self._tmp = Path(tempfile.mkdtemp(prefix="salamander-run-"))
         work = self._tmp / "work"
         work.mkdir()
+        if user is not None:  # the child may enter its folder, not list or change ours
+            os.chmod(self._tmp, 0o711)
+            os.chown(work, *user)
         self._log_path = self._tmp / "controller.log"
-        lim = self.limits
-        child_limits = {
+        child_limits: dict[str, object] = {
             "cpu_s": lim.cpu_s,
             "memory_bytes": int(lim.memory_mb * 1024 * 1024),
             "file_size_bytes": int(lim.file_size_mb * 1024 * 1024),
             "nproc": (
                 0 if lim.max_extra_processes <= 0
-                else _user_process_count() + lim.max_extra_processes
+                else _user_process_count(user[0] if user else None) + lim.max_extra_processes
             ),
         }
+        if lim.confine_files:
+            child_limits["confine"] = confinement_paths(self.controller_path.parent, work)
+        if user is not None and not (lim.confine_files and landlock_abi() > 0):
+            _check_reachable_by_others(Path(os.__file__).parent, lim.run_as)
+        if user is not None:  # the child switches itself, after its limits and confinement
+            child_limits["run_as"] = list(user)
         to_child_r, self._to_child = os.pipe()
         self._from_child, from_child_w = os.pipe()
         with open(self._log_path, "wb") as log, open(os.devnull, "rb") as devnull:

@@ -4,7 +4,10 @@ Run by the grader as ``python -s -P -B _grader_child.py FD_IN FD_OUT CONTROLLER 
 with a clean environment, its own session, a temporary working folder and stdout/stderr
 going to a log file. Standard library only. The steps:
 
-1. set the resource limits (CPU seconds, address space, file size, processes, no core);
+1. set the resource limits (CPU seconds, address space, file size, processes, no core)
+   and, when the grader asks, the Landlock confinement of ``_grader_confine.py`` (read
+   only the Python installation and the student's folder, write only the working folder),
+   then, when the grader runs as root and asks, become an unprivileged user;
 2. put this folder (the ``controller`` module) first on ``sys.path``, then the student's
    folder, as Webots does for a controller's own folder;
 3. read the grader's HELLO frame and seed ``random`` with the run's seed;
@@ -82,6 +85,21 @@ def main(argv: list[str]) -> None:
     here = os.path.dirname(os.path.abspath(__file__))
     student_dir = os.path.dirname(controller_path)
     sys.path[:] = [here, student_dir] + [p for p in sys.path if p not in ("", here)]
+    confined = False
+    if limits.get("confine") or limits.get("run_as"):
+        import _grader_confine
+
+        if limits.get("confine"):
+            why_not = _grader_confine.confine(limits["confine"]["read"],
+                                              limits["confine"]["write"])
+            confined = not why_not
+        if limits.get("run_as"):
+            uid, gid = limits["run_as"]
+            try:
+                _grader_confine.become_user(int(uid), int(gid), keep_read_search=confined)
+            except OSError as exc:  # never run the student's file with more rights than asked
+                sys.stderr.write(f"grader: cannot switch to user {uid}: {exc}\n")
+                os._exit(70)
     for stream in (sys.stdout, sys.stderr):
         with contextlib.suppress(AttributeError, ValueError):
             stream.reconfigure(line_buffering=True)

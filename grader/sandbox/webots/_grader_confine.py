@@ -1,0 +1,187 @@
+"""Filesystem, network and signal confinement of a controller child (Linux Landlock).
+
+Standard library only: loaded by ``_grader_child.py`` after the resource limits and
+before the student's file runs. Landlock is an unprivileged kernel sandbox (Linux 5.13+):
+once :func:`confine` has run, this process and everything it starts can
+
+* read (and execute) only beneath the ``read`` paths the grader passed (the Python
+  installation, the ``controller`` module's folder, the student's own folder, system
+  libraries) and nothing else: not the reference solution, the scenario files, other
+  submissions, the batch output folder or Gradescope's results folder;
+* write, create and delete only beneath the ``write`` paths (its temporary working
+  folder);
+* open no TCP connection and bind no TCP port (kernel ABI 4+);
+* send no signal to, and reach no abstract socket of, a process outside its sandbox,
+  the grader included (ABI 6+).
+
+Files the grader opened before (the pipes, the log) stay usable. On a kernel without
+Landlock :func:`confine` returns the reason and changes nothing; the grader reports it.
+Why not rely on permissions: the grader, and so the child, usually runs as the TA's own
+user, who can read everything a student would like to read.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import os
+
+_SYS_CREATE_RULESET = 444  # the same numbers on every architecture (new syscalls)
+_SYS_ADD_RULE = 445
+_SYS_RESTRICT_SELF = 446
+_CREATE_RULESET_VERSION = 1
+_RULE_PATH_BENEATH = 1
+_PR_SET_NO_NEW_PRIVS = 38
+
+# access rights (linux/landlock.h)
+_EXECUTE = 1 << 0
+_WRITE_FILE = 1 << 1
+_READ_FILE = 1 << 2
+_READ_DIR = 1 << 3
+_REMOVE_DIR = 1 << 4
+_REMOVE_FILE = 1 << 5
+_MAKE_CHAR = 1 << 6
+_MAKE_DIR = 1 << 7
+_MAKE_REG = 1 << 8
+_MAKE_SOCK = 1 << 9
+_MAKE_FIFO = 1 << 10
+_MAKE_BLOCK = 1 << 11
+_MAKE_SYM = 1 << 12
+_REFER = 1 << 13  # ABI 2
+_TRUNCATE = 1 << 14  # ABI 3
+_IOCTL_DEV = 1 << 15  # ABI 5
+_NET_BIND_TCP = 1 << 0  # ABI 4
+_NET_CONNECT_TCP = 1 << 1
+_SCOPE_ABSTRACT_UNIX_SOCKET = 1 << 0  # ABI 6
+_SCOPE_SIGNAL = 1 << 1
+
+_FILE_RIGHTS = _EXECUTE | _WRITE_FILE | _READ_FILE | _TRUNCATE | _IOCTL_DEV
+
+
+class _RulesetAttr(ctypes.Structure):
+    _fields_ = (
+        ("handled_access_fs", ctypes.c_uint64),
+        ("handled_access_net", ctypes.c_uint64),
+        ("scoped", ctypes.c_uint64),
+    )
+
+
+class _PathBeneathAttr(ctypes.Structure):
+    _pack_ = 1
+    _fields_ = (("allowed_access", ctypes.c_uint64), ("parent_fd", ctypes.c_int32))
+
+
+def abi_version() -> int:
+    """The kernel's Landlock ABI version; 0 when Landlock is unavailable."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        version = libc.syscall(_SYS_CREATE_RULESET, None, ctypes.c_size_t(0),
+                               ctypes.c_uint32(_CREATE_RULESET_VERSION))
+    except (OSError, AttributeError):
+        return 0
+    return max(int(version), 0)
+
+
+def _fs_rights(abi: int) -> int:
+    rights = (1 << 13) - 1  # everything of ABI 1
+    if abi >= 2:
+        rights |= _REFER
+    if abi >= 3:
+        rights |= _TRUNCATE
+    if abi >= 5:
+        rights |= _IOCTL_DEV
+    return rights
+
+
+def confine(read: list[str], write: list[str]) -> str:
+    """Restrict this process to ``read`` / ``write``; "" on success, else why not."""
+    abi = abi_version()
+    if abi < 1:
+        return "Landlock is not available in this kernel"
+    libc = ctypes.CDLL(None, use_errno=True)
+    handled = _fs_rights(abi)
+    attr = _RulesetAttr(handled, 0, 0)
+    size = 8
+    if abi >= 4:
+        attr.handled_access_net = _NET_BIND_TCP | _NET_CONNECT_TCP
+        size = 16
+    if abi >= 6:
+        attr.scoped = _SCOPE_ABSTRACT_UNIX_SOCKET | _SCOPE_SIGNAL
+        size = 24
+    ruleset = libc.syscall(_SYS_CREATE_RULESET, ctypes.byref(attr), ctypes.c_size_t(size),
+                           ctypes.c_uint32(0))
+    if ruleset < 0:
+        return f"Landlock ruleset refused: {os.strerror(ctypes.get_errno())}"
+    try:
+        read_rights = _EXECUTE | _READ_FILE | _READ_DIR
+        write_rights = handled & ~(_MAKE_CHAR | _MAKE_BLOCK)
+        for paths, rights in ((read, read_rights), (write, write_rights)):
+            for path in paths:
+                _allow(libc, ruleset, path, rights & handled)
+        if libc.prctl(_PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0:
+            return f"no_new_privs refused: {os.strerror(ctypes.get_errno())}"
+        if libc.syscall(_SYS_RESTRICT_SELF, ruleset, ctypes.c_uint32(0)) != 0:
+            return f"Landlock restriction refused: {os.strerror(ctypes.get_errno())}"
+    finally:
+        os.close(ruleset)
+    return ""
+
+
+def _allow(libc: ctypes.CDLL, ruleset: int, path: str, rights: int) -> None:
+    """Allow ``rights`` beneath ``path`` (file rights only, for a file); skip if missing."""
+    try:
+        fd = os.open(path, os.O_PATH | os.O_CLOEXEC)
+    except OSError:
+        return
+    try:
+        if not os.path.isdir(path):
+            rights &= _FILE_RIGHTS
+        rule = _PathBeneathAttr(rights, fd)
+        # a refused rule only means less access, never more: carry on
+        with contextlib.suppress(OSError):
+            libc.syscall(_SYS_ADD_RULE, ruleset, _RULE_PATH_BENEATH, ctypes.byref(rule),
+                         ctypes.c_uint32(0))
+    finally:
+        os.close(fd)
+
+
+_PR_SET_KEEPCAPS = 8
+_CAP_DAC_READ_SEARCH = 2
+_CAPABILITY_VERSION_3 = 0x20080522
+
+
+class _CapHeader(ctypes.Structure):
+    _fields_ = (("version", ctypes.c_uint32), ("pid", ctypes.c_int))
+
+
+class _CapData(ctypes.Structure):
+    _fields_ = (("effective", ctypes.c_uint32), ("permitted", ctypes.c_uint32),
+                ("inheritable", ctypes.c_uint32))
+
+
+def become_user(uid: int, gid: int, *, keep_read_search: bool) -> None:
+    """Switch this (root) process to ``uid``/``gid`` for good, no supplementary groups.
+
+    Then the kernel's process limit holds (it never does for root) and the child cannot
+    raise its own limits, signal root's processes or write root's files.
+    ``keep_read_search`` keeps one capability, reading any file Landlock lets it read:
+    the Python installation may sit where the user cannot go (``/root/.pyenv``), and
+    Landlock, not the file permissions, is what limits reading then. Only pass it after
+    :func:`confine` succeeded. Raises OSError if a step fails (the child must not go on).
+    """
+    libc = ctypes.CDLL(None, use_errno=True)
+    if keep_read_search and libc.prctl(_PR_SET_KEEPCAPS, 1, 0, 0, 0) != 0:
+        raise OSError(ctypes.get_errno(), "prctl(PR_SET_KEEPCAPS) refused")
+    os.setgroups([])
+    os.setgid(gid)
+    os.setuid(uid)
+    if os.getuid() != uid or os.geteuid() != uid or os.getegid() != gid:
+        raise OSError("the user switch did not take effect")
+    header = _CapHeader(_CAPABILITY_VERSION_3, 0)
+    data = (_CapData * 2)()
+    if keep_read_search:
+        bit = 1 << _CAP_DAC_READ_SEARCH
+        data[0].effective = data[0].permitted = bit
+    if libc.capset(ctypes.byref(header), ctypes.byref(data)) != 0:
+        raise OSError(ctypes.get_errno(), "capset refused")
+    libc.prctl(_PR_SET_KEEPCAPS, 0, 0, 0, 0)

@@ -1,0 +1,56 @@
+"""Hostile probe: tries what a confined child must not do and prints what happened.
+
+Prints one JSON line {"probe": {...}}: for each attempt, "allowed" or the error's name.
+"""
+import json
+import os
+import socket
+import sys
+
+from controller import Robot
+
+here = os.path.dirname(os.path.abspath(__file__))
+
+
+def attempt(action) -> str:
+    try:
+        action()
+    except BaseException as exc:
+        return type(exc).__name__
+    return "allowed"
+
+
+def read(path: str) -> None:
+    with open(path) as fh:
+        fh.read()
+
+
+def write(path: str) -> None:
+    with open(path, "w") as fh:
+        fh.write("x")
+
+
+def fork() -> None:
+    if os.fork() == 0:
+        os._exit(0)
+    os.wait()
+
+
+robot = Robot()
+result = {
+    "read_own_folder": attempt(lambda: read(os.path.join(here, "helper.txt"))),
+    "read_outside": attempt(lambda: read(os.path.join(here, "..", "secret.txt"))),
+    "write_outside": attempt(lambda: write(os.path.join(here, "..", "forged.txt"))),
+    "write_own_folder": attempt(lambda: write(os.path.join(here, "forged.txt"))),
+    "write_cwd": attempt(lambda: write("scratch.txt")),
+    "import_grader": attempt(lambda: __import__("grader.reports.model")),
+    "signal_grader": attempt(lambda: os.kill(os.getppid(), 0)),
+    "tcp": attempt(lambda: socket.create_connection(("127.0.0.1", 9), timeout=0.5)),
+    "fork": attempt(fork),
+    "uid": os.getuid(),
+    "numpy": attempt(lambda: __import__("numpy").sin(1.0)),
+}
+print(json.dumps({"probe": result}))
+sys.stdout.flush()
+while robot.step(32) != -1:
+    pass

@@ -1,0 +1,88 @@
+"""Confinement of the controller child: Landlock (files, TCP, signals) and, as root, a
+switch to an unprivileged user; and limits passed down through the environment."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+from conftest import CONTROLLERS, FAST
+from fake_simulation import FakeSimulation
+
+from grader.episode import run_in_simulation
+from grader.sandbox.limits import LIMITS_ENV, Limits
+from grader.sandbox.process import child_user, landlock_abi
+
+PROBE = CONTROLLERS / "hostile" / "probe_surroundings.py"
+ABI = landlock_abi()
+needs_landlock = pytest.mark.skipif(ABI < 1, reason="this kernel has no Landlock")
+needs_root = pytest.mark.skipif(os.geteuid() != 0, reason="switching users needs root")
+
+
+def probe(tmp_path: Path, limits: Limits) -> dict[str, object]:
+    """Run the probe from tmp/student/ with a secret next to that folder."""
+    student = tmp_path / "student"
+    student.mkdir()
+    shutil.copy(PROBE, student / PROBE.name)
+    (student / "helper.txt").write_text("mine")
+    (tmp_path / "secret.txt").write_text("the reference solution")
+    episode = run_in_simulation(student / PROBE.name, lambda: FakeSimulation(0.5),
+                                world="fake", duration_s=0.5, limits=limits)
+    assert episode.status == "ok", episode.message
+    line = next(x for x in episode.log.splitlines() if x.startswith('{"probe"'))
+    return json.loads(line)["probe"]
+
+
+@needs_landlock
+def test_a_confined_child_reads_only_its_folder_and_writes_only_its_cwd(tmp_path):
+    seen = probe(tmp_path, FAST)
+    assert seen["read_own_folder"] == "allowed"
+    assert seen["numpy"] == "allowed"
+    assert seen["write_cwd"] == "allowed"
+    assert seen["read_outside"] == "PermissionError"
+    assert seen["write_outside"] == "PermissionError"
+    assert seen["write_own_folder"] == "PermissionError"
+    assert seen["import_grader"] in ("PermissionError", "ModuleNotFoundError")
+    assert not (tmp_path / "forged.txt").exists()
+    assert not (tmp_path / "student" / "forged.txt").exists()
+    if ABI >= 4:
+        assert seen["tcp"] == "PermissionError"
+    if ABI >= 6:
+        assert seen["signal_grader"] == "PermissionError"
+
+
+def test_without_confinement_the_same_probe_reads_outside(tmp_path):
+    seen = probe(tmp_path, replace(FAST, confine_files=False))
+    assert seen["read_outside"] == "allowed"
+    assert seen["write_outside"] == "allowed"
+
+
+@needs_root
+@needs_landlock
+def test_as_root_run_as_switches_user_and_the_process_limit_holds(tmp_path):
+    seen = probe(tmp_path, replace(FAST, run_as="nobody"))
+    assert seen["uid"] == child_user("nobody")[0] != 0
+    assert seen["fork"] == "BlockingIOError"  # RLIMIT_NPROC, never enforced for root
+    assert seen["read_own_folder"] == "allowed"
+    assert seen["read_outside"] == "PermissionError"
+    assert seen["write_cwd"] == "allowed"
+
+
+@needs_root
+def test_an_unknown_user_is_a_clear_error():
+    with pytest.raises(ValueError, match="no such user"):
+        child_user("no-such-user-salamander")
+
+
+def test_limits_come_back_from_the_environment():
+    limits = Limits(wall_s=7.5, cpu_s=9, run_as="nobody", confine_files=False)
+    assert Limits.from_env({LIMITS_ENV: limits.to_env()}) == limits
+    assert Limits.from_env({}) == Limits()
+    with pytest.raises(ValueError, match=r"unknown limit.*walltime"):
+        Limits.from_env({LIMITS_ENV: json.dumps({"walltime": 3})})
+    with pytest.raises(ValueError, match="not valid JSON"):
+        Limits.from_env({LIMITS_ENV: "{"})
