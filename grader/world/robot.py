@@ -102,10 +102,6 @@ class SalamanderBody:
         pos, quat = pb.getBasePositionAndOrientation(self.id, physicsClientId=self.client)
         return pb.multiplyTransforms(pos, quat, *self._to_head)
 
-    def head_to_base_inertial(self, point: tuple[float, float, float]) -> tuple[float, ...]:
-        """A point given in the head frame, expressed in PyBullet's base (inertial) frame."""
-        inv_pos, inv_orn = pb.invertTransform(*self._to_head)
-        return pb.multiplyTransforms(inv_pos, inv_orn, point, (0, 0, 0, 1))[0]
 
     def drive(self, targets: np.ndarray) -> None:
         """Command the 10 motors toward ``targets`` (already clamped) for the next step."""

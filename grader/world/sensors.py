@@ -68,33 +68,35 @@ def _ray_offsets() -> np.ndarray:
 class Eyes:
     """Both distance sensors; :meth:`read` returns (left, right) in metres."""
 
-    def __init__(self, client: int, robot_id: int,
-                 to_base: Callable[[tuple[float, float, float]], tuple[float, ...]]) -> None:
-        """``to_base`` maps a point of the head frame into PyBullet's base frame."""
+    def __init__(self, client: int) -> None:
         self.client = client
-        self.robot_id = robot_id
         offsets = _ray_offsets()
         weights = np.exp(-((offsets / (EYE_APERTURE * EYE_GAUSSIAN_WIDTH)) ** 2))
-        self._weights = weights / weights.sum()
+        self._weights = (weights / weights.sum()).tolist()
         starts, ends = [], []
         for _name, pos, yaw in EYES:
-            # rays are given in the root's inertial frame, PyBullet's frame for
-            # parentObjectUniqueId, and PyBullet moves them with the head
-            origin = np.asarray(pos)
             for off in offsets:
                 a = yaw + off
-                end = origin + EYE_RANGE * np.array([math.cos(a), math.sin(a), 0.0])
-                starts.append(to_base(tuple(origin)))
-                ends.append(to_base(tuple(end)))
-        self._starts = starts
-        self._ends = ends
+                starts.append(pos)
+                ends.append((pos[0] + EYE_RANGE * math.cos(a),
+                             pos[1] + EYE_RANGE * math.sin(a), pos[2]))
+        #: ray ends in the head frame, as rows of one (3, 24) matrix: starts then ends
+        self._local = np.array(starts + ends).T
 
-    def read(self) -> tuple[float, float]:
-        hits = pb.rayTestBatch(
-            self._starts, self._ends, parentObjectUniqueId=self.robot_id, parentLinkIndex=-1,
-            collisionFilterMask=ENVIRONMENT_GROUP, physicsClientId=self.client,
-        )
-        frac = np.array([h[2] if h[0] >= 0 else 1.0 for h in hits]).reshape(2, EYE_RAYS)
-        dist = frac * EYE_RANGE
-        left, right = dist @ self._weights
-        return float(left), float(right)
+    def read(self, head_pos: np.ndarray, head_rot: np.ndarray) -> tuple[float, float]:
+        """Cast the rays from the head at ``head_pos`` with rotation matrix ``head_rot``.
+
+        The rays are moved into the world here (one small matrix product) rather than
+        by PyBullet's ``parentObjectUniqueId``, which costs three times as much.
+        """
+        world = (head_rot @ self._local).T + head_pos
+        n = len(world) // 2
+        points = world.tolist()
+        hits = pb.rayTestBatch(points[:n], points[n:], collisionFilterMask=ENVIRONMENT_GROUP,
+                               physicsClientId=self.client)
+        w = self._weights
+        k = EYE_RAYS
+        dist = [EYE_RANGE * (h[2] if h[0] >= 0 else 1.0) for h in hits]
+        left = sum(wi * d for wi, d in zip(w, dist[:k], strict=True))
+        right = sum(wi * d for wi, d in zip(w, dist[k:], strict=True))
+        return left, right

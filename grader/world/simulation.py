@@ -22,7 +22,7 @@ from grader.world.recording import N_MOTORS, WALK, Recording
 from grader.world.replay import GifRecorder, ReplayOptions
 from grader.world.robot import MOTOR_LIMITS, SalamanderBody, clamp_to_limits
 from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
-from grader.world.water import Water, quat_to_matrix
+from grader.world.water import Water
 from grader.world.worlds import WorldSpec, get_world
 
 PHYSICS_STEP = 0.004
@@ -94,7 +94,7 @@ class Simulation:
         rid = self.robot.id
         for link in self.robot.all_links:
             pb.setCollisionFilterGroupMask(rid, link, ROBOT_GROUP, 0xFFFF, physicsClientId=c)
-        self.eyes = Eyes(c, rid, self.robot.head_to_base_inertial)
+        self.eyes = Eyes(c)
         self.water = (Water(c, rid, self.robot.link_index, self.robot.base_inertial,
                             self.spec.fluid)
                       if self.spec.fluid is not None else None)
@@ -105,6 +105,7 @@ class Simulation:
         self._spine_rows = [children.index(i) for i in self.robot.spine_links if i >= 0]
         self._masses = np.array([pb.getDynamicsInfo(rid, i, physicsClientId=c)[0]
                                  for i in self.robot.all_links])
+        self._mass_share = self._masses / self._masses.sum()
         rec = Recording(capacity=self.n_steps)
         rec.control_step_s = CONTROL_STEP
         rec.world = self.spec.name
@@ -155,8 +156,9 @@ class Simulation:
                 self.water.apply()
             pb.stepSimulation(physicsClientId=c)
         self.time = (self._k + 1) * CONTROL_STEP
-        readings = self._read_sensors()
-        self._record(commanded, applied, readings)
+        head, quat = self._head_frame()
+        readings = self._read_sensors(head, quat)
+        self._record(commanded, applied, readings, head, quat)
         self._k += 1
         return readings
 
@@ -164,29 +166,34 @@ class Simulation:
         pos, quat = self.robot.head_frame()
         return np.array(pos), np.array(quat)
 
-    def _read_sensors(self) -> SensorReadings:
-        head, _ = self._head_frame()
+    def _head_rotation(self, quat: np.ndarray) -> np.ndarray:
+        return np.array(pb.getMatrixFromQuaternion(quat.tolist())).reshape(3, 3)
+
+    def _read_sensors(self, head: np.ndarray | None = None,
+                      quat: np.ndarray | None = None) -> SensorReadings:
+        if head is None or quat is None:
+            head, quat = self._head_frame()
         script = self.sensor_script
         if script is not None and script.eyes is not None:
             left, right = script.eyes(self.time)
         else:
-            left, right = self.eyes.read()
+            left, right = self.eyes.read(head, self._head_rotation(quat))
         if script is not None and script.gps is not None:
             gps = tuple(float(v) for v in script.gps(self.time))
         else:
             gps = (float(head[0]), float(head[1]), float(head[2]))
         return SensorReadings(self.time, float(left), float(right), gps)  # type: ignore[arg-type]
 
-    def _record(self, commanded: np.ndarray, applied: np.ndarray,
-                readings: SensorReadings) -> None:
+    def _record(self, commanded: np.ndarray, applied: np.ndarray, readings: SensorReadings,
+                head: np.ndarray, quat: np.ndarray) -> None:
         rec, k, c, rid = self.recording, self._k, self.client, self.robot.id
-        head, quat = self._head_frame()
         lin, ang = pb.getBaseVelocity(rid, physicsClientId=c)
         all_states = pb.getLinkStates(rid, self._children, computeForwardKinematics=1,
                                       physicsClientId=c)
         states = [all_states[i] for i in self._spine_rows]
         base_com, _ = pb.getBasePositionAndOrientation(rid, physicsClientId=c)
         coms = np.array([base_com, *[s[0] for s in all_states]])
+        quats = np.array([quat, *[s[5] for s in states]])
         rec.t[k] = self.time
         rec.commanded[k] = commanded
         rec.applied[k] = applied
@@ -195,11 +202,11 @@ class Simulation:
         rec.base_quat[k] = quat
         rec.base_lin_vel[k] = lin
         rec.base_ang_vel[k] = ang
-        rec.com_pos[k] = self._masses @ coms / self._masses.sum()
-        quats = np.array([quat, *[s[5] for s in states]])
+        rec.com_pos[k] = self._mass_share @ coms
         rec.spine[k, 0] = head
         rec.spine[k, 1:] = [s[4] for s in states]
-        rec.spine_up_z[k] = quat_to_matrix(quats)[:, 2, 2]
+        # z of each body's up axis: the (2, 2) entry of its rotation matrix
+        rec.spine_up_z[k] = 1.0 - 2.0 * (quats[:, 0] ** 2 + quats[:, 1] ** 2)
         rec.eyes[k] = (readings.ds_left, readings.ds_right)
         rec.gps[k] = readings.gps
         rec.mode[k] = self.mode_rule.update(readings.gps[2])

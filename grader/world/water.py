@@ -120,22 +120,6 @@ def build_elements(link_index: dict[str, int]) -> HydroElements:
     )
 
 
-def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    """(N, 4) quaternions (x, y, z, w) to (N, 3, 3) rotation matrices."""
-    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-    out = np.empty((q.shape[0], 3, 3))
-    out[:, 0, 0] = 1 - 2 * (y * y + z * z)
-    out[:, 0, 1] = 2 * (x * y - z * w)
-    out[:, 0, 2] = 2 * (x * z + y * w)
-    out[:, 1, 0] = 2 * (x * y + z * w)
-    out[:, 1, 1] = 1 - 2 * (x * x + z * z)
-    out[:, 1, 2] = 2 * (y * z - x * w)
-    out[:, 2, 0] = 2 * (x * z - y * w)
-    out[:, 2, 1] = 2 * (y * z + x * w)
-    out[:, 2, 2] = 1 - 2 * (x * x + y * y)
-    return out
-
-
 class Water:
     """Applies the water's forces to one robot before each physics step.
 
@@ -184,10 +168,8 @@ class Water:
         self._base_to_head = pb.invertTransform(*base_inertial)
         self._has_torque_list = (el.viscous > 0.0).tolist()
         self._tick = -1
-        self._wet: list[int] = []
-        self._forces: list[list[float]] = []
-        self._torques: list[list[float]] = []
-        self._centres: list[list[float]] = []
+        self._force_calls: list[tuple[int, list[float], list[float]]] = []
+        self._torque_calls: list[tuple[int, list[float]]] = []
 
     def apply(self) -> None:
         """Apply the water's forces for the coming physics step.
@@ -205,16 +187,12 @@ class Water:
         self._reapply()
 
     def _reapply(self) -> None:
-        c, b = self.client, self.body_id
+        c, b, world_frame = self.client, self.body_id, pb.WORLD_FRAME
         apply_force, apply_torque = pb.applyExternalForce, pb.applyExternalTorque
-        world_frame = pb.WORLD_FRAME
-        forces, torques, centres = self._forces, self._torques, self._centres
-        links, has_torque = self._links_e, self._has_torque_list
-        for e in self._wet:
-            link = links[e]
-            apply_force(b, link, forces[e], centres[e], world_frame, physicsClientId=c)
-            if has_torque[e]:
-                apply_torque(b, link, torques[e], world_frame, physicsClientId=c)
+        for link, force, centre in self._force_calls:
+            apply_force(b, link, force, centre, world_frame, physicsClientId=c)
+        for link, torque in self._torque_calls:
+            apply_torque(b, link, torque, world_frame, physicsClientId=c)
 
     def _compute(self) -> None:
         c, b = self.client, self.body_id
@@ -235,9 +213,9 @@ class Water:
         centre = flat[:, 0:3] + (rot @ self._d[:, :, None])[:, :, 0]
         hz = (np.abs(up_el) * self._half).sum(axis=1)
         frac = np.clip((self.fluid.level - centre[:, 2] + hz) / (2.0 * hz), 0.0, 1.0)
-        wet = np.flatnonzero(frac)
-        self._wet = wet.tolist()
-        if not self._wet:
+        wet = np.flatnonzero(frac).tolist()
+        if not wet:
+            self._force_calls, self._torque_calls = [], []
             return
         f_el = -self._ca_rho * vel * np.abs(vel) * frac[:, None]
         force = (frame @ f_el[:, :, None])[:, :, 0]
@@ -246,5 +224,7 @@ class Water:
         torque = (-self._visc * frac)[:, None] * flat[:, 6:9]
         # PyBullet's LINK_FRAME point for multibody links is not the centre of mass
         # frame one would expect; world-frame forces at world points are unambiguous.
-        self._forces, self._torques = force.tolist(), torque.tolist()
-        self._centres = centre.tolist()
+        forces, torques, centres = force.tolist(), torque.tolist(), centre.tolist()
+        links, has_torque = self._links_e, self._has_torque_list
+        self._force_calls = [(links[e], forces[e], centres[e]) for e in wet]
+        self._torque_calls = [(links[e], torques[e]) for e in wet if has_torque[e]]

@@ -31,6 +31,8 @@ class Gait:
     #: constant spine offset, or None to use ``eyeR - eyeL``
     spine_offset: float | None = 0.0
     walk_body: bool = True
+    #: added to target_angle[0] every step: a tiny difference, to probe sensitivity
+    nudge: float = 0.0
 
 
 def drive(world: str | WorldSpec, duration_s: float, gait: Gait = Gait(),
@@ -61,6 +63,7 @@ def drive(world: str | WorldSpec, duration_s: float, gait: Gait = Gait(),
         else:
             target[:6] = (gait.walk_ampl * math.sin(phase) if gait.walk_body else 0.0) + offset
             target[6:] = [phase, phase + math.pi, phase + math.pi, phase]
+        target[0] += gait.nudge
         readings = sim.step(target)
     sim.close()
     return sim.recording.trimmed()
