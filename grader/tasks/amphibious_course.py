@@ -224,7 +224,17 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     swim = rec.mode == SWIM
     dist_total = float(np.linalg.norm(rec.base_pos[-1, :2] - rec.base_pos[0, :2]))
     card.metrics["displacement_m"] = round(dist_total, 3)
-    if not swim.any() or float(rec.t[int(np.argmax(swim))]) > tol["reach_water_within_s"]:
+    fig = path_figure(run)
+    if fig is not None:
+        card.figures.append(fig)
+    reached = swim.any() and float(rec.t[int(np.argmax(swim))]) <= tol["reach_water_within_s"]
+    if not card.judged_unless_failed("reached_water", ("walk_legs",), "how the robot walks"):
+        if not reached:
+            for name in ("mode_transition", "swims_on", "avoids_walls"):
+                card.not_judged(name, f"'{name}' is not judged: the robot did not reach the "
+                                "water, and walk_legs, which grades the walking, did not pass.")
+            return
+    elif not reached:
         where = rec.base_pos[-1]
         card.check("reached_water", False, Diagnostic(
             "never_reached_water" if dist_total >= 0.1 else "no_motion",
@@ -237,14 +247,13 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
             expected={"reach_water_within_s": tol["reach_water_within_s"]}))
         for name in ("mode_transition", "swims_on", "avoids_walls"):
             card.check(name, False)
-        fig = path_figure(run)
-        if fig is not None:
-            card.figures.append(fig)
         return
+    else:
+        card.check("reached_water", True)
     k = int(np.argmax(swim))
     t_water = float(rec.t[k])
     card.metrics["reached_water_s"] = round(t_water, 3)
-    card.check("reached_water", True)
+    swimming = ("swim_body_wave",)
 
     # switched: commands after the switch form a travelling wave
     after = slice(min(k + int(1.0 / rec.control_step_s), rec.n - 1), rec.n)
@@ -256,35 +265,37 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         lag_deg = math.degrees(abs(wave.mean_lag))
         ok_switch = lag_deg >= 20 and float(wave.amplitudes.mean()) > 0.05
     card.metrics["lag_after_switch_deg"] = round(lag_deg, 1)
-    card.check("mode_transition", ok_switch, Diagnostic(
-        "no_mode_transition",
-        f"The GPS elevation fell below WATER_LEVEL at t = {t_water:.1f} s but the body commands "
-        f"afterwards are not a swimming wave (neighbour lag {lag_deg:.0f} deg): check the mode "
-        "switch (SWIM when the elevation is below WATER_LEVEL - 0.015).",
-        measured={"lag_deg": round(lag_deg, 1)}))
+    if card.judged_unless_failed("mode_transition", swimming, "the swimming wave"):
+        card.check("mode_transition", ok_switch, Diagnostic(
+            "no_mode_transition",
+            f"In {run.name} the GPS elevation fell below WATER_LEVEL - 0.015 at t = "
+            f"{t_water:.1f} s but the body commands afterwards are not a swimming wave "
+            f"(neighbour lag {lag_deg:.0f} deg): check the mode switch.",
+            measured={"lag_deg": round(lag_deg, 1)}))
 
     swim_time = float(np.sum(swim)) * rec.control_step_s
     swim_dist = float(np.linalg.norm(rec.base_pos[-1, :2] - rec.base_pos[k, :2]))
     card.metrics["swim_time_s"] = round(swim_time, 3)
     card.metrics["swim_distance_m"] = round(swim_dist, 3)
-    card.check("swims_on", swim_time >= tol["min_swim_s"] and swim_dist >= tol[
-        "min_swim_distance_m"], Diagnostic(
-        "slow_swim",
-        f"After reaching the water the robot swam {swim_dist:.2f} m in {swim_time:.1f} s of "
-        f"swim mode; expected at least {tol['min_swim_distance_m']:g} m in "
-        f"{tol['min_swim_s']:g} s.",
-        measured={"swim_distance_m": round(swim_dist, 3), "swim_time_s": round(swim_time, 2)},
-        expected={"min_swim_distance_m": tol["min_swim_distance_m"],
-                  "min_swim_s": tol["min_swim_s"]}))
+    if card.judged_unless_failed("swims_on", swimming, "the swimming wave"):
+        card.check("swims_on", swim_time >= tol["min_swim_s"] and swim_dist >= tol[
+            "min_swim_distance_m"], Diagnostic(
+            "slow_swim",
+            f"After reaching the water the robot swam {swim_dist:.2f} m in {swim_time:.1f} s "
+            f"of swim mode; expected at least {tol['min_swim_distance_m']:g} m in "
+            f"{tol['min_swim_s']:g} s.",
+            measured={"swim_distance_m": round(swim_dist, 3),
+                      "swim_time_s": round(swim_time, 2)},
+            expected={"min_swim_distance_m": tol["min_swim_distance_m"],
+                      "min_swim_s": tol["min_swim_s"]}))
     contacts = int(np.sum(rec.wall_contacts > 0))
     card.metrics["wall_contact_steps"] = contacts
     first = float(rec.t[int(np.argmax(rec.wall_contacts > 0))]) if contacts else None
-    card.check("avoids_walls", contacts <= tol["max_wall_contacts"], Diagnostic(
-        "wall_contact",
-        f"The robot touched an island or a wall ({contacts} control steps, first at "
-        f"t = {first if first is None else round(first, 1)} s).",
-        measured={"wall_contact_steps": contacts},
-        expected={"max_wall_contact_steps": tol["max_wall_contacts"]}))
-    fig = path_figure(run)
-    if fig is not None:
-        card.figures.append(fig)
+    if card.judged_unless_failed("avoids_walls", (*swimming, "walk_legs", "obstacle_avoidance"),
+                                 "where the walking and the swimming take the robot"):
+        card.check("avoids_walls", contacts <= tol["max_wall_contacts"], Diagnostic(
+            "wall_contact",
+            f"The robot touched an island or a wall ({contacts} control steps, first at "
+            f"t = {first if first is None else round(first, 1)} s).",
+            measured={"wall_contact_steps": contacts},
+            expected={"max_wall_contact_steps": tol["max_wall_contacts"]}))

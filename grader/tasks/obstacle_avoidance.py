@@ -226,6 +226,12 @@ def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
         dist = float(np.linalg.norm(rec.base_pos[-1, :2] - rec.base_pos[0, :2]))
         card.metrics[f"{world.name}_wall_contact_steps"] = contacts
         card.metrics[f"{world.name}_distance_m"] = round(dist, 3)
+        fig = path_figure(world)
+        if fig is not None:
+            card.figures.append(fig)
+        if not walking and not card.judged_unless_failed(
+                component, ("swim_body_wave",), "how the robot swims"):
+            continue
         if dist < 0.2:
             card.check(component, False, Diagnostic(
                 "no_motion",
@@ -244,6 +250,3 @@ def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
                 expected={"max_wall_contact_steps": tol["max_wall_contacts"]}))
         else:
             card.check(component, True)
-        fig = path_figure(world)
-        if fig is not None:
-            card.figures.append(fig)

@@ -54,6 +54,23 @@ class Scorecard:
             self.diagnostics.append(diagnostic)
         return bool(passed)
 
+    def judged_unless_failed(self, name: str, prerequisites: tuple[str, ...],
+                             what: str) -> bool:
+        """False (and ``name`` left out, with a note) if one of ``prerequisites`` failed.
+
+        ``what`` says what in this component the failed task decides, e.g. "how the
+        robot swims". Used for closed-loop components whose outcome a prerequisite's
+        mistake already decides: the mistake costs points where it is checked.
+        """
+        failed = [p for p in prerequisites if p in self.ctx.failed_prerequisites]
+        if not failed:
+            return True
+        if name not in self.metrics.get("not_judged", {}):
+            names = ", ".join(failed)
+            self.not_judged(name, f"'{name}' is not judged: it depends on {what}, which "
+                                  f"{names} grades and did not pass; fix {names} first.")
+        return False
+
     def not_judged(self, name: str, reason: str) -> None:
         """Leave component ``name`` out of this task's score, saying why (an info note).
 

@@ -24,7 +24,11 @@ DESCRIPTION = (
     "In walk mode (on the stand) each leg target target_angle[6..9] must turn continuously "
     "through full revolutions at FREQUENCY, decreasing like phase (the walking direction), "
     "with the phase differences of an accepted gait (the sample's trot: [phase, phase+pi, "
-    "phase+pi, phase]). On flat land the robot must walk forward, upright."
+    "phase+pi, phase]). On flat land (walk_flat) the robot must walk forward, upright, at a "
+    "good fraction of the reference's speed. There the six body joints are held straight by "
+    "the stand-in fixture, so the legs are judged alone: walking with the handout's C-shaped "
+    "body is chaotic (equal controllers would get different speeds), and the walking body "
+    "is judged on the stand (walk_body)."
 )
 
 
@@ -113,11 +117,14 @@ def grade(ctx: TaskContext) -> TaskResult:
             continue
         need = tol["min_walk_speed_bl_s"]
         card.metrics[f"{world.name}_forward_speed_bl_s"] = round(float(speed), 4)
+        backward = speed <= -need / 2
+        body = (" (the body held straight: the legs alone walk it)"
+                if world.scenario.hold_body == "always" else "")
         card.check("walks_forward", speed >= need, Diagnostic(
-            "walks_backward" if speed < 0 else "slow_walk",
-            f"In {world.name} the robot walks at {speed:+.3f} body lengths/s along its "
+            "walks_backward" if backward else "slow_walk",
+            f"In {world.name}{body} the robot walks at {speed:+.3f} body lengths/s along its "
             f"heading; at least {need:g} is expected"
-            + (": it goes backward." if speed < 0 else "."),
+            + (": it goes backward." if backward else "."),
             measured={"forward_speed_bl_s": round(float(speed), 4)},
             expected={"min_forward_speed_bl_s": need}))
         up = float(np.min(wrec.spine_up_z))
