@@ -71,8 +71,8 @@ def test_usage_errors_exit_2_with_one_clear_line(args: list[str], message: str) 
 
 
 def test_a_bad_scenario_file_names_the_file_and_the_key(tmp_path: Path) -> None:
-    (tmp_path / "swim.yaml").write_text("world: swim_open_water\nduration_s: 5\nfeeds: [swim_legs]\n"
-                                        "colour: blue\n")
+    (tmp_path / "swim.yaml").write_text(
+        "world: swim_open_water\nduration_s: 5\nfeeds: [swim_legs]\ncolour: blue\n")
     out = check(str(TEMPLATE), "--scenarios", str(tmp_path), "--quiet")
     assert out.returncode == 2
     assert "swim.yaml" in out.stderr and "colour" in out.stderr
