@@ -211,15 +211,19 @@ class Water:
         frame = rot @ self._rel  # element axes in the world
         up_el = frame[:, 2, :]  # world z in the element frame
         centre = flat[:, 0:3] + (rot @ self._d[:, :, None])[:, :, 0]
-        hz = (np.abs(up_el) * self._half).sum(axis=1)
-        frac = np.clip((self.fluid.level - centre[:, 2] + hz) / (2.0 * hz), 0.0, 1.0)
-        wet = np.flatnonzero(frac).tolist()
+        # (bare ufuncs rather than np.clip / .sum / flatnonzero: their Python wrappers
+        # cost more than the arithmetic on arrays this small)
+        add_rows = np.add.reduce
+        hz = add_rows(np.abs(up_el) * self._half, axis=1)
+        frac = np.minimum(np.maximum((self.fluid.level - centre[:, 2] + hz) / (2.0 * hz), 0.0),
+                          1.0)
+        wet = frac.nonzero()[0].tolist()
         if not wet:
             self._force_calls, self._torque_calls = [], []
             return
         f_el = -self._ca_rho * vel * np.abs(vel) * frac[:, None]
         force = (frame @ f_el[:, :, None])[:, :, 0]
-        vz = (up_el * vel).sum(axis=1)  # vertical velocity of each centre
+        vz = add_rows(up_el * vel, axis=1)  # vertical velocity of each centre
         force[:, 2] += frac * (self._buoy - self._heave * vz)
         torque = (-self._visc * frac)[:, None] * flat[:, 6:9]
         # PyBullet's LINK_FRAME point for multibody links is not the centre of mass
