@@ -1,0 +1,26 @@
+"""Grading a whole class: ``salamander-grader batch SUBMISSIONS --out DIR``.
+
+One way through, one module per concept:
+
+* :mod:`~grader.batch.discovery`: which files are the submissions (a folder of ``.py``
+  files, a folder of per-student folders, or a zip of either) and the one controller of
+  each; copying a submission into a private folder before it is run;
+* :mod:`~grader.batch.cache`: what a grade depends on (a sha256 of the submission's
+  files, the scenarios, the limits and the grader's code) and the stored record of each
+  submission, which lets a rerun skip what is already graded and resume a stopped batch;
+* :mod:`~grader.batch.worker`: grading one submission in its own worker process
+  (``grade(..., jobs=1)``: one core per job) and writing its reports to a fresh folder;
+* :mod:`~grader.batch.runner`: the pool of worker processes, deadlines, crashes, the
+  progress bar, and the rule that a failed grading run never replaces an existing grade;
+* :mod:`~grader.batch.gradebook`: ``grades.csv`` and ``grades.json`` from the records;
+* :mod:`~grader.batch.summary`: ``summary.html`` for the TA (histogram, pass rates,
+  the most common diagnostics).
+
+The student's code never writes into the output folder: its child process is confined
+(``grader.sandbox``) and every file of the output folder is written by the grader, from
+its own records, after the child is gone.
+"""
+
+from grader.batch.runner import BatchOptions, BatchResult, run_batch
+
+__all__ = ["BatchOptions", "BatchResult", "run_batch"]

@@ -1,0 +1,221 @@
+"""Which files of a class are the submissions, and the controller of each.
+
+SUBMISSIONS may be
+
+* a folder of ``.py`` files: one submission per file, named after the file;
+* a folder of per-student folders: one submission per folder, named after it, holding
+  every file in it (a controller may import its own helper modules); the controller is
+  the only ``.py`` file, or, when there are several, the only one that builds a
+  ``Robot`` (``Robot()`` or ``controller.Robot()``);
+* a zip of either (a zip holding one top folder is opened into it).
+
+Both kinds may be mixed in one folder. Hidden files, ``__pycache__`` and ``__MACOSX``
+are ignored. A folder where no controller can be chosen is still a submission, with a
+``problem`` that says why: it becomes a gradebook row, never a silent omission.
+"""
+
+from __future__ import annotations
+
+import ast
+import os
+import re
+import shutil
+import stat
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+#: a submission folder larger than this is not graded (MB)
+MAX_SUBMISSION_MB = 20.0
+#: limits on an uploaded zip: number of members and total unpacked size (MB)
+MAX_ZIP_MEMBERS = 20_000
+MAX_ZIP_MB = 2_000.0
+_IGNORED = {"__pycache__", "__MACOSX"}
+_ROBOT_TEXT = re.compile(r"\bRobot\s*\(")
+
+
+class DiscoveryError(Exception):
+    """SUBMISSIONS cannot be read at all (missing, not a folder or zip, unsafe zip)."""
+
+
+@dataclass
+class Submission:
+    """One student's submission."""
+
+    #: unique, file-system-safe name: the gradebook's ``submission`` column
+    name: str
+    #: the file or folder it came from
+    source: Path
+    #: the controller, relative to ``source`` for a folder ("" for a single file)
+    controller: str = ""
+    #: every file of the submission, relative to ``source`` (a folder) or [""] (a file)
+    files: list[str] = field(default_factory=list)
+    #: why it cannot be graded before running anything ("" when it can)
+    problem: str = ""
+
+    @property
+    def controller_path(self) -> Path:
+        return self.source / self.controller if self.controller else self.source
+
+    @property
+    def label(self) -> str:
+        """How the TA recognises it: the submission name and its controller file."""
+        return f"{self.name}/{self.controller}" if self.controller else self.source.name
+
+    def stage(self, dest: Path) -> Path:
+        """Copy the submission into ``dest`` (readable by any user); the controller's path.
+
+        The controller then runs from a folder holding its own files only: not the
+        class folder, where it could read the others' work.
+        """
+        dest.mkdir(parents=True, exist_ok=True)
+        os.chmod(dest, 0o755)
+        if not self.controller:
+            target = dest / self.source.name
+            shutil.copyfile(self.source, target)
+            os.chmod(target, 0o644)
+            return target
+        for rel in self.files:
+            target = dest / rel
+            target.parent.mkdir(parents=True, exist_ok=True)
+            os.chmod(target.parent, 0o755)
+            shutil.copyfile(self.source / rel, target)
+            os.chmod(target, 0o644)
+        return dest / self.controller
+
+
+def discover(source: str | os.PathLike[str],
+             unpack_dir: str | os.PathLike[str]) -> list[Submission]:
+    """The submissions in ``source`` (a folder or a zip, unpacked into ``unpack_dir``)."""
+    path = Path(source)
+    if not path.exists():
+        raise DiscoveryError(f"submissions not found: {path}")
+    if path.is_file():
+        if not zipfile.is_zipfile(path):
+            raise DiscoveryError(f"{path} is neither a folder nor a zip file")
+        path = _unzip(path, Path(unpack_dir))
+        entries = _entries(path)
+        if len(entries) == 1 and entries[0].is_dir():  # a zip of the class folder
+            path = entries[0]
+    elif not path.is_dir():
+        raise DiscoveryError(f"{path} is neither a folder nor a zip file")
+    submissions: list[Submission] = []
+    for entry in _entries(path):
+        if entry.is_file() and entry.suffix == ".py":
+            submissions.append(Submission(entry.stem, entry, files=[""]))
+        elif entry.is_dir():
+            submissions.append(_folder_submission(entry))
+    _unique_names(submissions)
+    return submissions
+
+
+def builds_robot(text: str) -> bool:
+    """Whether a controller's source builds a ``Robot`` (by its syntax tree, else text)."""
+    try:
+        tree = ast.parse(text)
+    except (SyntaxError, ValueError):
+        return bool(_ROBOT_TEXT.search(text))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call):
+            func = node.func
+            if (isinstance(func, ast.Name) and func.id == "Robot") or (
+                    isinstance(func, ast.Attribute) and func.attr == "Robot"):
+                return True
+    return False
+
+
+def _folder_submission(folder: Path) -> Submission:
+    files = sorted(str(p.relative_to(folder)) for p in _all_files(folder))
+    sub = Submission(folder.name, folder, files=files)
+    size_mb = sum((folder / f).stat().st_size for f in files) / 1e6
+    if size_mb > MAX_SUBMISSION_MB:
+        sub.problem = f"the folder holds {size_mb:.0f} MB, more than {MAX_SUBMISSION_MB:g} MB"
+        return sub
+    py = [f for f in files if f.endswith(".py")]
+    if not py:
+        sub.problem = "no .py file in this folder"
+        return sub
+    if len(py) == 1:
+        sub.controller = py[0]
+        return sub
+    robots = [f for f in py if builds_robot(_read_text(folder / f))]
+    if len(robots) == 1:
+        sub.controller = robots[0]
+    elif not robots:
+        sub.problem = (f"{len(py)} .py files and none builds a Robot, so none is the "
+                       f"controller: {', '.join(py)}")
+    else:
+        sub.problem = (f"{len(robots)} .py files build a Robot; keep one controller per "
+                       f"submission: {', '.join(robots)}")
+    return sub
+
+
+def _read_text(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return ""
+
+
+def _visible(path: Path) -> bool:
+    return not path.name.startswith(".") and path.name not in _IGNORED
+
+
+def _entries(folder: Path) -> list[Path]:
+    return sorted((p for p in folder.iterdir() if _visible(p) and not p.is_symlink()),
+                  key=lambda p: p.name)
+
+
+def _all_files(folder: Path) -> list[Path]:
+    found: list[Path] = []
+    for root, dirs, files in os.walk(folder):
+        dirs[:] = sorted(d for d in dirs if _visible(Path(d)))
+        for name in sorted(files):
+            p = Path(root) / name
+            if _visible(p) and p.is_file() and not p.is_symlink():
+                found.append(p)
+    return found
+
+
+def _unique_names(submissions: list[Submission]) -> None:
+    seen: set[str] = set()
+    for sub in submissions:
+        base = re.sub(r"[^A-Za-z0-9._-]+", "_", sub.name).strip("._") or "submission"
+        name, n = base, 2
+        while name.lower() in seen:
+            name, n = f"{base}-{n}", n + 1
+        seen.add(name.lower())
+        sub.name = name
+
+
+def _unzip(archive: Path, dest: Path) -> Path:
+    """Unpack ``archive`` safely: no absolute or ``..`` paths, no links, bounded size."""
+    target = dest / "unzipped"
+    target.mkdir(parents=True, exist_ok=True)
+    try:
+        with zipfile.ZipFile(archive) as zf:
+            members = zf.infolist()
+            if len(members) > MAX_ZIP_MEMBERS:
+                raise DiscoveryError(f"{archive}: {len(members)} files, more than "
+                                     f"{MAX_ZIP_MEMBERS}")
+            total = sum(m.file_size for m in members) / 1e6
+            if total > MAX_ZIP_MB:
+                raise DiscoveryError(f"{archive}: {total:.0f} MB unpacked, more than "
+                                     f"{MAX_ZIP_MB:g} MB")
+            for m in members:
+                name = m.filename.replace("\\", "/")
+                parts = [p for p in name.split("/") if p not in ("", ".")]
+                if name.startswith("/") or ".." in parts:
+                    raise DiscoveryError(f"{archive}: unsafe path in the zip: {m.filename!r}")
+                if stat.S_ISLNK(m.external_attr >> 16) or not parts:
+                    continue
+                out = target.joinpath(*parts)
+                if m.is_dir():
+                    out.mkdir(parents=True, exist_ok=True)
+                    continue
+                out.parent.mkdir(parents=True, exist_ok=True)
+                with zf.open(m) as src, open(out, "wb") as dst:
+                    shutil.copyfileobj(src, dst)
+    except (zipfile.BadZipFile, OSError) as exc:
+        raise DiscoveryError(f"cannot unpack {archive}: {exc}") from None
+    return target

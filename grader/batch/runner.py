@@ -1,0 +1,247 @@
+"""The batch: discover, skip what is graded, grade the rest in parallel, write the outputs.
+
+Each submission is graded in a process of its own (forked from this one, so that the
+grader is imported once), at most ``jobs`` at a time: one core each. That process may
+fail in any way (our exception, a crash, a hang past its deadline); this one notices,
+writes the row as not graded with the reason, keeps any earlier grade, and goes on.
+Nothing a worker does can stop the batch or reach another submission's record.
+
+Output folder ``OUT``::
+
+    grades.csv, grades.json     the gradebook (grader.batch.gradebook)
+    summary.html                the class at a glance (grader.batch.summary)
+    reports/<name>/report.json  the submission's check --json
+    reports/<name>/report.html  and its HTML report
+    .records/<name>.json        what a rerun reuses (grader.batch.cache)
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import multiprocessing
+import os
+import shutil
+import signal
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field, replace
+from multiprocessing.connection import wait
+from pathlib import Path
+from typing import Any
+
+from grader.batch import cache
+from grader.batch.discovery import Submission, discover
+from grader.batch.gradebook import gradebook_rows, write_gradebook
+from grader.batch.summary import write_summary
+from grader.batch.worker import OUTCOME, grade_submission
+from grader.config import default_scenarios_dir, load_config
+from grader.sandbox.limits import Limits
+
+REPORTS_DIR = "reports"
+
+
+@dataclass
+class BatchOptions:
+    """How to grade the class (the ``batch`` command's options)."""
+
+    out: Path
+    scenarios: Path | None = None
+    task_ids: list[str] = field(default_factory=list)
+    jobs: int | None = None
+    force: bool = False
+    limits: Limits = field(default_factory=Limits)
+    #: progress bar on stderr
+    progress: bool = True
+    #: seconds a worker may take per submission beyond what its runs' limits allow
+    grace_s: float = 120.0
+
+
+@dataclass
+class BatchResult:
+    """What a batch did: the gradebook rows and how many were graded now or reused."""
+
+    rows: list[dict[str, Any]]
+    graded: int = 0
+    reused: int = 0
+    failed: int = 0
+    wall_time_s: float = 0.0
+    files: list[Path] = field(default_factory=list)
+
+
+def default_run_as() -> str:
+    """The user student code runs as: "nobody" when the grader is root, else itself."""
+    return "nobody" if os.geteuid() == 0 else ""
+
+
+def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> BatchResult:
+    """Grade every submission in ``submissions`` into ``options.out``."""
+    started = time.perf_counter()
+    out = Path(options.out)
+    out.mkdir(parents=True, exist_ok=True)
+    scenarios = Path(options.scenarios) if options.scenarios else default_scenarios_dir()
+    config = load_config(scenarios)  # ConfigError for the caller, before any work
+    all_ids = list(config.assignment.tasks)
+    unknown = [t for t in options.task_ids if t not in all_ids]
+    if unknown:
+        raise KeyError(f"unknown task {', '.join(unknown)}; tasks are {', '.join(all_ids)}")
+    task_ids = [t for t in all_ids if t in options.task_ids] if options.task_ids else all_ids
+    jobs = max(1, options.jobs or os.cpu_count() or 1)
+    scratch = Path(tempfile.mkdtemp(prefix="salamander-batch-"))
+    os.chmod(scratch, 0o711)  # a child may enter its own staging folder, not list others
+    try:
+        subs = discover(submissions, scratch / "unpacked")
+        records: dict[str, cache.Record] = {}
+        todo: list[tuple[Submission, str]] = []
+        result = BatchResult(rows=[])
+        limits_key = options.limits.to_dict()
+        for sub in subs:
+            if sub.problem:
+                records[sub.name] = cache.Record(sub.name, "", cache.NO_CONTROLLER,
+                                                 message=sub.problem, label=sub.label)
+                cache.save_record(out, records[sub.name])
+                continue
+            key = cache.grade_key(sub, scenarios, task_ids, limits_key)
+            old = cache.load_record(out, sub.name)
+            if old is not None and old.has_grade and old.key == key and not options.force \
+                    and (out / REPORTS_DIR / sub.name / "report.json").is_file():
+                records[sub.name] = old
+                result.reused += 1
+            else:
+                todo.append((sub, key))
+        deadline = _deadline_s(config, task_ids, options.limits) + options.grace_s
+        for sub, key, outcome, work in _run_pool(todo, options, scenarios, task_ids, jobs,
+                                                 deadline, scratch):
+            records[sub.name] = _settle(out, sub, key, outcome, work)
+            if records[sub.name].has_grade and records[sub.name].key == key:
+                result.graded += 1
+            else:
+                result.failed += 1
+        rows = gradebook_rows([records[s.name] for s in subs], config, task_ids)
+        result.rows = rows
+        result.files = write_gradebook(rows, out, task_ids)
+        result.files.append(write_summary(rows, out / "summary.html", config, task_ids))
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    result.wall_time_s = time.perf_counter() - started
+    return result
+
+
+def _deadline_s(config: Any, task_ids: list[str], limits: Limits) -> float:
+    """Longest a worker may take for one submission, from its runs' own limits."""
+    runs = config.scenarios_for(task_ids)
+    per_run = [min(limits.wall_s, limits.startup_s + limits.step_s * s.duration_s / 0.032)
+               + 4.0 * s.duration_s + 10.0 for s in runs]
+    return sum(per_run) + (min(per_run) if per_run else 0.0)  # the probe runs one twice
+
+
+def _settle(out: Path, sub: Submission, key: str, outcome: dict[str, Any],
+            work: Path) -> cache.Record:
+    """Store a finished worker's outcome; a failure keeps the earlier grade."""
+    if outcome.get("ok"):
+        target = out / REPORTS_DIR / sub.name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fresh = out / REPORTS_DIR / f".{sub.name}.new"
+        shutil.rmtree(fresh, ignore_errors=True)
+        shutil.move(str(work / "report"), fresh)
+        old = out / REPORTS_DIR / f".{sub.name}.old"
+        shutil.rmtree(old, ignore_errors=True)
+        if target.exists():
+            target.rename(old)
+        fresh.rename(target)
+        shutil.rmtree(old, ignore_errors=True)
+        record = cache.Record(sub.name, key, cache.GRADED, report=outcome["report"],
+                              label=sub.label)
+        cache.save_record(out, record)
+        return record
+    reason = f"the grader failed on this submission ({outcome.get('error', 'unknown')})"
+    failed = cache.Record(sub.name, key, cache.GRADER_ERROR, message=reason, label=sub.label)
+    if cache.save_record(out, failed):
+        return failed
+    earlier = cache.load_record(out, sub.name)
+    assert earlier is not None
+    return replace(earlier, state=cache.GRADER_ERROR,
+                   message=f"{reason}; the grade shown is the earlier one, of "
+                           f"{earlier.recorded_at} (rerun the batch to retry)")
+
+
+def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenarios: Path,
+              task_ids: list[str], jobs: int, deadline_s: float, scratch: Path):
+    """Yield (submission, key, outcome, work folder) as each worker finishes."""
+    try:
+        ctx = multiprocessing.get_context("fork")
+    except ValueError:  # pragma: no cover - not Linux
+        ctx = multiprocessing.get_context("spawn")
+    bar = _progress_bar(len(todo), options.progress)
+    pending = list(reversed(todo))
+    running: dict[Any, tuple[Any, Submission, str, Path, float]] = {}
+    staging = scratch / "staging"
+    staging.mkdir(mode=0o711)
+    os.chmod(staging, 0o711)
+    try:
+        while pending or running:
+            while pending and len(running) < jobs:
+                sub, key = pending.pop()
+                work = Path(tempfile.mkdtemp(prefix=f"{sub.name}-", dir=scratch))
+                proc = ctx.Process(target=grade_submission, name=f"grade {sub.name}",
+                                   args=(sub, work, str(scenarios), task_ids, options.limits,
+                                         staging), daemon=False)
+                proc.start()
+                running[proc.sentinel] = (proc, sub, key, work, time.monotonic())
+            now = time.monotonic()
+            timeout = min(max(0.0, t0 + deadline_s - now) for _, _, _, _, t0 in running.values())
+            ready = wait(list(running), timeout=max(timeout, 0.05))
+            for sentinel in list(running):
+                proc, sub, key, work, t0 = running[sentinel]
+                late = time.monotonic() - t0 > deadline_s
+                if sentinel not in ready and not late:
+                    continue
+                if late and proc.is_alive():
+                    _stop(proc)
+                proc.join()
+                del running[sentinel]
+                outcome = _outcome(work, proc.exitcode, late, deadline_s)
+                yield sub, key, outcome, work
+                shutil.rmtree(work, ignore_errors=True)
+                if bar is not None:
+                    bar.set_postfix_str(sub.name[:30], refresh=False)
+                    bar.update(1)
+    finally:
+        for proc, *_ in running.values():
+            _stop(proc)
+        if bar is not None:
+            bar.close()
+
+
+def _stop(proc: Any) -> None:
+    """Ask a worker to stop (it kills its controller's processes), then make it."""
+    with contextlib.suppress(OSError):
+        os.kill(proc.pid, signal.SIGTERM)
+    proc.join(5.0)
+    if proc.is_alive():
+        proc.kill()
+        proc.join()
+
+
+def _outcome(work: Path, exitcode: int | None, late: bool, deadline_s: float) -> dict[str, Any]:
+    if late:
+        return {"ok": False, "error": f"grading took longer than {deadline_s:.0f} s and "
+                                      f"was stopped"}
+    try:
+        return json.loads((work / OUTCOME).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        how = (f"signal {-exitcode}" if exitcode is not None and exitcode < 0
+               else f"exit code {exitcode}")
+        return {"ok": False, "error": f"the grading process died ({how})"}
+
+
+def _progress_bar(total: int, enabled: bool) -> Any:
+    if not enabled or total == 0:
+        return None
+    from tqdm import tqdm
+
+    tqdm.monitor_interval = 0  # no monitor thread in a process that forks
+    return tqdm(total=total, unit="submission", file=sys.stderr, dynamic_ncols=True,
+                desc="grading", bar_format="{desc} {n_fmt}/{total_fmt} {bar} "
+                                           "[{elapsed}<{remaining}] {postfix}")

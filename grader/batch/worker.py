@@ -1,0 +1,99 @@
+"""Grading one submission, in a worker process of the batch (one core of work).
+
+:func:`grade_submission` runs in a fresh process per submission (see
+:mod:`grader.batch.runner`): the scenarios run one after the other (``grade(...,
+jobs=1)``), so that ``--jobs N`` keeps N cores busy and no more. It copies the
+submission into a private folder, grades it, writes ``report.json`` and
+``report.html`` into a new folder that the batch moves into place only when all went
+well, and leaves its outcome in ``outcome.json`` for the batch to read once this
+process has exited.
+
+A probe comes first: the shortest scenario alone. A controller that cannot reach its
+first ``robot.step()`` there (a syntax error, a missing module, an exit or an endless
+loop at start-up) fails the same way in every scenario, because it has seen nothing of
+the world yet; it is reported not gradable at once, with the probe's reason, instead of
+waiting for the start-up limit in every scenario.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import sys
+import tempfile
+import traceback
+from pathlib import Path
+from typing import Any
+
+from grader.batch.discovery import Submission
+from grader.config import GradingConfig, load_config
+from grader.reports.model import GradeReport
+from grader.reports.outputs import write_outputs
+from grader.sandbox.limits import LIMITS_ENV, Limits
+from grader.tasks.result import Diagnostic, TaskResult
+from grader.tasks.scoring import ENDING_CODES
+
+OUTCOME = "outcome.json"
+
+
+def grade_submission(sub: Submission, work: Path, scenarios: str | None,
+                     task_ids: list[str], limits: Limits, staging_root: Path) -> None:
+    """Grade ``sub``; reports go to ``work/report/``, the outcome to ``work/outcome.json``.
+
+    Never raises: an exception of ours becomes ``{"ok": false, "error": ...}``.
+    """
+    signal.signal(signal.SIGTERM, _stop)  # runs the finally clauses: children are killed
+    os.environ[LIMITS_ENV] = limits.to_env()
+    outcome: dict[str, Any]
+    stage = Path(tempfile.mkdtemp(prefix=f"{sub.name}-", dir=staging_root))
+    try:
+        os.chmod(stage, 0o755)
+        controller = sub.stage(stage / "submission")
+        config = load_config(scenarios)
+        report = _probe_or_grade(controller, config, task_ids)
+        report.controller = sub.label
+        out = work / "report"
+        write_outputs(report, json_path=out / "report.json", report_dir=out)
+        outcome = {"ok": True, "report": report.to_dict()}
+    except BaseException as exc:  # every failure of ours becomes a row
+        outcome = {"ok": False,
+                   "error": f"{type(exc).__name__}: {exc}".strip()[:500],
+                   "traceback": traceback.format_exc()[-4000:]}
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+    (work / OUTCOME).write_text(json.dumps(outcome, allow_nan=False), encoding="utf-8")
+
+
+def _stop(signum: int, _frame: object) -> None:
+    sys.exit(128 + signum)
+
+
+def _probe_or_grade(controller: Path, config: GradingConfig,
+                    task_ids: list[str]) -> GradeReport:
+    from grader.grading import grade, run_scenario
+
+    wanted = task_ids or list(config.assignment.tasks)
+    scenarios = config.scenarios_for(wanted)
+    if scenarios:
+        probe = min(scenarios, key=lambda s: (s.duration_s, s.name))
+        run = run_scenario(str(controller), probe)
+        if run.status != "ok" and (run.recording is None or run.recording.n == 0):
+            return _not_gradable(config, wanted, run)
+    return grade(controller, task_ids=wanted, jobs=1, config=config)
+
+
+def _not_gradable(config: GradingConfig, wanted: list[str], run: Any) -> GradeReport:
+    """The report of a controller that never reached its first step in the probe."""
+    reason = run.message or f"the controller could not be run ({run.status})"
+    code = ENDING_CODES.get(run.status, "controller_error")
+    tasks = [TaskResult(id=t, title=config.assignment.tasks[t].title, score=0.0,
+                        max_score=float(config.assignment.tasks[t].points), status="error",
+                        diagnostics=[Diagnostic(code, reason)])
+             for t in config.assignment.tasks if t in wanted]
+    return GradeReport(controller="", tasks=tasks, gradable=False, reason=reason, score=0.0,
+                       max_score=float(sum(t.max_score for t in tasks)),
+                       scenarios=[run.summary],
+                       assignment=config.assignment.constants.to_dict(),
+                       seeds={run.scenario.name: run.scenario.seed})
