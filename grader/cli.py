@@ -13,7 +13,12 @@ from grader.commands import check as check_command
 from grader.commands import run as run_command
 from grader.commands import scenarios as scenarios_command
 
-COMMANDS = {"check": check_command, "batch": batch_command, "run": run_command, "scenarios": scenarios_command}
+COMMANDS = {
+    "check": check_command,
+    "batch": batch_command,
+    "run": run_command,
+    "scenarios": scenarios_command,
+}
 
 
 def build_parser() -> argparse.ArgumentParser:
