@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 
 import numpy as np
 
@@ -80,6 +81,7 @@ class Simulation:
             if not os.environ.get("DISPLAY"):
                 raise RuntimeError("--gui needs a display (DISPLAY is not set)")
             self.client = pb.connect(pb.GUI)
+            self._gui_started = time.perf_counter()
         else:
             self.client = pb.connect(pb.DIRECT)
         c = self.client
@@ -156,6 +158,10 @@ class Simulation:
                 self.water.apply()
             pb.stepSimulation(physicsClientId=c)
         self.time = (self._k + 1) * CONTROL_STEP
+        if self.gui:  # a window is for watching: no faster than real time
+            ahead = self.time - (time.perf_counter() - self._gui_started)
+            if ahead > 0:
+                time.sleep(ahead)
         head, quat = self._head_frame()
         readings = self._read_sensors(head, quat)
         self._record(commanded, applied, readings, head, quat)
