@@ -129,6 +129,9 @@ class Scorecard:
                 "points": round(cfg.points * (1 - share) * w / total_w, 4) if total_w else 0.0,
             }
         self.metrics["components"] = comp_metrics
+        # what costs points first (the report's table shows the first diagnostic)
+        rank = {"error": 0, "warning": 1, "info": 2}
+        self.diagnostics.sort(key=lambda d: rank.get(d.severity, 1))
         return TaskResult(
             id=cfg.id,
             title=cfg.title,

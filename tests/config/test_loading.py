@@ -127,3 +127,25 @@ def test_prerequisite_must_be_a_task(tmp_path):
           "prerequisites: [swim_body_wav]")
     with pytest.raises(ConfigError, match=r"tasks\.obstacle_avoidance\.prerequisites"):
         load_config(d)
+
+
+def test_hold_body_and_start_pose_are_read_and_default_to_never():
+    cfg = load_config()
+    assert cfg.scenarios["walk_flat"].hold_body == "always"
+    course = cfg.scenarios["webots_world"]
+    assert course.hold_body == "walking"
+    assert course.start.position == (-3.0, -1.5, 0.18) and course.start.yaw_deg == 90
+    assert cfg.scenarios["walk_wall"].hold_body == "never"
+    assert cfg.scenarios["swim_wall"].hold_body == "never"
+
+
+def test_hold_body_must_be_a_known_choice(tmp_path):
+    p = tmp_path / "s.yaml"
+    p.write_text("world: walk_flat\nduration_s: 3\nhold_body: sometimes\nfeeds: [walk_legs]\n")
+    with pytest.raises(ConfigError, match=r"line 3.*hold_body.*never, walking, always"):
+        load_scenario(p)
+
+
+def test_walk_wall_carries_no_points_by_default():
+    weights = load_config().assignment.tasks["obstacle_avoidance"].weights
+    assert weights["walking_avoids_walls"] == 0 and weights["world_avoids_walls"] > 0

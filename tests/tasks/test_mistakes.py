@@ -1,11 +1,13 @@
-"""End to end through the sandbox, on the bench: mistakes, correct alternatives, template.
+"""End to end through the sandbox, on the FULL scenario set: mistakes, correct alternatives.
 
 Each controller in tests/controllers/mistakes/ is the reference with one typical student
-mistake. On the bench scenarios (scripted sensors, the robot on a stand: the commands
-alone, independent of the closed-loop physics) each must lose at least half of its own
-task's points, with the diagnostic code naming the cause, and keep at least 90% on the
-other tasks. Correct alternatives get full marks; the template gets <= 10 with no_motion.
-Each controller is graded once per module (fixtures), on the bench tasks only.
+mistake. Graded on every scenario (bench and world), each must lose at least half of its
+own task's points, with the diagnostic code naming the cause, and keep at least 90% on
+the other tasks (closed-loop parts that a failed prerequisite decides are not judged
+again, so one mistake costs points where it is checked). Correct alternatives, among them
+the reference with FREQUENCY changed by 1e-7 (the fairness property: world runs that
+walk hold the body, see docs/grading.md), get full marks; the template gets <= 10 with
+no_motion. Each controller is graded once per module (a shared fixture).
 """
 
 from __future__ import annotations
@@ -41,6 +43,8 @@ EXPECTED = {
     "offset_sign_flipped": {"obstacle_avoidance": "turns_toward_obstacle"},
     "no_avoidance": {"obstacle_avoidance": "no_avoidance"},
     "offset_some_joints": {"obstacle_avoidance": "offset_not_on_all_joints"},
+    "no_hysteresis": {"amphibious_course": "wrong_switch_elevation"},
+    "phase_reset_on_walk": {"amphibious_course": "no_phase_handover"},
 }
 
 
@@ -56,12 +60,13 @@ def bench_config(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def graded(bench_config):
+def graded():
+    """Full check (every task, every scenario) of a controller, once per module."""
     cache: dict[Path, object] = {}
 
     def get(path: Path):
         if path not in cache:
-            cache[path] = grade(path, task_ids=BENCH_TASKS, config=bench_config)
+            cache[path] = grade(path)
         return cache[path]
 
     return get
@@ -88,13 +93,22 @@ def test_mistake_loses_its_task_and_keeps_the_rest(graded, name):
 @pytest.mark.parametrize("path", sorted(CORRECT.glob("*.py")), ids=lambda p: p.stem)
 def test_correct_alternatives_get_full_marks(graded, path):
     report = graded(path)
-    assert [(t.id, t.status) for t in report.tasks] == [(t, "passed") for t in BENCH_TASKS]
-    assert report.score == report.max_score
+    assert all(t.status == "passed" for t in report.tasks), [
+        (t.id, [d.message for d in t.diagnostics]) for t in report.tasks if t.status != "passed"]
+    assert report.score == report.max_score == 100
 
 
-def test_reference_full_marks_on_the_bench(graded):
-    report = graded(ROOT / "reference" / "salamander_reference.py")
-    assert report.score == report.max_score == 90
+def test_a_hair_of_difference_changes_nothing_in_the_world(graded):
+    """The fairness property: commands 1e-7 apart give the same verdict in every world."""
+    ref = graded(ROOT / "reference" / "salamander_reference.py")
+    hair = graded(CORRECT / "frequency_perturbed.py")
+    assert [(t.id, t.score) for t in ref.tasks] == [(t.id, t.score) for t in hair.tasks]
+    by_name = {s["scenario"]: s for s in hair.scenarios}
+    for s in ref.scenarios:
+        if s["scenario"] in ("walk_flat", "webots_world", "swim_wall", "swim_pool"):
+            assert by_name[s["scenario"]]["wall_contacts"] == s["wall_contacts"] == 0
+            assert by_name[s["scenario"]]["forward_speed_bl_s"] == pytest.approx(
+                s["forward_speed_bl_s"], rel=0.25)
 
 
 def test_template_is_graded_low_with_no_motion(graded):
@@ -105,10 +119,11 @@ def test_template_is_graded_low_with_no_motion(graded):
     assert all(t.diagnostics[0].code == "no_motion" for t in report.tasks)
 
 
-def test_same_check_twice_is_identical(graded, bench_config):
+def test_same_check_twice_is_identical(graded):
+    """Full set, world runs included, in parallel and then in one process."""
     path = MISTAKES / "two_waves.py"
     first = graded(path).to_dict()
-    second = grade(path, task_ids=BENCH_TASKS, config=bench_config, jobs=1).to_dict()
+    second = grade(path, jobs=1).to_dict()
     for key in ("wall_time_s",):
         first.pop(key), second.pop(key)
     for s in first["scenarios"] + second["scenarios"]:
