@@ -9,13 +9,17 @@ import argparse
 import sys
 
 from grader.commands import batch as batch_command
+from grader.commands import bundle as bundle_command
 from grader.commands import check as check_command
+from grader.commands import gradescope as gradescope_command
 from grader.commands import run as run_command
 from grader.commands import scenarios as scenarios_command
 
 COMMANDS = {
     "check": check_command,
     "batch": batch_command,
+    "gradescope": gradescope_command,
+    "bundle": bundle_command,
     "run": run_command,
     "scenarios": scenarios_command,
 }

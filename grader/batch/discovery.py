@@ -104,7 +104,7 @@ def discover(source: str | os.PathLike[str],
         if entry.is_file() and entry.suffix == ".py":
             submissions.append(Submission(entry.stem, entry, files=[""]))
         elif entry.is_dir():
-            submissions.append(_folder_submission(entry))
+            submissions.append(folder_submission(entry))
     _unique_names(submissions)
     return submissions
 
@@ -124,7 +124,8 @@ def builds_robot(text: str) -> bool:
     return False
 
 
-def _folder_submission(folder: Path) -> Submission:
+def folder_submission(folder: Path) -> Submission:
+    """The submission of one student's folder (its controller chosen as described above)."""
     files = sorted(str(p.relative_to(folder)) for p in _all_files(folder))
     sub = Submission(folder.name, folder, files=files)
     size_mb = sum((folder / f).stat().st_size for f in files) / 1e6

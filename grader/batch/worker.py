@@ -52,7 +52,7 @@ def grade_submission(sub: Submission, work: Path, scenarios: str | None,
         os.chmod(stage, 0o755)
         controller = sub.stage(stage / "submission")
         config = load_config(scenarios)
-        report = _probe_or_grade(controller, config, task_ids)
+        report = grade_with_probe(controller, config, task_ids)
         report.controller = sub.label
         out = work / "report"
         write_outputs(report, json_path=out / "report.json", report_dir=out)
@@ -70,8 +70,9 @@ def _stop(signum: int, _frame: object) -> None:
     sys.exit(128 + signum)
 
 
-def _probe_or_grade(controller: Path, config: GradingConfig,
-                    task_ids: list[str]) -> GradeReport:
+def grade_with_probe(controller: Path, config: GradingConfig,
+                     task_ids: list[str]) -> GradeReport:
+    """Grade ``controller`` (one scenario at a time) after the start-up probe."""
     from grader.grading import grade, run_scenario
 
     wanted = task_ids or list(config.assignment.tasks)

@@ -151,8 +151,10 @@ def confinement_paths(student_dir: Path, work_dir: Path) -> dict[str, list[str]]
     """What a confined child may read and write (see ``webots/_grader_confine.py``)."""
     import site
 
+    packages = [p for p in sys.path if os.path.basename(p) in ("site-packages", "dist-packages")]
     read = {sys.prefix, sys.base_prefix, sys.exec_prefix, sys.base_exec_prefix,
-            *site.getsitepackages(), str(WEBOTS_DIR), str(student_dir), *_SYSTEM_READ_PATHS}
+            *site.getsitepackages(), *packages, str(WEBOTS_DIR), str(student_dir),
+            *_SYSTEM_READ_PATHS}
     return {"read": sorted(read), "write": [str(work_dir)]}
 
 

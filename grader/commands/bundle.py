@@ -1,0 +1,36 @@
+"""``salamander-grader bundle --out student.zip``: the students' distribution.
+
+The controller template, the grader as a wheel with pinned requirements, the public
+scenarios and a README for students. Never the reference solution, never a hidden
+scenario set (there is no option to add one).
+
+Exit status: 0 when written, 1 if the build failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+PROG = "salamander-grader bundle"
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(
+        "bundle", help="build the zip given to students (template, grader, public scenarios)",
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", required=True, metavar="FILE.zip", help="the zip to write")
+    return parser
+
+
+def run(args: argparse.Namespace) -> int:
+    from grader.distribution.student_bundle import build_student_bundle
+    from grader.distribution.wheel import DistributionError
+
+    try:
+        path = build_student_bundle(args.out)
+    except (DistributionError, OSError) as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 1
+    print(f"wrote {path}")
+    return 0

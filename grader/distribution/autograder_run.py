@@ -1,0 +1,102 @@
+"""What ``run_autograder`` runs on Gradescope: grade the submission, write results.json.
+
+``python -m grader.distribution.autograder_run --root /autograder --scenarios DIR``.
+The submission folder's controller is chosen as in a batch (the only ``.py`` file, or
+the one that builds a Robot), copied to a private folder and graded there, one scenario
+after the other (Gradescope gives half a CPU and 768 MB). As root (Gradescope's
+default) the student's code runs as ``nobody``, confined by Landlock where the kernel
+has it, and the results folder is closed to other users before it runs.
+
+Whatever happens, ``results/results.json`` is written once, at the end, by this process
+and in Gradescope's format; a failure of ours gives the "could not grade" results, and
+the traceback goes to stdout, which only the staff see.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import sys
+import tempfile
+import time
+import traceback
+from dataclasses import replace
+from pathlib import Path
+
+from grader.sandbox.limits import Limits
+
+#: Gradescope's default machine: 768 MB for everything and half a CPU. The child's
+#: address space stays well inside; the wall-clock limits allow for half a CPU.
+GRADESCOPE_LIMITS = Limits(wall_s=90.0, step_s=4.0, startup_s=20.0, cpu_s=90,
+                           memory_mb=512, file_size_mb=8.0)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="run_autograder")
+    parser.add_argument("--root", default=os.environ.get("AUTOGRADER_ROOT", "/autograder"))
+    parser.add_argument("--scenarios", default=None)
+    parser.add_argument("--run-as", default=None,
+                        help="user for student code when root (default nobody)")
+    args = parser.parse_args(argv)
+    started = time.perf_counter()
+    root = Path(args.root)
+    results = root / "results" / "results.json"
+    max_score: float | None = None
+    try:
+        from grader.config import load_config
+        from grader.reports.gradescope import gradescope_results, write_results
+
+        results.parent.mkdir(parents=True, exist_ok=True)
+        if os.geteuid() == 0:  # the student's user may not write (or read) the results
+            os.chmod(results.parent, 0o700)
+        scenarios = args.scenarios if args.scenarios and Path(args.scenarios).is_dir() \
+            else None
+        config = load_config(scenarios)
+        max_score = float(sum(t.points for t in config.assignment.tasks.values()))
+        run_as = ("nobody" if os.geteuid() == 0 else "") if args.run_as is None \
+            else args.run_as
+        report = _grade(root / "submission", config, replace(GRADESCOPE_LIMITS,
+                                                             run_as=run_as))
+        write_results(gradescope_results(report), results)
+        print(f"graded {report.controller}: {report.score:g}/{report.max_score:g} "
+              f"(gradable: {report.gradable}) in {time.perf_counter() - started:.1f} s")
+    except BaseException as exc:  # always a valid results.json, whatever failed
+        traceback.print_exc(file=sys.stdout)
+        from grader.reports.gradescope import could_not_grade_results, write_results
+
+        write_results(could_not_grade_results(f"{type(exc).__name__}: {exc}",
+                                              max_score=max_score,
+                                              execution_time_s=time.perf_counter() - started),
+                      results)
+    return 0
+
+
+def _grade(submission: Path, config, limits: Limits):  # type: ignore[no-untyped-def]
+    from grader.batch.discovery import folder_submission
+    from grader.batch.worker import grade_with_probe
+    from grader.reports.model import GradeReport
+    from grader.sandbox.limits import LIMITS_ENV
+
+    if not submission.is_dir():
+        raise FileNotFoundError(f"no submission folder at {submission}")
+    sub = folder_submission(submission)
+    if sub.problem:
+        return GradeReport(controller=submission.name, gradable=False,
+                           reason=f"no controller to grade: {sub.problem}",
+                           max_score=float(sum(t.points
+                                               for t in config.assignment.tasks.values())))
+    os.environ[LIMITS_ENV] = limits.to_env()
+    scratch = Path(tempfile.mkdtemp(prefix="salamander-gradescope-"))
+    try:
+        os.chmod(scratch, 0o711)
+        controller = sub.stage(scratch / "submission")
+        report = grade_with_probe(controller, config, [])
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    report.controller = sub.controller
+    return report
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,117 @@
+"""``salamander-grader gradescope build``: the autograder zip Gradescope asks for.
+
+The zip holds, at its root:
+
+* ``setup.sh``: run once by Gradescope, as root, when it builds the image: a virtual
+  environment with the pinned dependencies (``requirements.txt``), then the grader from
+  its wheel (``wheels/``), with no network needed for the grader itself;
+* ``run_autograder``: run for every submission; grades ``/autograder/submission`` (or
+  ``$AUTOGRADER_ROOT/submission``) and always leaves a valid
+  ``results/results.json``, even when Python or the grader cannot start;
+* ``scenarios/``: the scenario set to grade against (``--scenarios DIR``, an
+  instructor's hidden set, or the public one). Never the reference solution: the build
+  refuses any file that looks like it.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import zipfile
+from pathlib import Path
+
+from grader.config import default_scenarios_dir, load_config
+from grader.distribution.wheel import DistributionError, build_wheel, pinned_requirements
+from grader.reports.gradescope import could_not_grade_results, results_json
+
+#: a file with one of these names is never put in a distribution
+FORBIDDEN_NAMES = ("salamander_reference.py",)
+
+SETUP_SH = r"""#!/usr/bin/env bash
+# Gradescope runs this once, as root, when it builds the autograder image.
+# SALAMANDER_VENV: where the grader is installed (default /opt/salamander-grader)
+# SALAMANDER_PYTHON: the Python 3.11+ to build it with (default python3)
+# SALAMANDER_OFFLINE=1: skip the steps that need the network (system packages and the
+#   pinned dependencies from PyPI); the venv must then exist and hold them already.
+set -euo pipefail
+cd "$(dirname "$0")"
+VENV="${SALAMANDER_VENV:-/opt/salamander-grader}"
+PYTHON="${SALAMANDER_PYTHON:-python3}"
+if [ "${SALAMANDER_OFFLINE:-0}" != "1" ]; then
+  if command -v apt-get >/dev/null 2>&1; then
+    apt-get update -q
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -q python3 python3-venv python3-pip
+  fi
+  "$PYTHON" -c 'import sys; assert sys.version_info >= (3, 11), \
+    "the grader needs Python 3.11+ (pick a newer base image or set SALAMANDER_PYTHON)"'
+  "$PYTHON" -m venv "$VENV"
+  "$VENV/bin/python" -m pip install -q --upgrade pip
+  "$VENV/bin/python" -m pip install -q -r requirements.txt
+fi
+"$VENV/bin/python" -m pip install -q --no-deps --no-index --force-reinstall wheels/*.whl
+"$VENV/bin/python" -c "import grader, pybullet, numpy; print('salamander-grader', \
+  grader.__version__, 'ready')"
+"""
+
+RUN_AUTOGRADER = r"""#!/usr/bin/env bash
+# Gradescope runs this for every submission. It always leaves results/results.json.
+ROOT="${AUTOGRADER_ROOT:-/autograder}"
+VENV="${SALAMANDER_VENV:-/opt/salamander-grader}"
+mkdir -p "$ROOT/results"
+"$VENV/bin/python" -m grader.distribution.autograder_run --root "$ROOT" \
+  --scenarios "$ROOT/source/scenarios"
+if [ ! -s "$ROOT/results/results.json" ]; then
+  echo "run_autograder: the grader did not start; writing a placeholder results.json"
+  cat > "$ROOT/results/results.json" <<'JSON'
+@FALLBACK@
+JSON
+fi
+exit 0
+"""
+
+
+def run_autograder_script() -> str:
+    """``run_autograder``, its fallback results.json made by the grader's own writer."""
+    fallback = could_not_grade_results("the grader did not start on the grading machine")
+    return RUN_AUTOGRADER.replace("@FALLBACK@", results_json(fallback).strip())
+
+
+def _executable(zf: zipfile.ZipFile, name: str, text: str) -> None:
+    info = zipfile.ZipInfo(name, date_time=(2024, 1, 1, 0, 0, 0))
+    info.external_attr = (0o100755 << 16)
+    info.compress_type = zipfile.ZIP_DEFLATED
+    zf.writestr(info, text)
+
+
+def scenario_files(scenarios: Path) -> list[tuple[Path, str]]:
+    """(file, name in the zip) for every file of a scenario set, links followed."""
+    root = scenarios.resolve()
+    files = []
+    for path in sorted(root.rglob("*")):
+        if path.is_file() and "__pycache__" not in path.parts:
+            if path.name in FORBIDDEN_NAMES:
+                raise DistributionError(f"{path} looks like the reference solution: "
+                                        f"refusing to ship it")
+            files.append((path, "scenarios/" + str(path.relative_to(root))))
+    return files
+
+
+def build_autograder_zip(out: str | os.PathLike[str], scenarios: str | os.PathLike[str] | None
+                         = None, *, wheel: Path | None = None) -> Path:
+    """Write the Gradescope autograder zip to ``out``; ``wheel`` reuses a built one."""
+    scen = Path(scenarios) if scenarios else default_scenarios_dir()
+    load_config(scen)  # a broken scenario set is refused here, not on Gradescope
+    target = Path(out)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        wheel = wheel or build_wheel(Path(tmp))
+        partial = target.with_name(f".{target.name}.partial")
+        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as zf:
+            _executable(zf, "setup.sh", SETUP_SH)
+            _executable(zf, "run_autograder", run_autograder_script())
+            zf.writestr("requirements.txt", pinned_requirements())
+            zf.write(wheel, f"wheels/{wheel.name}")
+            for path, name in scenario_files(scen):
+                zf.write(path, name)
+        partial.replace(target)
+    return target

@@ -1,0 +1,65 @@
+"""The grader as an installable wheel, and the exact versions of its dependencies.
+
+The wheel is built from the source checkout the grader runs from (``pip wheel .
+--no-deps``); the requirements file pins every runtime dependency to the version
+installed here, so that Gradescope grades with the numbers the TA checked
+(PyBullet's results are reproducible only within one version).
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+from importlib import metadata
+from pathlib import Path
+
+import grader
+
+#: runtime dependencies whose installed versions are pinned (pyproject's list)
+RUNTIME_DEPENDENCIES = ("pybullet", "numpy", "pyyaml", "matplotlib", "pillow", "tqdm",
+                        "jsonschema")
+
+
+class DistributionError(Exception):
+    """A distribution cannot be built; the message says what is missing."""
+
+
+def source_root() -> Path:
+    """The checkout holding ``pyproject.toml`` next to the ``grader`` package."""
+    root = Path(grader.__file__).resolve().parents[1]
+    if not (root / "pyproject.toml").is_file():
+        raise DistributionError(
+            f"no pyproject.toml in {root}: building a distribution needs the grader's "
+            f"source checkout (run it from a `pip install -e .` of the repository)")
+    return root
+
+
+def build_wheel(dest: Path) -> Path:
+    """Build the grader's wheel into ``dest``; its path."""
+    root = source_root()
+    dest.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        proc = subprocess.run(
+            [sys.executable, "-m", "pip", "wheel", str(root), "--no-deps", "-q", "-w", tmp],
+            capture_output=True, text=True, check=False)
+        wheels = sorted(Path(tmp).glob("salamander_grader-*.whl"))
+        if proc.returncode != 0 or not wheels:
+            tail = (proc.stderr or proc.stdout).strip().splitlines()[-5:]
+            raise DistributionError("pip could not build the grader's wheel: "
+                                    + " | ".join(tail))
+        target = dest / wheels[0].name
+        target.write_bytes(wheels[0].read_bytes())
+    return target
+
+
+def pinned_requirements() -> str:
+    """``name==version`` lines for every runtime dependency, as installed here."""
+    lines = []
+    for name in RUNTIME_DEPENDENCIES:
+        try:
+            lines.append(f"{name}=={metadata.version(name)}")
+        except metadata.PackageNotFoundError:
+            raise DistributionError(f"{name} is not installed, so its version cannot be "
+                                    f"pinned") from None
+    return "\n".join(lines) + "\n"

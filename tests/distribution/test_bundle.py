@@ -1,0 +1,57 @@
+"""The students' bundle: template, grader wheel, public scenarios, README; never the
+reference solution nor a hidden scenario set."""
+
+from __future__ import annotations
+
+import zipfile
+from pathlib import Path
+
+from grader import cli
+from grader.config import default_scenarios_dir
+from grader.distribution.student_bundle import build_student_bundle
+
+REPO = Path(__file__).resolve().parents[2]
+REFERENCE = REPO / "reference" / "salamander_reference.py"
+
+
+def test_the_bundle_holds_the_template_grader_and_public_scenarios_only(tmp_path, grader_wheel):
+    bundle = build_student_bundle(tmp_path / "student.zip", wheel=grader_wheel)
+    with zipfile.ZipFile(bundle) as zf:
+        names = zf.namelist()
+        contents = [zf.read(n) for n in names]
+        wheel = next(n for n in names if n.startswith("wheels/") and n.endswith(".whl"))
+        zf.extract(wheel, tmp_path)
+    with zipfile.ZipFile(tmp_path / wheel) as wz:
+        inner = wz.namelist()
+        inner_contents = [wz.read(n) for n in inner]
+    assert "README.md" in names and "salamander/salamander.py" in names
+    assert (REPO / "student_template" / "salamander.py").read_bytes() in contents
+    public = sorted(p.name for p in default_scenarios_dir().glob("*.yaml"))
+    assert sorted(n.split("/", 1)[1] for n in names if n.startswith("scenarios/")) == public
+    # the reference solution: by name and by content, in the zip and in the wheel
+    for listing, blobs in ((names, contents), (inner, inner_contents)):
+        assert not [n for n in listing if "salamander_reference" in n
+                    or n.startswith("reference/")]
+        assert REFERENCE.read_bytes() not in blobs
+
+
+def test_a_hidden_scenario_set_never_reaches_the_bundle(tmp_path, grader_wheel):
+    # a hidden set exists next to the public one (e.g. used for a Gradescope build) ...
+    hidden = tmp_path / "hidden"
+    hidden.mkdir()
+    marker = b"# HIDDEN-SET-7f3a\n"
+    for p in default_scenarios_dir().glob("*.yaml"):
+        (hidden / f"secret_{p.name}").write_bytes(marker + p.read_bytes())
+    bundle = build_student_bundle(tmp_path / "student.zip", wheel=grader_wheel)
+    with zipfile.ZipFile(bundle) as zf:
+        assert not [n for n in zf.namelist() if "secret_" in n]
+        assert not any(marker in zf.read(n) for n in zf.namelist())
+
+
+def test_bundle_through_the_cli(tmp_path, capsys, monkeypatch, grader_wheel):
+    import grader.distribution.student_bundle as sb
+
+    monkeypatch.setattr(sb, "build_wheel", lambda dest: grader_wheel)
+    assert cli.main(["bundle", "--out", str(tmp_path / "s.zip")]) == 0
+    assert zipfile.is_zipfile(tmp_path / "s.zip")
+    assert "wrote" in capsys.readouterr().out
