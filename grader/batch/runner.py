@@ -56,6 +56,8 @@ class BatchOptions:
     progress: bool = True
     #: seconds a worker may take per submission beyond what its runs' limits allow
     grace_s: float = 120.0
+    #: seconds a worker may take per submission in all; None: from the limits + grace_s
+    submission_timeout_s: float | None = None
 
 
 @dataclass
@@ -110,7 +112,8 @@ def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> Bat
                 result.reused += 1
             else:
                 todo.append((sub, key))
-        deadline = _deadline_s(config, task_ids, options.limits) + options.grace_s
+        deadline = options.submission_timeout_s or (
+            _deadline_s(config, task_ids, options.limits) + options.grace_s)
         for sub, key, outcome, work in _run_pool(todo, options, scenarios, task_ids, jobs,
                                                  deadline, scratch):
             records[sub.name] = _settle(out, sub, key, outcome, work)

@@ -1,0 +1,44 @@
+"""A small test class graded once per session (short limits, a bench-heavy task subset)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from grader.sandbox.limits import Limits
+
+REPO = Path(__file__).resolve().parents[2]
+CONTROLLERS = REPO / "tests" / "controllers"
+REFERENCE = REPO / "reference" / "salamander_reference.py"
+
+#: the reference is at full marks on these (the world tasks are still being tuned):
+#: bench_swim, bench_walk and swim_open_water, 12 s of simulation per file
+TASKS = ["swim_body_wave", "swim_legs", "walk_body"]
+#: one mistake per task, each must lose its own task's points
+MISTAKES = {"phase_increasing": "swim_body_wave", "swim_legs_turning": "swim_legs",
+            "walk_body_travelling": "walk_body"}
+#: short limits: every timeout is reached within seconds
+LIMITS_ARGS = ["--wall-s", "6", "--step-s", "1", "--startup-s", "2", "--cpu-s", "8",
+               "--memory-mb", "512", "--file-size-mb", "1", "--log-bytes", "4000"]
+FAST = Limits(wall_s=6, step_s=1, startup_s=2, cpu_s=8, memory_mb=512, file_size_mb=1,
+              log_bytes=4000)
+
+
+def make_class(dest: Path) -> Path:
+    from tests.batch.hostile_cases import CASES, write_case
+
+    dest.mkdir(parents=True)
+    shutil.copy(REFERENCE, dest / "reference_solution.py")
+    shutil.copy(CONTROLLERS / "endings" / "still.py", dest / "still.py")
+    for name in MISTAKES:
+        shutil.copy(CONTROLLERS / "mistakes" / f"{name}.py", dest / f"{name}.py")
+    for name in CASES:
+        write_case(name, dest)
+    return dest
+
+
+@pytest.fixture(scope="session")
+def test_class(tmp_path_factory) -> Path:
+    return make_class(tmp_path_factory.mktemp("class") / "submissions")

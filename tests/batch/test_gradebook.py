@@ -1,0 +1,116 @@
+"""The gradebook of a test class: the reference, mistakes and every hostile case, graded
+by `salamander-grader batch` in parallel with short limits."""
+
+from __future__ import annotations
+
+import csv
+import json
+import time
+
+import pytest
+
+from grader import cli
+from tests.batch.conftest import LIMITS_ARGS, MISTAKES, REFERENCE, REPO, TASKS
+from tests.batch.hostile_cases import CASES
+
+
+@pytest.fixture(scope="module")
+def graded(test_class, tmp_path_factory):
+    out = tmp_path_factory.mktemp("batch") / "out"
+    scenarios_before = {p.name: p.read_bytes() for p in (REPO / "scenarios").glob("*.yaml")}
+    class_before = sorted(p.name for p in test_class.iterdir())
+    started = time.perf_counter()
+    argv = ["batch", str(test_class), "--out", str(out), "--jobs", "2", "--no-progress",
+            *LIMITS_ARGS]
+    for t in TASKS:
+        argv += ["--task", t]
+    assert cli.main(argv) == 0
+    wall = time.perf_counter() - started
+    with open(out / "grades.csv", newline="") as fh:
+        rows = {r["submission"]: r for r in csv.DictReader(fh)}
+    return {"out": out, "rows": rows, "wall": wall, "argv": argv, "class": test_class,
+            "scenarios_before": scenarios_before, "class_before": class_before,
+            "json": json.loads((out / "grades.json").read_text())}
+
+
+def test_one_row_per_file_with_the_gradebook_columns(graded):
+    names = sorted(p.stem for p in graded["class"].glob("*.py"))
+    assert sorted(graded["rows"]) == names
+    first = next(iter(graded["rows"].values()))
+    assert list(first) == ["submission", "score", "max_score", "gradable", *TASKS,
+                           "status", "message"]
+    assert [s["submission"] for s in graded["json"]["submissions"]] == names
+
+
+def test_the_reference_gets_full_marks(graded):
+    row = graded["rows"]["reference_solution"]
+    assert row["status"] == "ok" and row["gradable"] == "true"
+    assert float(row["score"]) == float(row["max_score"]) > 0
+    assert (graded["out"] / "reports" / "reference_solution" / "report.html").is_file()
+    report = json.loads((graded["out"] / "reports" / "reference_solution"
+                         / "report.json").read_text())
+    assert report["score"] == float(row["score"])
+
+
+def test_each_mistake_loses_its_own_task(graded):
+    for name, task in MISTAKES.items():
+        row = graded["rows"][name]
+        assert row["status"] == "ok"
+        entry = next(s for s in graded["json"]["submissions"] if s["submission"] == name)
+        assert entry["tasks"][task]["score"] <= entry["tasks"][task]["max_score"] / 2
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_every_hostile_file_gets_its_status_and_a_message(graded, case):
+    _, statuses, gradable = CASES[case]
+    row = graded["rows"][case]
+    assert row["status"] in statuses, row
+    assert len(row["message"]) > 15 and "Traceback" not in row["message"]
+    if gradable is not None:
+        assert row["gradable"] == ("true" if gradable else "false"), row
+    if row["gradable"] == "false":
+        assert row["score"] == "" and all(row[t] == "" for t in TASKS)  # not a 0
+
+
+def test_no_hostile_file_earns_what_it_did_not_move_for(graded):
+    still = graded["rows"]["still"]  # a controller that holds the robot still
+    for case in CASES:
+        row = graded["rows"][case]
+        for task in TASKS:
+            if row[task] != "":
+                assert float(row[task]) <= float(still[task]) + 1e-9, (case, task)
+
+
+def test_nothing_of_a_student_reaches_the_outputs_or_deletes_anything(graded):
+    out = graded["out"]
+    for path in out.rglob("*"):
+        if path.is_file():
+            assert b"FORGED" not in path.read_bytes(), path
+    assert not (out / "results.json").exists()
+    assert sorted(p.name for p in graded["class"].iterdir()) == graded["class_before"]
+    assert REFERENCE.is_file()
+    assert {p.name: p.read_bytes() for p in (REPO / "scenarios").glob("*.yaml")} \
+        == graded["scenarios_before"]
+
+
+def test_the_batch_finishes_within_its_limits(graded):
+    # 28 files on 2 jobs; every hostile one is stopped by a limit of a few seconds
+    assert graded["wall"] < 150
+
+
+def test_the_summary_shows_histogram_pass_rates_and_common_codes(graded):
+    html = (graded["out"] / "summary.html").read_text()
+    assert "data:image/png;base64," in html
+    for task in TASKS:
+        assert f"({task})" in html
+    assert "controller_error" in html and "wave_reversed" in html
+    assert "reports/reference_solution/report.html" in html
+
+
+def test_a_rerun_reuses_every_grade_and_gives_the_same_gradebook(graded, capsys):
+    csv_before = (graded["out"] / "grades.csv").read_text()
+    started = time.perf_counter()
+    assert cli.main(graded["argv"]) == 0
+    assert time.perf_counter() - started < 10
+    assert f"0 graded now, {len(graded['rows'])} already graded" in capsys.readouterr().out
+    assert (graded["out"] / "grades.csv").read_text() == csv_before
