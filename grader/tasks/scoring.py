@@ -47,10 +47,11 @@ class Scorecard:
         self.components[name] = self.components.get(name, True) and bool(passed)
         if not passed and diagnostic is not None:
             if self.ctx.config.weights[name] <= 0:
+                # said first, so that a one-line summary reads as advice, not a fault
                 diagnostic = replace(
                     diagnostic, severity="info",
-                    message=diagnostic.message + f" Advisory: '{name}' carries no points "
-                    "(weight 0 in assignment.yaml).")
+                    message=f"Advisory, no points ('{name}' has weight 0 in "
+                    f"assignment.yaml): {diagnostic.message}")
             self.diagnostics.append(diagnostic)
         return bool(passed)
 
