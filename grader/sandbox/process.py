@@ -38,18 +38,7 @@ from grader.sandbox.webots import _grader_protocol as proto
 Status = Literal["ok", "error", "timeout", "exited_early", "invalid_command"]
 STATUSES: tuple[str, ...] = ("ok", "error", "timeout", "exited_early", "invalid_command")
 
-MOTOR_NAMES = (
-    "motor_1",
-    "motor_2",
-    "motor_3",
-    "motor_4",
-    "motor_5",
-    "motor_6",
-    "motor_leg_1",
-    "motor_leg_2",
-    "motor_leg_3",
-    "motor_leg_4",
-)
+MOTOR_NAMES = proto.MOTOR_NAMES
 #: a target beyond this many radians is refused: no body joint reaches it, and a leg
 #: turning at its 20 rad/s maximum would need 14 hours to get there
 MAX_ABS_TARGET = 1.0e6

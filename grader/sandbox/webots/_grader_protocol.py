@@ -47,3 +47,18 @@ EXIT = 4
 TEXT_TAGS = (NOTE, ERROR, EXIT)
 #: the longest text frame the grader accepts; a longer one is a protocol violation
 MAX_TEXT = 16_384
+
+
+#: The 10 targets of every step, in this order: target_angle[0..9] of the handout.
+MOTOR_NAMES = (
+    "motor_1",
+    "motor_2",
+    "motor_3",
+    "motor_4",
+    "motor_5",
+    "motor_6",
+    "motor_leg_1",
+    "motor_leg_2",
+    "motor_leg_3",
+    "motor_leg_4",
+)

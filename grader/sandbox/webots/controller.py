@@ -35,18 +35,7 @@ import _grader_protocol as _proto
 
 __all__ = ["GPS", "Device", "DistanceSensor", "Keyboard", "Motor", "Robot"]
 
-MOTOR_NAMES = (
-    "motor_1",
-    "motor_2",
-    "motor_3",
-    "motor_4",
-    "motor_5",
-    "motor_6",
-    "motor_leg_1",
-    "motor_leg_2",
-    "motor_leg_3",
-    "motor_leg_4",
-)
+MOTOR_NAMES = _proto.MOTOR_NAMES
 DISTANCE_SENSOR_NAMES = ("ds_left", "ds_right")
 GPS_NAME = "gps"
 CONTROL_STEP_MS = 32
