@@ -40,4 +40,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return 2
-    return COMMANDS[args.command].run(args)
+    try:
+        return COMMANDS[args.command].run(args)
+    except BrokenPipeError:  # `salamander-grader scenarios | head`: the reader left
+        sys.stderr.close()
+        return 0

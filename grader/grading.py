@@ -29,12 +29,8 @@ from grader.tasks.scoring import ENDING_CODES
 Progress = Callable[[str, str, int, int], None]
 
 
-def run_scenario(controller_path: str, scenario: Scenario,
-                 replay_dir: str | None = None) -> ScenarioRun:
-    """Run one scenario (in a worker process) and return its outcome as plain data."""
-    from grader.analysis.locomotion import run_summary
-    from grader.episode import run_episode
-    from grader.world.arena import outline
+def scenario_world(scenario: Scenario) -> Any:
+    """The scenario's world, with its start pose if it sets one (a ``WorldSpec``)."""
     from grader.world.worlds import get_world
 
     spec = get_world(scenario.world)
@@ -44,6 +40,17 @@ def run_scenario(controller_path: str, scenario: Scenario,
         x, y, z = scenario.start.position
         yaw = None if scenario.start.yaw_deg is None else math.radians(scenario.start.yaw_deg)
         spec = spec.with_start(x, y, z, yaw)
+    return spec
+
+
+def run_scenario(controller_path: str, scenario: Scenario,
+                 replay_dir: str | None = None) -> ScenarioRun:
+    """Run one scenario (in a worker process) and return its outcome as plain data."""
+    from grader.analysis.locomotion import run_summary
+    from grader.episode import run_episode
+    from grader.world.arena import outline
+
+    spec = scenario_world(scenario)
     replay = None
     if replay_dir is not None and not scenario.is_bench:
         from grader.world.replay import ReplayOptions

@@ -14,7 +14,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from grader.commands.scenarios import UnknownScenario, find_scenario
+from grader.commands.scenarios import UnknownScenario, find_scenario, find_world
+from grader.config.errors import ConfigError
 
 PROG = "salamander-grader run"
 
@@ -28,14 +29,22 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "run", help="run a controller file in one scenario and summarise how it moved",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("controller", metavar="CONTROLLER", help="the controller file (.py)")
-    parser.add_argument("--scenario", required=True, metavar="NAME",
-                        help="scenario to run (see `salamander-grader scenarios`)")
+    where = parser.add_mutually_exclusive_group(required=True)
+    where.add_argument("--scenario", metavar="NAME",
+                       help="a graded scenario, run as `check` runs it "
+                            "(see `salamander-grader scenarios`)")
+    where.add_argument("--world", metavar="NAME",
+                       help="a plain world: the robot at the world's start, nothing scripted "
+                            "or held (default 20 s)")
+    parser.add_argument("--scenarios", metavar="DIR",
+                        help="look scenarios up in this folder (default: the shipped set)")
     parser.add_argument("--duration", type=float, metavar="S",
                         help="simulated seconds (default: the scenario's)")
     parser.add_argument("--json", metavar="FILE", help="write the run summary as JSON")
     parser.add_argument("--record", metavar="FILE.gif", help="write a GIF replay of the run")
     parser.add_argument("--gui", action="store_true", help="show the PyBullet window")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="seed of the run (default: the scenario's, 0 for a world)")
     return parser
 
 
@@ -44,8 +53,11 @@ def _check(args: argparse.Namespace) -> tuple[Path, Any, float]:
     if not path.is_file():
         raise UsageError(f"controller file not found: {args.controller}")
     try:
-        scenario = find_scenario(args.scenario)
+        scenario = (find_world(args.world) if args.world is not None
+                    else find_scenario(args.scenario, args.scenarios))
     except UnknownScenario as exc:
+        raise UsageError(str(exc)) from None
+    except ConfigError as exc:
         raise UsageError(str(exc)) from None
     duration = scenario.duration_s if args.duration is None else args.duration
     if not duration > 0:
@@ -76,6 +88,9 @@ def _summary_lines(summary: dict[str, Any], episode: Any) -> list[str]:
         f"swim {summary['mode_time_s']['swim']:.2f} s; "
         f"wall contacts: {summary['wall_contacts']} steps",
     ]
+    if summary.get("hold_body", "never") != "never":
+        lines.append(f"body joints held straight by the stand-in fixture: {summary['hold_body']} "
+                     "(your commands are recorded, see `salamander-grader scenarios`)")
     if summary["final_position"] is not None:
         x, y, z = summary["final_position"]
         lines.append(f"final position (centre of mass): x {x:+.2f}, y {y:+.2f}, z {z:+.3f} m")
@@ -100,11 +115,13 @@ def run(args: argparse.Namespace) -> int:
             from grader.world.replay import ReplayOptions
 
             replay = ReplayOptions(path=Path(args.record))
+        seed = scenario.seed if args.seed is None else args.seed
         episode = run_episode(path, scenario.world, duration,
                               sensor_script=scenario.sensor_script, replay=replay,
-                              gui=args.gui, seed=args.seed)
+                              gui=args.gui, seed=seed, hold_body=scenario.hold_body)
         summary = run_summary(episode, scenario.name)
-        summary["seed"] = args.seed
+        summary["seed"] = seed
+        summary["hold_body"] = scenario.hold_body
     except Exception as exc:
         if os.environ.get("SALAMANDER_GRADER_DEBUG"):
             raise

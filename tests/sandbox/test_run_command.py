@@ -77,13 +77,25 @@ def test_usage_errors_exit_2_with_one_line(tmp_path, capsys):
     assert "unknown scenario 'no_such_world'" in err and "swim_open_water" in err
 
 
-def test_scenarios_lists_every_world_with_a_description(capsys):
+def test_scenarios_lists_every_scenario_and_world_with_a_description(capsys):
+    from grader.config import load_config
     from grader.world.worlds import WORLDS
 
     assert cli.main(["scenarios"]) == 0
-    lines = capsys.readouterr().out.strip().splitlines()
-    assert [line.split()[0] for line in lines] == list(WORLDS)
-    assert all(len(line.split()) > 2 for line in lines)
+    text = capsys.readouterr().out
+    graded, free = text.split("\n\n")
+    rows = [line.split() for line in graded.splitlines()[1:]]
+    assert [r[0] for r in rows] == sorted(load_config().scenarios)
+    assert all(len(r) > 3 for r in rows)
+    assert [line.split()[0] for line in free.strip().splitlines()[1:]] == list(WORLDS)
+
+
+def test_a_world_runs_free_and_a_scenario_as_check_runs_it(tmp_path):
+    _, free = run_cli([REFERENCE, "--world", "walk_flat", "--duration", "1"], tmp_path)
+    assert free["hold_body"] == "never"
+    (tmp_path / "s").mkdir()
+    _, graded = run_cli([REFERENCE, "--scenario", "walk_flat", "--duration", "1"], tmp_path / "s")
+    assert graded["hold_body"] == "always"
 
 
 def test_the_same_run_twice_gives_the_same_json(tmp_path):
