@@ -8,6 +8,7 @@ installed here, so that Gradescope grades with the numbers the TA checked
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -40,10 +41,20 @@ def build_wheel(dest: Path) -> Path:
     root = source_root()
     dest.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
+        # from a clean copy: no stale build/ folder of the checkout gets into the wheel,
+        # and the checkout is not written to; links (grader/data/scenarios) are followed
+        src = Path(tmp) / "src"
+        src.mkdir()
+        for name in ("pyproject.toml", "README.md", "LICENSE"):
+            if (root / name).is_file():
+                shutil.copy(root / name, src / name)
+        shutil.copytree(root / "grader", src / "grader",
+                        ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+        built = Path(tmp) / "wheels"
         proc = subprocess.run(
-            [sys.executable, "-m", "pip", "wheel", str(root), "--no-deps", "-q", "-w", tmp],
-            capture_output=True, text=True, check=False)
-        wheels = sorted(Path(tmp).glob("salamander_grader-*.whl"))
+            [sys.executable, "-m", "pip", "wheel", str(src), "--no-deps", "-q", "-w",
+             str(built)], capture_output=True, text=True, check=False)
+        wheels = sorted(built.glob("salamander_grader-*.whl"))
         if proc.returncode != 0 or not wheels:
             tail = (proc.stderr or proc.stdout).strip().splitlines()[-5:]
             raise DistributionError("pip could not build the grader's wheel: "
