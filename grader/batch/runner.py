@@ -72,10 +72,6 @@ class BatchResult:
     files: list[Path] = field(default_factory=list)
 
 
-def default_run_as() -> str:
-    """The user student code runs as: "nobody" when the grader is root, else itself."""
-    return "nobody" if os.geteuid() == 0 else ""
-
 
 def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> BatchResult:
     """Grade every submission in ``submissions`` into ``options.out``."""

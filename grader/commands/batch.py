@@ -69,7 +69,7 @@ def limits_from_args(args: argparse.Namespace) -> Limits:
             if value < 0 or (value == 0 and name != "max_extra_processes"):
                 raise ValueError(f"--{name.replace('_', '-')} must be positive, not {value:g}")
             changes[name] = value
-    from grader.batch.runner import default_run_as
+    from grader.sandbox.limits import default_run_as
 
     run_as = default_run_as() if args.run_as is None else args.run_as
     return replace(Limits(), run_as=run_as, **changes)

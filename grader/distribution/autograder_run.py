@@ -54,8 +54,9 @@ def main(argv: list[str] | None = None) -> int:
             else None
         config = load_config(scenarios)
         max_score = float(sum(t.points for t in config.assignment.tasks.values()))
-        run_as = ("nobody" if os.geteuid() == 0 else "") if args.run_as is None \
-            else args.run_as
+        from grader.sandbox.limits import default_run_as
+
+        run_as = default_run_as() if args.run_as is None else args.run_as
         report = _grade(root / "submission", config, replace(GRADESCOPE_LIMITS,
                                                              run_as=run_as))
         write_results(gradescope_results(report), results)

@@ -12,6 +12,15 @@ from dataclasses import asdict, dataclass, fields, replace
 LIMITS_ENV = "SALAMANDER_GRADER_LIMITS"
 
 
+def default_run_as() -> str:
+    """The user student code runs as by default: "nobody" when the grader is root.
+
+    (A root child would not be bound by the process limit and could raise its own
+    limits; when the grader is not root it cannot switch users, and "" means itself.)
+    """
+    return "nobody" if os.geteuid() == 0 else ""
+
+
 @dataclass(frozen=True)
 class Limits:
     """Limits on one controller run; every one ends the run with a clear status when hit.
@@ -20,10 +29,11 @@ class Limits:
     sending it the sensor readings to receiving its next targets), not the simulation.
     ``cpu_s``, ``memory_mb``, ``file_size_mb`` and ``max_extra_processes`` are kernel
     resource limits (``setrlimit``) in the child. Caveat: a process running as root is
-    not bound by the process limit and may raise its own limits: a grader running as root
-    should set ``run_as`` (``batch`` and ``run_autograder`` do), so that the child runs as
-    that unprivileged user (the wall-clock limits hold regardless, because the grader
-    kills the child's whole process group).
+    not bound by the process limit and may raise its own limits: ``batch`` and
+    ``run_autograder`` set ``run_as`` to :func:`default_run_as` ("nobody" when root).
+    ``check`` and ``run`` run a student's own file for that student and keep the same
+    user. The wall-clock limits hold regardless: the grader kills the child's whole
+    process group.
     """
 
     #: controller time per run (s)
