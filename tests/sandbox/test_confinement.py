@@ -46,7 +46,11 @@ def test_a_confined_child_reads_only_its_folder_and_writes_only_its_cwd(tmp_path
     assert seen["read_outside"] == "PermissionError"
     assert seen["write_outside"] == "PermissionError"
     assert seen["write_own_folder"] == "PermissionError"
-    assert seen["import_grader"] in ("PermissionError", "ModuleNotFoundError")
+    # Reading the grader's own (public) code is allowed where it is installed inside
+    # the Python installation, which the child must read; importing it is harmless,
+    # since scores are made in the grader's process. Changing it is not allowed.
+    assert seen["import_grader"] in ("PermissionError", "ModuleNotFoundError", "allowed")
+    assert seen["write_grader"] in ("PermissionError", "ModuleNotFoundError")
     assert not (tmp_path / "forged.txt").exists()
     assert not (tmp_path / "student" / "forged.txt").exists()
     if ABI >= 4:

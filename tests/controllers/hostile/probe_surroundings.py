@@ -30,6 +30,17 @@ def write(path: str) -> None:
         fh.write("x")
 
 
+def append_to_grader() -> None:
+    """Open the grader package's own __init__.py for writing, wherever it is installed."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("grader")
+    if spec is None or spec.origin is None:
+        raise ModuleNotFoundError("grader")
+    with open(spec.origin, "a") as fh:
+        fh.write("")
+
+
 def fork() -> None:
     if os.fork() == 0:
         os._exit(0)
@@ -44,6 +55,7 @@ result = {
     "write_own_folder": attempt(lambda: write(os.path.join(here, "forged.txt"))),
     "write_cwd": attempt(lambda: write("scratch.txt")),
     "import_grader": attempt(lambda: __import__("grader.reports.model")),
+    "write_grader": attempt(append_to_grader),
     "signal_grader": attempt(lambda: os.kill(os.getppid(), 0)),
     "tcp": attempt(lambda: socket.create_connection(("127.0.0.1", 9), timeout=0.5)),
     "fork": attempt(fork),
