@@ -52,9 +52,14 @@ def _row(record: Record, max_score: float, task_ids: list[str]) -> dict[str, Any
     row["gradable"] = bool(report.get("gradable"))
     row["max_score"] = float(report.get("max_score", max_score))
     tasks = {t["id"]: t for t in report.get("tasks", [])}
+    # findings (errors, warnings) apart from notes (info: advisories, "% is fine", a
+    # component not judged again), so that the class summary counts mistakes only
     row["tasks"] = {tid: {"score": t["score"], "max_score": t["max_score"],
                           "status": t["status"],
-                          "codes": [d["code"] for d in t.get("diagnostics", [])]}
+                          "codes": [d["code"] for d in t.get("diagnostics", [])
+                                    if d.get("severity", "error") != "info"],
+                          "notes": [d["code"] for d in t.get("diagnostics", [])
+                                    if d.get("severity", "error") == "info"]}
                     for tid, t in tasks.items()}
     row["codes"] = sorted({c for t in row["tasks"].values() for c in t["codes"]})
     if row["gradable"]:

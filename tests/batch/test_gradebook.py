@@ -114,3 +114,19 @@ def test_a_rerun_reuses_every_grade_and_gives_the_same_gradebook(graded, capsys)
     assert time.perf_counter() - started < 10
     assert f"0 graded now, {len(graded['rows'])} already graded" in capsys.readouterr().out
     assert (graded["out"] / "grades.csv").read_text() == csv_before
+
+
+def test_the_class_summary_counts_findings_not_notes() -> None:
+    """Advisory and informative notes (severity info) must not crowd out the mistakes."""
+    from grader.batch.cache import Record
+    from grader.batch.gradebook import _row
+
+    report = {"gradable": True, "score": 5.0, "max_score": 10.0, "tasks": [
+        {"id": "swim_legs", "score": 5.0, "max_score": 10.0, "status": "partial",
+         "diagnostics": [
+             {"code": "legs_not_parked", "message": "m", "severity": "error"},
+             {"code": "wall_contact", "message": "Advisory, no points", "severity": "info"},
+         ]}], "scenarios": []}
+    row = _row(Record("s", "k", "graded", report=report), 10.0, ["swim_legs"])
+    assert row["codes"] == ["legs_not_parked"]
+    assert row["tasks"]["swim_legs"]["notes"] == ["wall_contact"]
