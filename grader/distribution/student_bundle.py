@@ -14,13 +14,13 @@ import tempfile
 import zipfile
 from pathlib import Path
 
+import grader
 from grader.config import default_scenarios_dir
 from grader.distribution.gradescope_zip import FORBIDDEN_NAMES, scenario_files
 from grader.distribution.wheel import (
     DistributionError,
     build_wheel,
     pinned_requirements,
-    source_root,
 )
 
 STUDENT_README = """# Salamander coursework: your files
@@ -56,7 +56,9 @@ its own folder: keep everything it needs next to it.
 
 def build_student_bundle(out: str | os.PathLike[str], *, wheel: Path | None = None) -> Path:
     """Write the students' zip to ``out``; ``wheel`` reuses a built one."""
-    template = source_root() / "student_template"
+    # grader/data/student_template: a link to the repository's student_template/ in a
+    # checkout, a copy in an installed grader
+    template = Path(grader.__file__).resolve().parent / "data" / "student_template"
     if not (template / "salamander.py").is_file():
         raise DistributionError(f"no student template at {template}")
     target = Path(out)

@@ -27,18 +27,26 @@ class DistributionError(Exception):
 
 
 def source_root() -> Path:
-    """The checkout holding ``pyproject.toml`` next to the ``grader`` package."""
-    root = Path(grader.__file__).resolve().parents[1]
-    if not (root / "pyproject.toml").is_file():
-        raise DistributionError(
-            f"no pyproject.toml in {root}: building a distribution needs the grader's "
-            f"source checkout (run it from a `pip install -e .` of the repository)")
-    return root
+    """Where the grader's ``pyproject.toml`` is: the checkout, or the installed package.
+
+    In a checkout (an editable install) it sits next to the ``grader`` package; an
+    installed grader carries a copy in ``grader/data/`` (with the README), so that a
+    TA who did ``pip install .`` can build the Gradescope zip and the student bundle.
+    """
+    package = Path(grader.__file__).resolve().parent
+    for root in (package.parent, package / "data"):
+        if (root / "pyproject.toml").is_file():
+            return root
+    raise DistributionError(
+        f"no pyproject.toml next to {package} nor in its data folder: this grader was "
+        f"installed without its build files; reinstall it with `pip install .` from the "
+        f"repository")
 
 
 def build_wheel(dest: Path) -> Path:
     """Build the grader's wheel into ``dest``; its path."""
     root = source_root()
+    package = Path(grader.__file__).resolve().parent
     dest.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
         # from a clean copy: no stale build/ folder of the checkout gets into the wheel,
@@ -48,7 +56,7 @@ def build_wheel(dest: Path) -> Path:
         for name in ("pyproject.toml", "README.md", "LICENSE"):
             if (root / name).is_file():
                 shutil.copy(root / name, src / name)
-        shutil.copytree(root / "grader", src / "grader",
+        shutil.copytree(package, src / "grader",
                         ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
         built = Path(tmp) / "wheels"
         proc = subprocess.run(
