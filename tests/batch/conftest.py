@@ -1,4 +1,4 @@
-"""A small test class graded once per session (short limits, a bench-heavy task subset)."""
+"""A small test class graded once per session: every task, short limits."""
 
 from __future__ import annotations
 
@@ -13,12 +13,13 @@ REPO = Path(__file__).resolve().parents[2]
 CONTROLLERS = REPO / "tests" / "controllers"
 REFERENCE = REPO / "reference" / "salamander_reference.py"
 
-#: the reference is at full marks on these (the world tasks are still being tuned):
-#: bench_swim, bench_walk and swim_open_water, 12 s of simulation per file
-TASKS = ["swim_body_wave", "swim_legs", "walk_body"]
+#: every task of the rubric: the reference must be at full marks on all of them
+TASKS = ["swim_body_wave", "swim_legs", "walk_body", "walk_legs", "obstacle_avoidance",
+         "amphibious_course"]
 #: one mistake per task, each must lose its own task's points
 MISTAKES = {"phase_increasing": "swim_body_wave", "swim_legs_turning": "swim_legs",
-            "walk_body_travelling": "walk_body"}
+            "walk_body_travelling": "walk_body", "walk_legs_backward": "walk_legs",
+            "no_avoidance": "obstacle_avoidance", "no_hysteresis": "amphibious_course"}
 #: short limits: every timeout is reached within seconds
 LIMITS_ARGS = ["--wall-s", "6", "--step-s", "1", "--startup-s", "2", "--cpu-s", "8",
                "--memory-mb", "512", "--file-size-mb", "1", "--log-bytes", "4000"]
