@@ -194,8 +194,9 @@ class Simulation:
                 head: np.ndarray, quat: np.ndarray) -> None:
         rec, k, c, rid = self.recording, self._k, self.client, self.robot.id
         lin, ang = pb.getBaseVelocity(rid, physicsClientId=c)
-        all_states = pb.getLinkStates(rid, self._children, computeForwardKinematics=1,
-                                      physicsClientId=c)
+        # (no computeForwardKinematics: right after a step PyBullet's cached link frames
+        # are current; checked equal to the recomputed ones)
+        all_states = pb.getLinkStates(rid, self._children, physicsClientId=c)
         states = [all_states[i] for i in self._spine_rows]
         base_com, _ = pb.getBasePositionAndOrientation(rid, physicsClientId=c)
         coms = np.array([base_com, *[s[0] for s in all_states]])

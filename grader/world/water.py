@@ -141,6 +141,7 @@ class Water:
         self.links = np.unique(el.link)  # root (-1) first
         self._children = [int(i) for i in self.links if i >= 0]
         self._row = np.searchsorted(self.links, el.link)
+        self._row_list = self._row.tolist()
         # centre of mass of each element's link, in that link's frame
         com_local = np.zeros((len(el.link), 3))
         for e, link in enumerate(el.link):
@@ -203,7 +204,7 @@ class Water:
         gm = pb.getMatrixFromQuaternion
         rows = [pos + lin + ang + gm(quat)]
         rows += [s[0] + s[6] + s[7] + gm(s[5]) for s in states]
-        flat = np.array(rows)[self._row]  # (E, 18): com, v, w, R (row-major)
+        flat = np.array([rows[i] for i in self._row_list])  # (E, 18): com, v, w, R by rows
         rot = flat[:, 9:18].reshape(-1, 3, 3)
         # (matmul rather than einsum: the same sums, a third of the call overhead)
         local = (flat[:, 3:9].reshape(-1, 2, 3) @ rot).reshape(-1, 6)  # R^T v, R^T w
