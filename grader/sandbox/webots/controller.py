@@ -99,6 +99,11 @@ class Motor(Device):
         self._velocity = 10.0 if index < 6 else 20.0
 
     def setPosition(self, position: float) -> None:
+        # the common case first, without building the error text: a plain, sane float
+        # (NaN and infinities fail the comparison and take the checks below)
+        if type(position) is float and -ABSURD_TARGET <= position <= ABSURD_TARGET:
+            self._target = position
+            return
         value = _real_number(position, f"Motor.setPosition() of {self._name!r}")
         if not math.isfinite(value) or abs(value) > ABSURD_TARGET:
             _robot_notes.append(
