@@ -25,7 +25,6 @@ This is our own implementation of the public API; it shares no code with Webots.
 
 from __future__ import annotations
 
-import inspect
 import math
 import os
 import sys
@@ -47,7 +46,7 @@ _NAN = float("nan")
 def _student_location() -> str:
     """'file.py line N' of the innermost caller outside this folder (for messages)."""
     here = os.path.dirname(os.path.abspath(__file__))
-    frame = inspect.currentframe()
+    frame = sys._getframe()  # (not inspect: importing it costs every run 7 ms)
     while frame is not None:
         filename = frame.f_code.co_filename
         if os.path.dirname(os.path.abspath(filename)) != here:
