@@ -71,6 +71,10 @@ class FormulaReference:
         return swim_targets(self.constants, phase) if self.mode == SWIM else walk_targets(
             self.constants, phase)
 
+    def turns_per_cycle(self, column: int) -> float:
+        """Full turns per wave cycle of target ``column`` (legs: -1, as phase decreases)."""
+        return -1.0 if column >= 6 else 0.0
+
     @property
     def source(self) -> str:
         return f"handout formulas ({'swim' if self.mode == SWIM else 'walk'} mode)"
@@ -78,7 +82,13 @@ class FormulaReference:
 
 @dataclass(frozen=True)
 class TraceReference:
-    """A recorded trace: time and the 10 targets; ``shift`` is a phase at ``frequency``."""
+    """A recorded trace: time and the 10 targets; ``shift`` is a phase at ``frequency``.
+
+    Outside its time span the trace repeats cycle by cycle (the legs a whole number of
+    turns further on each cycle): aligning it to a student's phase moves it by up to one
+    period, and a trace as long as the scenario must not then run out and hold its last
+    row (that alone would fail a correct controller's pointwise match).
+    """
 
     path: Path
     t: np.ndarray
@@ -88,7 +98,37 @@ class TraceReference:
     def at(self, t: np.ndarray, shift: float = 0.0) -> np.ndarray:
         dt = shift / (2 * math.pi * self.frequency) if self.frequency > 0 else 0.0
         q = np.asarray(t, float) + dt
-        return np.column_stack([np.interp(q, self.t, self.targets[:, j]) for j in range(N_MOTORS)])
+        t0, t1 = float(self.t[0]), float(self.t[-1])
+        period = 1.0 / self.frequency if self.frequency > 0 else math.inf
+        if period > t1 - t0:
+            # shorter than one cycle: nothing to repeat
+            return np.column_stack([np.interp(q, self.t, self.targets[:, j])
+                                    for j in range(N_MOTORS)])
+        # whole cycles to move each query back into the span (negative: forward)
+        cycles = np.where(q > t1, np.ceil((q - t1) / period),
+                          np.where(q < t0, -np.ceil((t0 - q) / period), 0.0))
+        inside = q - cycles * period
+
+        def cell(j: int, x: np.ndarray | float) -> np.ndarray:
+            return np.interp(x, self.t, self.targets[:, j])
+
+        out = np.empty((len(q), N_MOTORS))
+        for j in range(N_MOTORS):
+            # per cycle a body joint comes back; a leg is whole turns further on
+            out[:, j] = cell(j, inside) + cycles * 2 * math.pi * self.turns_per_cycle(j)
+        return out
+
+    def turns_per_cycle(self, column: int) -> float:
+        """Full turns per cycle of target ``column``: its mean over the trace, rounded.
+
+        Whole turns, because over a trace of a few cycles the count of a parked leg's
+        quick turns depends on where the recording starts (3 or 4 in 3.5 cycles).
+        """
+        span = float(self.t[-1] - self.t[0])
+        if span <= 0 or self.frequency <= 0:
+            return 0.0
+        turns = float(self.targets[-1, column] - self.targets[0, column]) / (2 * math.pi)
+        return float(round(turns / (span * self.frequency)))
 
     @property
     def source(self) -> str:

@@ -55,7 +55,9 @@ def grade(ctx: TaskContext) -> TaskResult:
     motions = [leg_motion(t, legs[:, j]) for j in range(4)]
     ref = reference_for(c, SWIM, trace_for(run))
     ref_legs = leg_motion(t, ref.at(t)[:, 6])
-    exp_turns = abs(ref_legs.rate_rev_s) / c.FREQUENCY if c.FREQUENCY else 1.0
+    # the reference's own rate, not its count of quick turns in this window of a few
+    # cycles: that count depends on where the phase starts, which is not graded
+    exp_turns = abs(ref.turns_per_cycle(6)) * ref.frequency / c.FREQUENCY if c.FREQUENCY else 1.0
     card.metrics.update({
         "hold_angle_rad": [round(m.hold_angle, 4) for m in motions],
         "hold_fraction": [round(m.hold_fraction, 3) for m in motions],
