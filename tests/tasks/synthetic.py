@@ -91,7 +91,10 @@ def record(student: Student, scenario: Scenario) -> Recording:
         reading_z = gps_fn(t)[2] if gps_fn else 0.1
         rec.eyes[k] = reading_eyes
         rec.gps[k] = (0.0, 0.0, reading_z)
-        rec.mode[k] = SWIM if reading_z < -0.015 else WALK
+        # the world's record of the sample's GPS rule, with its hysteresis
+        previous = rec.mode[k - 1] if k else WALK
+        rec.mode[k] = (SWIM if reading_z < -0.015 else
+                       WALK if reading_z > -0.003 else previous)
         rec.spine_up_z[k] = 1.0
     rec.n = n
     return rec.trimmed()

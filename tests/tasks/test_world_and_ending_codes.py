@@ -1,0 +1,175 @@
+"""The diagnostic codes of the closed loop and of the controller's ending, each from its task.
+
+``tipped_over`` and ``slow_walk`` (walk_legs in walk_flat) and ``never_reached_water``
+and the course's ``no_mode_transition`` (amphibious_course in webots_world) on recordings
+built by hand (tests/tasks/synthetic_world.py); the bench's ``no_mode_transition`` from a
+real controller without the mode switch; ``controller_timeout`` and
+``controller_exited_early`` from real controllers under short limits. Each: the one
+mistake gets its code and loses at least half of its task; the correct run does not.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+from pathlib import Path
+
+import pytest
+
+from grader.config import default_scenarios_dir, load_config
+from grader.grading import grade
+from grader.sandbox.limits import LIMITS_ENV
+from grader.tasks.context import TaskContext
+from grader.tasks.registry import TASKS
+from tests.tasks.synthetic import Student, bench_run
+from tests.tasks.synthetic_world import world_run
+
+ROOT = Path(__file__).resolve().parents[2]
+REFERENCE = ROOT / "reference" / "salamander_reference.py"
+ENDINGS = ROOT / "tests" / "controllers" / "endings"
+SHORT_LIMITS = '{"step_s": 1, "startup_s": 2, "wall_s": 5}'
+
+
+def codes(result) -> list[str]:
+    return [d.code for d in result.diagnostics]
+
+
+def grade_task(config, task_id: str, world) -> object:
+    """``task_id`` on the correct synthetic student's bench runs plus one world run."""
+    runs = {s.name: bench_run(Student(), s) for s in config.scenarios_for([task_id])
+            if s.is_bench}
+    runs[world.name] = world
+    ctx = TaskContext(config.assignment, config.assignment.tasks[task_id], runs)
+    return TASKS[task_id](ctx)
+
+
+# -- walk_legs in walk_flat ------------------------------------------------------------
+
+def walk_flat(config, **kw):
+    return world_run(config.scenarios["walk_flat"], config.assignment.constants, **kw)
+
+
+def test_walking_upright_at_speed_gets_full_walk_legs(config):
+    r = grade_task(config, "walk_legs", walk_flat(config, speed_m_s=0.045))
+    assert r.status == "passed" and r.score == r.max_score, codes(r)
+    assert r.metrics["walk_flat_forward_speed_bl_s"] == pytest.approx(0.15, abs=0.01)
+    assert r.metrics["walk_flat_min_up_z"] == 1.0
+
+
+def test_tipping_over_is_tipped_over(config):
+    r = grade_task(config, "walk_legs", walk_flat(config, speed_m_s=0.045, tip_at_s=3.0))
+    assert "tipped_over" in codes(r) and "slow_walk" not in codes(r)
+    assert r.score <= 0.5 * r.max_score
+    diag = next(d for d in r.diagnostics if d.code == "tipped_over")
+    assert diag.measured["min_up_z"] == -0.5
+    assert "t = 3.0 s" in diag.message
+
+
+def test_barely_moving_is_slow_walk(config):
+    r = grade_task(config, "walk_legs", walk_flat(config, speed_m_s=0.003))
+    assert "slow_walk" in codes(r)
+    assert "tipped_over" not in codes(r) and "walks_backward" not in codes(r)
+    assert r.score <= 0.5 * r.max_score
+    diag = next(d for d in r.diagnostics if d.code == "slow_walk")
+    assert diag.measured["forward_speed_bl_s"] == pytest.approx(0.01, abs=0.002)
+
+
+# -- amphibious_course in webots_world -------------------------------------------------
+
+def webots_world(config, **kw):
+    return world_run(config.scenarios["webots_world"], config.assignment.constants,
+                     heading_rad=math.pi / 2, **kw)
+
+
+def test_down_to_the_water_and_swimming_on_gets_full_course(config):
+    r = grade_task(config, "amphibious_course", webots_world(
+        config, speed_m_s=0.1, swim_from_s=7.5))
+    assert r.status == "passed" and r.score == r.max_score, codes(r)
+    assert r.metrics["reached_water_s"] == pytest.approx(7.5, abs=0.05)
+
+
+def test_staying_on_land_is_never_reached_water(config):
+    r = grade_task(config, "amphibious_course", webots_world(config, speed_m_s=0.05))
+    assert "never_reached_water" in codes(r) and "no_motion" not in codes(r)
+    assert r.score <= 0.5 * r.max_score
+    for name in ("reached_water", "mode_transition", "swims_on", "avoids_walls"):
+        assert r.metrics["components"][name]["passed"] is False
+
+
+def test_walking_on_in_the_water_is_no_mode_transition(config):
+    """Reaches the water (the GPS rule says swim) but the commands stay walking."""
+    r = grade_task(config, "amphibious_course", webots_world(
+        config, speed_m_s=0.1, swim_from_s=7.5, switches=False, stops_at_s=7.5))
+    assert "no_mode_transition" in codes(r) and "never_reached_water" not in codes(r)
+    assert r.score <= 0.5 * r.max_score
+    assert r.metrics["components"]["reached_water"]["passed"] is True
+
+
+@pytest.fixture(scope="module")
+def bench_set(tmp_path_factory):
+    """The shipped assignment and bench scenarios only (every task fed, no world runs)."""
+    d = tmp_path_factory.mktemp("bench_only")
+    for f in default_scenarios_dir().glob("*.yaml"):
+        if f.name == "assignment.yaml" or "world: bench" in f.read_text():
+            shutil.copy(f, d)
+    return load_config(d)
+
+
+def test_no_mode_switch_is_no_mode_transition_on_the_bench(tmp_path, bench_set):
+    """The given switch deleted: the controller walks whatever the GPS elevation says."""
+    ref = REFERENCE.read_text()
+    always_walk = (ref.replace("if locomotion == SWIM and elevation", "if False and elevation")
+                   .replace("elif locomotion == WALK and elevation", "elif False and elevation"))
+    assert always_walk.count("False and elevation") == 2
+    p = tmp_path / "always_walk.py"
+    p.write_text(always_walk)
+    bad = grade(p, task_ids=["amphibious_course"], config=bench_set)
+    good = grade(REFERENCE, task_ids=["amphibious_course"], config=bench_set)
+    assert [s["scenario"] for s in bad.scenarios] == ["bench_mode_switch"]
+    task = bad.tasks[0]
+    assert task.diagnostics[0].code == "no_mode_transition"
+    assert task.metrics["switches"] == []
+    assert task.score <= 0.5 * task.max_score
+    assert good.tasks[0].status == "passed" and "no_mode_transition" not in codes(good.tasks[0])
+    assert len(good.tasks[0].metrics["switches"]) == 2
+
+
+# -- the controller's ending -------------------------------------------------------------
+
+@pytest.fixture
+def short_limits(monkeypatch):
+    monkeypatch.setenv(LIMITS_ENV, SHORT_LIMITS)
+
+
+def test_stuck_controller_is_controller_timeout(short_limits):
+    report = grade(ENDINGS / "sleep_forever.py", task_ids=["swim_legs"])
+    assert report.gradable  # it ran for 0.5 s before it hung
+    task = report.tasks[0]
+    assert task.status == "error" and task.score == 0
+    assert task.diagnostics[0].code == "controller_timeout"
+    assert "within 1 s" in task.diagnostics[0].message
+    assert report.scenarios[0]["controller_status"] == "timeout"
+
+
+def test_exit_before_the_first_step_is_exited_early_and_ungradable(short_limits):
+    report = grade(ENDINGS / "sys_exit_at_start.py", task_ids=["swim_legs"])
+    assert not report.gradable and report.score == 0
+    assert "sys.exit" in report.reason
+    task = report.tasks[0]
+    assert task.status == "error"
+    assert [d.code for d in task.diagnostics] == ["controller_exited_early"]
+
+
+def test_exit_during_the_run_is_exited_early_but_gradable(short_limits):
+    report = grade(ENDINGS / "returns_after_2s.py", task_ids=["swim_legs"])
+    assert report.gradable
+    task = report.tasks[0]
+    assert task.status == "error" and task.score == 0
+    assert task.diagnostics[0].code == "controller_exited_early"
+
+
+def test_reference_within_the_same_limits_ends_normally(short_limits):
+    report = grade(REFERENCE, task_ids=["swim_legs"])
+    task = report.tasks[0]
+    assert task.status == "passed" and task.score == task.max_score
+    assert not {"controller_timeout", "controller_exited_early"} & set(codes(task))
