@@ -85,7 +85,12 @@ def command_modes(commanded: np.ndarray, expected: np.ndarray, profile: tuple[fl
 
 
 def smooth_runs(modes: np.ndarray, min_rows: int) -> np.ndarray:
-    """``modes`` with runs shorter than ``min_rows`` given the mode of the run before."""
+    """``modes`` with runs shorter than ``min_rows`` given the mode of the run before.
+
+    A short first run takes the mode of the run after it: the first recorded row holds
+    the targets set before the controller's first ``step`` (usually all zeros, which read
+    as walking), and must not count as a switch.
+    """
     out = np.asarray(modes, dtype=int).copy()
     n = len(out)
     k = 0
@@ -95,6 +100,8 @@ def smooth_runs(modes: np.ndarray, min_rows: int) -> np.ndarray:
             end += 1
         if end - k < min_rows and k > 0:
             out[k:end] = out[k - 1]
+        elif end - k < min_rows and end < n:
+            out[k:end] = out[end]
         k = end
     return out
 

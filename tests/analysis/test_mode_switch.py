@@ -62,3 +62,20 @@ def test_short_flickers_are_merged_and_expected_modes_lag_one_row():
     flicker = np.array([WALK] * 10 + [SWIM] * 2 + [WALK] * 10)
     assert np.all(smooth_runs(flicker, 4) == WALK)
     assert list(expected_modes(np.array([WALK, SWIM, SWIM]))) == [WALK, WALK, SWIM]
+
+
+def test_the_first_row_before_the_first_step_is_not_a_switch() -> None:
+    """Row 0 holds the targets set before the controller's first step (zeros, read as
+    walking); a controller that swims from its first command has not switched."""
+    import numpy as np
+
+    from grader.analysis.mode_switch import switches
+    from grader.world.recording import SWIM, WALK
+
+    modes = np.array([WALK] + [SWIM] * 20)
+    t = np.arange(21) * 0.032
+    assert switches(modes, t, np.full(21, -0.1), min_rows=4) == []
+    # a real switch after a long enough first run is still found
+    modes = np.array([WALK] * 6 + [SWIM] * 15)
+    found = switches(modes, t, np.full(21, -0.1), min_rows=4)
+    assert [(s.row, s.to_mode) for s in found] == [(6, SWIM)]
