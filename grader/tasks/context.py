@@ -80,5 +80,15 @@ class TaskContext:
             out.append(run)
         return out
 
+    def clear_bench(self, mode: int) -> tuple[ScenarioRun, np.ndarray, np.ndarray] | None:
+        """The first bench run in ``mode`` with nothing in sight, with the times and the
+        commanded targets after the settling time; None if there is no such run."""
+        runs = self.bench_runs(mode, clear=True)
+        if not runs or runs[0].recording is None:
+            return None
+        run = runs[0]
+        w = run.window(self.settle_s)
+        return run, run.recording.t[w], run.recording.commanded[w]
+
     def world_runs(self) -> list[ScenarioRun]:
         return [r for r in self.runs.values() if not r.scenario.is_bench]

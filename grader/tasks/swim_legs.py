@@ -36,15 +36,11 @@ def grade(ctx: TaskContext) -> TaskResult:
     card = Scorecard(ctx, DESCRIPTION)
     tol = ctx.config.tolerances
     c = ctx.assignment.constants
-    benches = ctx.bench_runs(SWIM, clear=True)
-    if not benches:
+    bench = ctx.clear_bench(SWIM)
+    if bench is None:
         card.fail_all(Diagnostic("no_mode_transition", "No bench run was in swim mode."))
         return card.result()
-    run = benches[0]
-    rec = run.recording
-    assert rec is not None
-    w = run.window(ctx.settle_s)
-    t, cmd = rec.t[w], rec.commanded[w]
+    run, t, cmd = bench
     legs = cmd[:, 6:]
     card.metrics["scenario"] = run.name
     if float(np.max(np.ptp(legs, axis=0))) < 1e-6 and float(np.max(np.abs(legs))) < 1e-6:

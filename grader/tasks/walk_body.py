@@ -29,16 +29,12 @@ def grade(ctx: TaskContext) -> TaskResult:
     card = Scorecard(ctx, DESCRIPTION)
     tol = ctx.config.tolerances
     c = ctx.assignment.constants
-    benches = ctx.bench_runs(WALK, clear=True)
-    if not benches:
+    bench = ctx.clear_bench(WALK)
+    if bench is None:
         card.fail_all(Diagnostic("no_mode_transition", "No bench run was in walk mode: the "
                                  "controller never switched to WALK."))
         return card.result()
-    run = benches[0]
-    rec = run.recording
-    assert rec is not None
-    w = run.window(ctx.settle_s)
-    t, cmd = rec.t[w], rec.commanded[w]
+    run, t, cmd = bench
     body = cmd[:, :6]
     motion = float(np.max(np.std(body, axis=0)))
     card.metrics["scenario"] = run.name
