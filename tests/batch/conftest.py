@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from grader.sandbox.limits import Limits
+from tests.controllers import variants
 
 REPO = Path(__file__).resolve().parents[2]
 CONTROLLERS = REPO / "tests" / "controllers"
@@ -34,7 +35,7 @@ def make_class(dest: Path) -> Path:
     shutil.copy(REFERENCE, dest / "reference_solution.py")
     shutil.copy(CONTROLLERS / "endings" / "still.py", dest / "still.py")
     for name in MISTAKES:
-        shutil.copy(CONTROLLERS / "mistakes" / f"{name}.py", dest / f"{name}.py")
+        variants.write(name, dest)
     for name in CASES:
         write_case(name, dest)
     return dest

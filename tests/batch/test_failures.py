@@ -13,7 +13,8 @@ import pytest
 
 import grader.batch.worker as worker
 from grader.batch import BatchOptions, run_batch
-from tests.batch.conftest import CONTROLLERS, FAST, REFERENCE
+from tests.batch.conftest import FAST, REFERENCE
+from tests.controllers import variants
 
 TASKS = ["swim_legs"]  # bench_swim only: 3 s of simulation per file
 
@@ -23,7 +24,7 @@ def small_class(tmp_path):
     folder = tmp_path / "class"
     folder.mkdir()
     shutil.copy(REFERENCE, folder / "alice.py")
-    shutil.copy(CONTROLLERS / "mistakes" / "swim_legs_turning.py", folder / "bob.py")
+    variants.write("swim_legs_turning", folder, "bob.py")
     return folder
 
 

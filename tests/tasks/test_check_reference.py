@@ -38,9 +38,10 @@ def test_report_has_the_check_json_keys(reference_report):
     assert all(s["controller_status"] == "ok" for s in data["scenarios"])
 
 
-def test_no_avoidance_touches_a_wall():
-    report = grade(ROOT / "tests" / "controllers" / "mistakes" / "no_avoidance.py",
-                   task_ids=["obstacle_avoidance"])
+def test_no_avoidance_touches_a_wall(tmp_path):
+    from tests.controllers import variants
+
+    report = grade(variants.write("no_avoidance", tmp_path), task_ids=["obstacle_avoidance"])
     codes = [d.code for d in report.tasks[0].diagnostics]
     assert "no_avoidance" in codes
     assert report.tasks[0].metrics.get("swim_wall_wall_contact_steps", 0) > 0

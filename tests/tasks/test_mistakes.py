@@ -1,13 +1,13 @@
 """End to end through the sandbox, on the FULL scenario set: mistakes, correct alternatives.
 
-Each controller in tests/controllers/mistakes/ is the reference with one typical student
-mistake. Graded on every scenario (bench and world), each must lose at least half of its
-own task's points, with the diagnostic code naming the cause, and keep at least 90% on
-the other tasks (closed-loop parts that a failed prerequisite decides are not judged
-again, so one mistake costs points where it is checked). Correct alternatives, among them
-the reference with FREQUENCY changed by 1e-7 (the fairness property: world runs that
-walk hold the body, see docs/grading.md), get full marks; the template gets <= 10 with
-no_motion. Each controller is graded once per module (a shared fixture).
+Each mistake of tests/controllers/variants.py is the reference with one typical student
+mistake, written out at test time. Graded on every scenario (bench and world), each must
+lose at least half of its own task's points, with the diagnostic code naming the cause,
+and keep at least 90% on the other tasks (closed-loop parts that a failed prerequisite
+decides are not judged again, so one mistake costs points where it is checked). Correct
+alternatives, among them the reference with FREQUENCY changed by 1e-7 (the fairness
+property: world runs that walk hold the body, see docs/grading.md), get full marks; the
+template gets <= 10 with no_motion. Each controller is graded once per module.
 """
 
 from __future__ import annotations
@@ -19,9 +19,9 @@ import pytest
 
 from grader.config import default_scenarios_dir, load_config
 from grader.grading import grade
+from tests.controllers import variants
 
 ROOT = Path(__file__).resolve().parents[2]
-MISTAKES = ROOT / "tests" / "controllers" / "mistakes"
 CORRECT = ROOT / "tests" / "controllers" / "correct"
 BENCH_TASKS = ["swim_body_wave", "swim_legs", "walk_body", "walk_legs", "obstacle_avoidance"]
 
@@ -60,6 +60,14 @@ def bench_config(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
+def made(tmp_path_factory):
+    """The variants of the reference, written into a folder once per module."""
+    folder = tmp_path_factory.mktemp("variants")
+    return {name: variants.write(name, folder) for name in [*variants.MISTAKES,
+                                                            *variants.CORRECT]}
+
+
+@pytest.fixture(scope="module")
 def graded():
     """Full check (every task, every scenario) of a controller, once per module."""
     cache: dict[Path, object] = {}
@@ -73,13 +81,13 @@ def graded():
 
 
 def test_every_mistake_file_has_an_expectation():
-    assert sorted(p.stem for p in MISTAKES.glob("*.py")) == sorted(EXPECTED)
+    assert sorted(variants.MISTAKES) == sorted(EXPECTED)
     assert len(EXPECTED) >= 12
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
-def test_mistake_loses_its_task_and_keeps_the_rest(graded, name):
-    report = graded(MISTAKES / f"{name}.py")
+def test_mistake_loses_its_task_and_keeps_the_rest(graded, made, name):
+    report = graded(made[name])
     assert report.gradable
     for task in report.tasks:
         codes = [d.code for d in task.diagnostics]
@@ -90,18 +98,19 @@ def test_mistake_loses_its_task_and_keeps_the_rest(graded, name):
             assert task.score >= 0.9 * task.max_score, (task.id, task.score, codes)
 
 
-@pytest.mark.parametrize("path", sorted(CORRECT.glob("*.py")), ids=lambda p: p.stem)
-def test_correct_alternatives_get_full_marks(graded, path):
-    report = graded(path)
+@pytest.mark.parametrize("name", sorted([p.stem for p in CORRECT.glob("*.py")]
+                                        + list(variants.CORRECT)))
+def test_correct_alternatives_get_full_marks(graded, made, name):
+    report = graded(made[name] if name in made else CORRECT / f"{name}.py")
     assert all(t.status == "passed" for t in report.tasks), [
         (t.id, [d.message for d in t.diagnostics]) for t in report.tasks if t.status != "passed"]
     assert report.score == report.max_score == 100
 
 
-def test_a_hair_of_difference_changes_nothing_in_the_world(graded):
+def test_a_hair_of_difference_changes_nothing_in_the_world(graded, made):
     """The fairness property: commands 1e-7 apart give the same verdict in every world."""
     ref = graded(ROOT / "reference" / "salamander_reference.py")
-    hair = graded(CORRECT / "frequency_perturbed.py")
+    hair = graded(made["frequency_perturbed"])
     assert [(t.id, t.score) for t in ref.tasks] == [(t.id, t.score) for t in hair.tasks]
     by_name = {s["scenario"]: s for s in hair.scenarios}
     for s in ref.scenarios:
@@ -119,9 +128,9 @@ def test_template_is_graded_low_with_no_motion(graded):
     assert all(t.diagnostics[0].code == "no_motion" for t in report.tasks)
 
 
-def test_same_check_twice_is_identical(graded):
+def test_same_check_twice_is_identical(graded, made):
     """Full set, world runs included, in parallel and then in one process."""
-    path = MISTAKES / "two_waves.py"
+    path = made["two_waves"]
     first = graded(path).to_dict()
     second = grade(path, jobs=1).to_dict()
     for key in ("wall_time_s",):

@@ -18,10 +18,10 @@ import pytest
 from grader.analysis.reference import TRACE_COLUMNS, swim_targets
 from grader.config import default_scenarios_dir, load_config
 from grader.grading import grade
+from tests.controllers import variants
 
 ROOT = Path(__file__).resolve().parents[2]
 REFERENCE = ROOT / "reference" / "salamander_reference.py"
-FREQUENCY_DOUBLED = ROOT / "tests" / "controllers" / "mistakes" / "frequency_doubled.py"
 SWIM_TASKS = ["swim_body_wave", "swim_legs"]
 
 
@@ -69,8 +69,13 @@ def test_reference_gets_full_marks_against_the_trace(handout_trace):
     assert wave.metrics["expected_frequency_hz"] == pytest.approx(1.4, rel=0.01)
 
 
-def test_frequency_doubled_is_caught_against_the_trace(handout_trace):
-    tasks = by_id(grade(FREQUENCY_DOUBLED, task_ids=SWIM_TASKS, config=handout_trace))
+@pytest.fixture(scope="module")
+def frequency_doubled(tmp_path_factory) -> Path:
+    return variants.write("frequency_doubled", tmp_path_factory.mktemp("doubled"))
+
+
+def test_frequency_doubled_is_caught_against_the_trace(handout_trace, frequency_doubled):
+    tasks = by_id(grade(frequency_doubled, task_ids=SWIM_TASKS, config=handout_trace))
     wave = tasks["swim_body_wave"]
     assert wave.metrics["reference"] == "recorded trace swim.csv"
     assert wave.diagnostics[0].code == "wrong_frequency"
@@ -78,9 +83,9 @@ def test_frequency_doubled_is_caught_against_the_trace(handout_trace):
     assert tasks["swim_legs"].score == tasks["swim_legs"].max_score
 
 
-def test_the_trace_not_the_formulas_is_the_reference(faster_trace):
+def test_the_trace_not_the_formulas_is_the_reference(faster_trace, frequency_doubled):
     """Against a 2.8 Hz trace the doubled frequency is right and the handout's is wrong."""
-    doubled = by_id(grade(FREQUENCY_DOUBLED, task_ids=["swim_body_wave"], config=faster_trace))
+    doubled = by_id(grade(frequency_doubled, task_ids=["swim_body_wave"], config=faster_trace))
     ref = by_id(grade(REFERENCE, task_ids=["swim_body_wave"], config=faster_trace))
     assert doubled["swim_body_wave"].status == "passed"
     assert ref["swim_body_wave"].diagnostics[0].code == "wrong_frequency"
