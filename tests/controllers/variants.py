@@ -157,6 +157,15 @@ MISTAKES: dict[str, Variant] = {
 
 #: correct controllers made the same way (full marks expected)
 CORRECT: dict[str, Variant] = {
+    "four_beat_walk": Variant(
+        "a four-beat walking gait instead of the trot (legs at 0, 180, 270, 90 degrees); "
+        "the handout leaves the walking legs open, and assignment.yaml accepts it.",
+        (
+            ("target_angle[8] = phase + math.pi\n        target_angle[9] = phase\n",
+             "target_angle[8] = phase + 1.5 * math.pi\n"
+             "        target_angle[9] = phase + 0.5 * math.pi\n"),
+        ),
+    ),
     "frequency_perturbed": Variant(
         'the reference with FREQUENCY = 1.4000001 Hz (a 1e-7 change).',
         (
