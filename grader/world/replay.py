@@ -8,11 +8,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-from PIL import Image
 
 from grader.world.bullet import pb
+
+if TYPE_CHECKING:  # Pillow is imported when a frame is taken: most runs record none
+    from PIL import Image
 
 
 @dataclass
@@ -48,6 +51,8 @@ class GifRecorder:
                                              renderer=pb.ER_TINY_RENDERER,
                                              physicsClientId=self.client)
         img = np.reshape(np.asarray(rgba, dtype=np.uint8), (o.height, o.width, 4))[:, :, :3]
+        from PIL import Image
+
         self.frames.append(Image.fromarray(img))
 
     def write(self) -> Path | None:

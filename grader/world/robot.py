@@ -42,7 +42,7 @@ _UPPER = np.array([hi if lo != hi else np.inf for lo, hi in MOTOR_LIMITS])
 
 def clamp_to_limits(targets: np.ndarray) -> np.ndarray:
     """Clamp as Webots' ``wb_motor_set_position`` does: to the limits, none for the legs."""
-    return np.clip(targets, _LOWER, _UPPER)
+    return np.minimum(np.maximum(targets, _LOWER), _UPPER)  # np.clip, without its wrapper
 
 
 @dataclass
@@ -58,12 +58,17 @@ class SalamanderBody:
     """One salamander loaded in a client. Link index -1 is the head (the root)."""
 
     def __init__(self, client: int, position: tuple[float, float, float], yaw: float,
-                 fixed_base: bool = False) -> None:
+                 fixed_base: bool = False, visuals: bool = True) -> None:
+        """``visuals=False`` leaves out the shapes that only a camera sees: nothing in the
+        physics changes, and loading takes half the time (a fixed cost of every run)."""
         self.client = client
         orientation = pb.getQuaternionFromEuler((0.0, 0.0, yaw))
+        flags = pb.URDF_USE_INERTIA_FROM_FILE
+        if not visuals:
+            flags |= pb.URDF_IGNORE_VISUAL_SHAPES
         self.id = pb.loadURDF(
             str(urdf_path()), position, orientation, useFixedBase=fixed_base,
-            flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client,
+            flags=flags, physicsClientId=client,
         )
         names: dict[str, int] = {}
         links: dict[str, int] = {m.SPINE[0].name: -1}

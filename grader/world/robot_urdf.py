@@ -13,13 +13,19 @@ import math
 import os
 import tempfile
 from pathlib import Path
-from xml.sax.saxutils import quoteattr
 
 from grader.world import robot_model as m
 
 BODY_RGBA = "1 0.8 0.3 1"
 LEG_RGBA = "0.2 0.2 0.2 1"
 
+
+def quoteattr(text: str) -> str:
+    """``text`` as a quoted XML attribute value. (Not xml.sax.saxutils.quoteattr: that
+    module imports urllib and http.client, 25 ms of every run's start.)"""
+    for char, entity in (("&", "&amp;"), ("<", "&lt;"), (">", "&gt;"), ('"', "&quot;")):
+        text = text.replace(char, entity)
+    return f'"{text}"'
 
 def _fmt(*values: float) -> str:
     return " ".join(f"{v:.9g}" for v in values)

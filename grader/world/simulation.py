@@ -92,7 +92,8 @@ class Simulation:
                                      deterministicOverlappingPairs=1, physicsClientId=c)
         self.obstacles = set(arena_mod.build(c, self.spec.arena))
         x, y, z, yaw = self.spec.start
-        self.robot = SalamanderBody(c, (x, y, z), yaw, fixed_base=self.spec.fixed_base)
+        self.robot = SalamanderBody(c, (x, y, z), yaw, fixed_base=self.spec.fixed_base,
+                                    visuals=self.gui or self.replay_options is not None)
         rid = self.robot.id
         for link in self.robot.all_links:
             pb.setCollisionFilterGroupMask(rid, link, ROBOT_GROUP, 0xFFFF, physicsClientId=c)
@@ -156,7 +157,7 @@ class Simulation:
         for _ in range(SUBSTEPS):
             if self.water is not None:
                 self.water.apply()
-            pb.stepSimulation(physicsClientId=c)
+            pb.stepSimulation(c)
         self.time = (self._k + 1) * CONTROL_STEP
         if self.gui:  # a window is for watching: no faster than real time
             ahead = self.time - (time.perf_counter() - self._gui_started)

@@ -22,7 +22,10 @@ one step, as in FARMS), and links that are out of the water get none.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
+from functools import partial
+from itertools import chain, starmap
 
 import numpy as np
 
@@ -30,6 +33,8 @@ from grader.world import robot_model as m
 from grader.world.bullet import pb
 from grader.world.robot_urdf import foot_position, tibia_direction
 
+_chain = chain.from_iterable
+_exhaust = partial(deque, maxlen=0)  # runs an iterator to its end, keeps nothing
 GRAVITY = 9.81
 #: Physics steps between two computations of the water's forces (held in between).
 UPDATE_EVERY = 2
@@ -138,10 +143,11 @@ class Water:
         self.fluid = fluid
         el = build_elements(link_index)
         self.elements = el
-        self.links = np.unique(el.link)  # root (-1) first
+        # (sorted(set()) rather than np.unique, whose first call imports numpy.ma)
+        self.links = np.array(sorted(set(el.link.tolist())))  # root (-1) first
         self._children = [int(i) for i in self.links if i >= 0]
         self._row = np.searchsorted(self.links, el.link)
-        self._row_list = self._row.tolist()
+        self._n_links = len(self.links)
         # centre of mass of each element's link, in that link's frame
         com_local = np.zeros((len(el.link), 3))
         for e, link in enumerate(el.link):
@@ -160,17 +166,19 @@ class Water:
         # element velocity (element frame) = Rel^T (v_link + w_link x d) = M @ [v; w]
         self._m = np.concatenate([rel_t, rel_t @ -skew], axis=2)  # (E, 3, 6)
         self._rel = el.rotation
-        self._ca_rho = el.coeff_area * fluid.density
+        self._d_col = self._d[:, :, None]
+        self._neg_ca_rho = -(el.coeff_area * fluid.density)
         self._buoy = el.volume * fluid.density * GRAVITY
-        self._visc = el.viscous * fluid.viscosity
+        self._neg_visc = -(el.viscous * fluid.viscosity)
         self._half = el.half_extent
         self._heave = fluid.heave_damping * fluid.density * el.waterplane
         self._links_e = [int(i) for i in el.link]
         self._base_to_head = pb.invertTransform(*base_inertial)
         self._has_torque_list = (el.viscous > 0.0).tolist()
         self._tick = -1
-        self._force_calls: list[tuple[int, list[float], list[float]]] = []
-        self._torque_calls: list[tuple[int, list[float]]] = []
+        #: argument tuples of the applyExternalForce / applyExternalTorque calls to repeat
+        self._force_calls: list[tuple] = []
+        self._torque_calls: list[tuple] = []
 
     def apply(self) -> None:
         """Apply the water's forces for the coming physics step.
@@ -188,30 +196,32 @@ class Water:
         self._reapply()
 
     def _reapply(self) -> None:
-        c, b, world_frame = self.client, self.body_id, pb.WORLD_FRAME
-        apply_force, apply_torque = pb.applyExternalForce, pb.applyExternalTorque
-        for link, force, centre in self._force_calls:
-            apply_force(b, link, force, centre, world_frame, physicsClientId=c)
-        for link, torque in self._torque_calls:
-            apply_torque(b, link, torque, world_frame, physicsClientId=c)
+        # (a C-level loop: ~26 calls a physics step, and a Python for loop's own
+        # overhead was a quarter of their cost)
+        _exhaust(starmap(pb.applyExternalForce, self._force_calls))
+        _exhaust(starmap(pb.applyExternalTorque, self._torque_calls))
 
     def _compute(self) -> None:
         c, b = self.client, self.body_id
-        pos, quat = pb.getBasePositionAndOrientation(b, physicsClientId=c)
-        _, quat = pb.multiplyTransforms(pos, quat, *self._base_to_head)  # head frame axes
-        lin, ang = pb.getBaseVelocity(b, physicsClientId=c)
-        states = pb.getLinkStates(b, self._children, computeLinkVelocity=1, physicsClientId=c)
+        # (positional arguments: PyBullet parses keywords at a cost, 4 calls per element
+        # per step; one flat fromiter: nested lists cost more to convert than the maths)
+        pos, quat = pb.getBasePositionAndOrientation(b, c)
+        _, quat = pb.multiplyTransforms(pos, quat, *self._base_to_head, c)  # head frame axes
+        lin, ang = pb.getBaseVelocity(b, c)
+        states = pb.getLinkStates(b, self._children, 1, 0, c)  # with velocities, cached FK
         gm = pb.getMatrixFromQuaternion
-        rows = [pos + lin + ang + gm(quat)]
-        rows += [s[0] + s[6] + s[7] + gm(s[5]) for s in states]
-        flat = np.array([rows[i] for i in self._row_list])  # (E, 18): com, v, w, R by rows
+        parts = [pos, lin, ang, gm(quat)]
+        for s in states:
+            parts += (s[0], s[6], s[7], gm(s[5]))
+        per_link = np.fromiter(_chain(parts), float, 18 * self._n_links)
+        flat = per_link.reshape(self._n_links, 18)[self._row]  # (E, 18): com, v, w, R by rows
         rot = flat[:, 9:18].reshape(-1, 3, 3)
         # (matmul rather than einsum: the same sums, a third of the call overhead)
         local = (flat[:, 3:9].reshape(-1, 2, 3) @ rot).reshape(-1, 6)  # R^T v, R^T w
         vel = (self._m @ local[:, :, None])[:, :, 0]  # element velocity, element frame
         frame = rot @ self._rel  # element axes in the world
         up_el = frame[:, 2, :]  # world z in the element frame
-        centre = flat[:, 0:3] + (rot @ self._d[:, :, None])[:, :, 0]
+        centre = flat[:, 0:3] + (rot @ self._d_col)[:, :, 0]
         # (bare ufuncs rather than np.clip / .sum / flatnonzero: their Python wrappers
         # cost more than the arithmetic on arrays this small)
         add_rows = np.add.reduce
@@ -222,14 +232,15 @@ class Water:
         if not wet:
             self._force_calls, self._torque_calls = [], []
             return
-        f_el = -self._ca_rho * vel * np.abs(vel) * frac[:, None]
+        f_el = self._neg_ca_rho * vel * np.abs(vel) * frac[:, None]
         force = (frame @ f_el[:, :, None])[:, :, 0]
         vz = add_rows(up_el * vel, axis=1)  # vertical velocity of each centre
         force[:, 2] += frac * (self._buoy - self._heave * vz)
-        torque = (-self._visc * frac)[:, None] * flat[:, 6:9]
+        torque = (self._neg_visc * frac)[:, None] * flat[:, 6:9]
         # PyBullet's LINK_FRAME point for multibody links is not the centre of mass
         # frame one would expect; world-frame forces at world points are unambiguous.
         forces, torques, centres = force.tolist(), torque.tolist(), centre.tolist()
-        links, has_torque = self._links_e, self._has_torque_list
-        self._force_calls = [(links[e], forces[e], centres[e]) for e in wet]
-        self._torque_calls = [(links[e], torques[e]) for e in wet if has_torque[e]]
+        links, has_torque, world = self._links_e, self._has_torque_list, pb.WORLD_FRAME
+        self._force_calls = [(b, links[e], forces[e], centres[e], world, c) for e in wet]
+        self._torque_calls = [(b, links[e], torques[e], world, c)
+                              for e in wet if has_torque[e]]
