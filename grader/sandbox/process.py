@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import marshal
 import math
 import os
 import select
@@ -241,7 +242,7 @@ class ControllerProcess:
                     str(to_child_r),
                     str(from_child_w),
                     str(self.controller_path),
-                    json.dumps(child_limits),
+                    marshal.dumps(child_limits).hex(),  # the child has no json: see there
                 ],
                 stdin=devnull,
                 stdout=log,
@@ -283,6 +284,13 @@ class ControllerProcess:
         if self._tmp is not None:
             shutil.rmtree(self._tmp, ignore_errors=True)
             self._tmp = None
+
+    @property
+    def pid(self) -> int | None:
+        """The child's process id while it runs, else None."""
+        if self._proc is None or self._returncode is not None:
+            return None
+        return self._proc.pid
 
     # -- stepping -----------------------------------------------------------------------
     def request(self) -> Command | Ending:

@@ -134,6 +134,18 @@ def test_the_child_runs_in_a_clean_environment(monkeypatch):
     assert seen["name"] == "__main__"
 
 
+def test_the_file_runs_as_main_like_a_script_and_starts_lean():
+    """As ``python environment.py`` would run it (Webots runs a controller so); and the
+    bootstrap imports nothing heavy of its own (start-up is paid on every run)."""
+    episode = run(API / "environment.py", 0.2)
+    (seen,) = [json.loads(line) for line in episode.log.splitlines() if line.startswith("{")]
+    assert seen["file"] == str((API / "environment.py").resolve())
+    assert seen["argv"] == [seen["file"]]
+    assert seen["main_is_this"] is True
+    assert (seen["package"], seen["spec"]) == ("", "None")
+    assert seen["preloaded"] == []
+
+
 # -- limits -------------------------------------------------------------------------------
 
 

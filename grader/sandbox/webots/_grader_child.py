@@ -1,8 +1,9 @@
 """Bootstrap of a controller child process: limits, then the student's file as a script.
 
-Run by the grader as ``python -s -P -B _grader_child.py FD_IN FD_OUT CONTROLLER LIMITS_JSON``
-with a clean environment, its own session, a temporary working folder and stdout/stderr
-going to a log file. Standard library only. The steps:
+Run by the grader as ``python -s -P -B _grader_child.py FD_IN FD_OUT CONTROLLER LIMITS``
+(LIMITS: a dict in ``marshal`` format, as hex) with a clean environment, its own session,
+a temporary working folder and stdout/stderr going to a log file. Standard library only.
+The steps:
 
 1. set the resource limits (CPU seconds, address space, file size, processes, no core)
    and, when the grader asks, the Landlock confinement of ``_grader_confine.py`` (read
@@ -11,15 +12,19 @@ going to a log file. Standard library only. The steps:
 2. put this folder (the ``controller`` module) first on ``sys.path``, then the student's
    folder, as Webots does for a controller's own folder;
 3. read the grader's HELLO frame and seed ``random`` with the run's seed;
-4. run the student's file as ``__main__``; on an exception, print a traceback of the
-   student's frames only and send it to the grader as an ERROR frame; on ``sys.exit`` or
-   a return, send an EXIT frame. These frames only add words to the grader's message.
+4. run the student's file as ``__main__``, as ``runpy.run_path`` would; on an exception,
+   print a traceback of the student's frames only and send it to the grader as an ERROR
+   frame; on ``sys.exit`` or a return, send an EXIT frame. These frames only add words
+   to the grader's message.
+
+Start-up time is paid on every run, and students run the grader again and again: this
+file imports nothing it can do without (no ``json``, ``runpy`` or ``contextlib``, which
+with what they import took a third of the child's start-up).
 """
 
 from __future__ import annotations
 
-import contextlib
-import json
+import marshal
 import os
 import sys
 
@@ -29,9 +34,10 @@ def _set_limits(limits: dict) -> None:
 
     def cap(which: int, soft: int, hard: int | None = None) -> None:
         hard = soft if hard is None else hard
-        # A limit above the inherited hard limit fails: the inherited one stays.
-        with contextlib.suppress(ValueError, OSError):
+        try:
             resource.setrlimit(which, (soft, hard))
+        except (ValueError, OSError):  # above the inherited hard limit: that one stays
+            pass
 
     cap(resource.RLIMIT_CORE, 0)
     if limits.get("cpu_s"):
@@ -76,10 +82,25 @@ def _student_traceback(exc: BaseException, student_dir: str) -> tuple[str, str, 
     return "".join(lines), where_file, where_line
 
 
+def _run_as_main(path: str) -> None:
+    """Run the file at ``path`` as the ``__main__`` module, as ``runpy.run_path`` does for
+    a script (same globals, same file name in tracebacks and syntax errors)."""
+    module = type(sys)("__main__")
+    module.__file__ = path
+    module.__cached__ = None
+    module.__loader__ = None
+    module.__package__ = ""
+    module.__spec__ = None
+    sys.modules["__main__"] = module
+    with open(path, "rb") as source:  # bytes: compile() honours a coding declaration
+        code = compile(source.read(), path, "exec", dont_inherit=True)
+    exec(code, module.__dict__)
+
+
 def main(argv: list[str]) -> None:
     fd_in, fd_out = int(argv[1]), int(argv[2])
     controller_path = os.path.abspath(argv[3])
-    limits = json.loads(argv[4])
+    limits = marshal.loads(bytes.fromhex(argv[4]))
     _set_limits(limits)
 
     here = os.path.dirname(os.path.abspath(__file__))
@@ -101,8 +122,10 @@ def main(argv: list[str]) -> None:
                 sys.stderr.write(f"grader: cannot switch to user {uid}: {exc}\n")
                 os._exit(70)
     for stream in (sys.stdout, sys.stderr):
-        with contextlib.suppress(AttributeError, ValueError):
+        try:
             stream.reconfigure(line_buffering=True)
+        except (AttributeError, ValueError):
+            pass
 
     import _grader_link
     import _grader_protocol as proto
@@ -112,21 +135,22 @@ def main(argv: list[str]) -> None:
     _grader_link.current = link
 
     import random
-    import runpy
 
     random.seed(link.seed)
     sys.argv = [controller_path]
     code = 0
     try:
-        runpy.run_path(controller_path, run_name="__main__")
-        link.send_json(proto.EXIT, {"kind": "returned"})
+        _run_as_main(controller_path)
+        link.send_text(proto.EXIT, proto.EXIT_RETURNED)
     except SystemExit as stop:
         link.send_json(proto.EXIT, {"kind": "sys.exit", "code": repr(stop.code)[:200]})
         code = stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 1)
     except BaseException as exc:
         text, where_file, where_line = _student_traceback(exc, student_dir)
-        with contextlib.suppress(Exception):
+        try:
             sys.stderr.write(text)
+        except Exception:
+            pass
         try:
             message = exc.msg if isinstance(exc, SyntaxError) else str(exc)
         except Exception:
@@ -143,8 +167,10 @@ def main(argv: list[str]) -> None:
         )
         code = 1
     for stream in (sys.stdout, sys.stderr):
-        with contextlib.suppress(Exception):
+        try:
             stream.flush()
+        except Exception:
+            pass
     os._exit(code & 0xFF)
 
 

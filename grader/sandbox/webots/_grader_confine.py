@@ -22,7 +22,6 @@ user, who can read everything a student would like to read.
 
 from __future__ import annotations
 
-import contextlib
 import ctypes
 import os
 
@@ -138,9 +137,11 @@ def _allow(libc: ctypes.CDLL, ruleset: int, path: str, rights: int) -> None:
             rights &= _FILE_RIGHTS
         rule = _PathBeneathAttr(rights, fd)
         # a refused rule only means less access, never more: carry on
-        with contextlib.suppress(OSError):
+        try:
             libc.syscall(_SYS_ADD_RULE, ruleset, _RULE_PATH_BENEATH, ctypes.byref(rule),
                          ctypes.c_uint32(0))
+        except OSError:
+            pass
     finally:
         os.close(fd)
 

@@ -6,8 +6,6 @@ One :class:`Link` exists per controller process; the bootstrap creates it and
 
 from __future__ import annotations
 
-import contextlib
-import json
 import os
 
 import _grader_protocol as proto
@@ -81,10 +79,14 @@ class Link:
 
     def send_text(self, tag: int, text: str) -> None:
         payload = text.encode("utf-8", "replace")[: proto.MAX_TEXT]
-        with contextlib.suppress(OSError):
+        try:
             self._write_all(proto.TEXT_HEADER.pack(tag, len(payload)) + payload)
+        except OSError:  # the grader has gone: nothing to tell
+            pass
 
     def send_json(self, tag: int, obj: dict) -> None:
+        import json  # only on an error or sys.exit: kept out of every run's start-up
+
         # Trim long strings so that the JSON normally fits one frame; the grader copes
         # with a cut or malformed payload anyway.
         trimmed = {k: (v[:2000] if isinstance(v, str) else v) for k, v in obj.items()}

@@ -47,6 +47,8 @@ EXIT = 4
 TEXT_TAGS = (NOTE, ERROR, EXIT)
 #: the longest text frame the grader accepts; a longer one is a protocol violation
 MAX_TEXT = 16_384
+#: the EXIT payload of a script that returned (a constant: no json in the child's start-up)
+EXIT_RETURNED = '{"kind": "returned"}'
 
 
 #: The 10 targets of every step, in this order: target_angle[0..9] of the handout.
