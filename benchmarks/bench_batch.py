@@ -24,8 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from grader.batch import BatchOptions, run_batch  # noqa: E402
-from grader.batch.runner import default_run_as  # noqa: E402
-from grader.sandbox.limits import Limits  # noqa: E402
+from grader.sandbox.limits import Limits, default_run_as  # noqa: E402
 from tests.batch.hostile_cases import CASES, write_case  # noqa: E402
 
 CONTROLLERS = ROOT / "tests" / "controllers"

@@ -7,6 +7,7 @@ The same runs as ``tests/world/test_physics_facts.py``, printed as numbers.
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -21,6 +22,7 @@ from tests.world.handout_driver import Gait, drive
 
 
 def main() -> None:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()
     swim = drive("swim_open_water", 8.0)
     print(f"swim_open_water: {forward_speed_bl_s(swim):.3f} BL/s, head z "
           f"{swim.gps[:, 2].min():.3f}..{swim.gps[:, 2].max():.3f} m, "
