@@ -26,24 +26,24 @@ sys.path.insert(0, str(ROOT))
 from grader.batch import BatchOptions, run_batch  # noqa: E402
 from grader.sandbox.limits import Limits, default_run_as  # noqa: E402
 from tests.batch.hostile_cases import CASES, write_case  # noqa: E402
+from tests.controllers import variants  # noqa: E402
 
 CONTROLLERS = ROOT / "tests" / "controllers"
 
 
 def make_class(dest: Path, n: int) -> Path:
-    right = [ROOT / "reference" / "salamander_reference.py",
-             *sorted((CONTROLLERS / "correct").glob("*.py"))]
-    mistakes = sorted((CONTROLLERS / "mistakes").glob("*.py"))
+    right = [(ROOT / "reference" / "salamander_reference.py").read_text(),
+             *(p.read_text() for p in sorted((CONTROLLERS / "correct").glob("*.py"))),
+             *(variants.source(name) for name in sorted(variants.CORRECT))]
+    mistakes = [variants.source(name) for name in sorted(variants.MISTAKES)]
     hostile = sorted(CASES)
     dest.mkdir(parents=True)
     for i in range(n):
         slot = i % 20
         if slot < 9:
-            src = right[i % len(right)]
-            text = src.read_text()
+            text = right[i % len(right)]
         elif slot < 16:
-            src = mistakes[i % len(mistakes)]
-            text = src.read_text()
+            text = mistakes[i % len(mistakes)]
         else:
             case = hostile[i % len(hostile)]
             text = write_case(case, Path(tempfile.mkdtemp())).read_text()
