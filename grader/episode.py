@@ -22,6 +22,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from grader.sandbox.limits import LIMITS_ENV, Limits
+from grader.sandbox.placement import SharedCore
 from grader.sandbox.process import Command, ControllerProcess, Ending, Status
 from grader.world.recording import Recording
 
@@ -113,34 +114,39 @@ def run_in_simulation(
         limits = Limits.from_env() if os.environ.get(LIMITS_ENV) else Limits()
     started = time.perf_counter()
     sim = make_simulation()
-    sim.reset()
     controller = ControllerProcess(controller_path, limits=limits,
                                    motor_limits=sim.motor_limits, seed=seed,
                                    run_duration_s=duration_s)
     targets = np.zeros(len(sim.motor_limits))
     ending: Ending
-    try:
-        controller.start()
-        readings = None
-        while True:
-            if sim.done:
-                ending = controller.finish()
-                break
-            reply = controller.request()
-            if isinstance(reply, Ending):
-                ending = reply
-                break
-            assert isinstance(reply, Command)
-            targets[:] = reply.targets
-            for _ in range(reply.n_steps):
-                readings = sim.step(targets)
+    with SharedCore() as core:
+        try:
+            # The child's interpreter starts (on another core, if there is one) while
+            # the world is built; once it is up, the two share one core, since from
+            # then on they take turns (see sandbox.placement).
+            controller.start()
+            sim.reset()
+            readings = None
+            while True:
                 if sim.done:
+                    ending = controller.finish()
                     break
-            controller.send_readings(readings.time, readings.ds_left, readings.ds_right,
-                                     readings.gps)
-    finally:
-        controller.close()
-        sim.close()
+                reply = controller.request()
+                core.pair(controller.pid)
+                if isinstance(reply, Ending):
+                    ending = reply
+                    break
+                assert isinstance(reply, Command)
+                targets[:] = reply.targets
+                for _ in range(reply.n_steps):
+                    readings = sim.step(targets)
+                    if sim.done:
+                        break
+                controller.send_readings(readings.time, readings.ds_left,
+                                         readings.ds_right, readings.gps)
+        finally:
+            controller.close()
+            sim.close()
     recording = sim.recording.trimmed()
     return Episode(
         recording=recording,

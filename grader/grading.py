@@ -11,6 +11,7 @@ process, results are collected by scenario name, and tasks are graded in rubric 
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import time
 from collections.abc import Callable
@@ -20,6 +21,7 @@ from typing import Any
 
 from grader.config import GradingConfig, Scenario, load_config, to_sensor_script
 from grader.reports.model import GradeReport
+from grader.sandbox.placement import CoreSlots, claim_core
 from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.registry import TASKS
 from grader.tasks.result import Diagnostic, TaskResult
@@ -152,7 +154,16 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     else:
         # longest first, so that the pool is not left waiting on one long world at the end
         ordered = sorted(scenarios, key=lambda s: (-s.duration_s, s.name))
-        with ProcessPoolExecutor(max_workers=n_jobs) as pool:
+        # each worker on a core of its own, so that no two pair up on one (see placement)
+        context = multiprocessing.get_context()
+        cores = context.Queue()
+        slots = CoreSlots(n_jobs)
+        for _ in range(n_jobs):
+            core = slots.take()
+            if core is not None:
+                cores.put(core)
+        with ProcessPoolExecutor(max_workers=n_jobs, mp_context=context,
+                                 initializer=claim_core, initargs=(cores,)) as pool:
             futures = {pool.submit(run_scenario, controller, s, replay_dir): s for s in ordered}
             for fut in as_completed(futures):
                 s = futures[fut]

@@ -38,6 +38,7 @@ from grader.batch.summary import write_summary
 from grader.batch.worker import OUTCOME, grade_submission
 from grader.config import default_scenarios_dir, load_config
 from grader.sandbox.limits import Limits
+from grader.sandbox.placement import CoreSlots
 
 REPORTS_DIR = "reports"
 
@@ -174,7 +175,8 @@ def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenari
         ctx = multiprocessing.get_context("spawn")
     bar = _progress_bar(len(todo), options.progress)
     pending = list(reversed(todo))
-    running: dict[Any, tuple[Any, Submission, str, Path, float]] = {}
+    running: dict[Any, tuple[Any, Submission, str, Path, float, int | None]] = {}
+    cores = CoreSlots(jobs)  # a core per worker: its controllers pair with it there
     staging = scratch / "staging"
     staging.mkdir(mode=0o711)
     os.chmod(staging, 0o711)
@@ -183,16 +185,17 @@ def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenari
             while pending and len(running) < jobs:
                 sub, key = pending.pop()
                 work = Path(tempfile.mkdtemp(prefix=f"{sub.name}-", dir=scratch))
+                core = cores.take()
                 proc = ctx.Process(target=grade_submission, name=f"grade {sub.name}",
                                    args=(sub, work, str(scenarios), task_ids, options.limits,
-                                         staging), daemon=False)
+                                         staging, core), daemon=False)
                 proc.start()
-                running[proc.sentinel] = (proc, sub, key, work, time.monotonic())
+                running[proc.sentinel] = (proc, sub, key, work, time.monotonic(), core)
             now = time.monotonic()
-            timeout = min(max(0.0, t0 + deadline_s - now) for _, _, _, _, t0 in running.values())
+            timeout = min(max(0.0, entry[4] + deadline_s - now) for entry in running.values())
             ready = wait(list(running), timeout=max(timeout, 0.05))
             for sentinel in list(running):
-                proc, sub, key, work, t0 = running[sentinel]
+                proc, sub, key, work, t0, core = running[sentinel]
                 late = time.monotonic() - t0 > deadline_s
                 if sentinel not in ready and not late:
                     continue
@@ -200,6 +203,7 @@ def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenari
                     _stop(proc)
                 proc.join()
                 del running[sentinel]
+                cores.give_back(core)
                 outcome = _outcome(work, proc.exitcode, late, deadline_s)
                 yield sub, key, outcome, work
                 shutil.rmtree(work, ignore_errors=True)

@@ -32,6 +32,7 @@ from grader.config import GradingConfig, load_config
 from grader.reports.model import GradeReport
 from grader.reports.outputs import write_outputs
 from grader.sandbox.limits import LIMITS_ENV, Limits
+from grader.sandbox.placement import pin_to
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import ENDING_CODES
 
@@ -39,12 +40,15 @@ OUTCOME = "outcome.json"
 
 
 def grade_submission(sub: Submission, work: Path, scenarios: str | None,
-                     task_ids: list[str], limits: Limits, staging_root: Path) -> None:
+                     task_ids: list[str], limits: Limits, staging_root: Path,
+                     core: int | None = None) -> None:
     """Grade ``sub``; reports go to ``work/report/``, the outcome to ``work/outcome.json``.
+    ``core``: the CPU core this worker (and the controllers it starts) runs on.
 
     Never raises: an exception of ours becomes ``{"ok": false, "error": ...}``.
     """
     signal.signal(signal.SIGTERM, _stop)  # runs the finally clauses: children are killed
+    pin_to(core)
     os.environ[LIMITS_ENV] = limits.to_env()
     outcome: dict[str, Any]
     stage = Path(tempfile.mkdtemp(prefix=f"{sub.name}-", dir=staging_root))
