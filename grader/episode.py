@@ -12,7 +12,6 @@ is always kept.
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -21,7 +20,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from grader.sandbox.limits import LIMITS_ENV, Limits
+from grader.sandbox.limits import Limits
 from grader.sandbox.placement import SharedCore
 from grader.sandbox.process import Command, ControllerProcess, Ending, Status
 from grader.world.recording import Recording
@@ -110,8 +109,8 @@ def run_in_simulation(
     seed: int = 0,
 ) -> Episode:
     """The episode loop, for any simulation with :class:`SimulationLike`'s interface."""
-    if limits is None:  # the defaults, or those a batch / run_autograder set in the env
-        limits = Limits.from_env() if os.environ.get(LIMITS_ENV) else Limits()
+    if limits is None:
+        limits = Limits()
     started = time.perf_counter()
     sim = make_simulation()
     controller = ControllerProcess(controller_path, limits=limits,

@@ -21,6 +21,7 @@ from typing import Any
 
 from grader.config import GradingConfig, Scenario, load_config, to_sensor_script
 from grader.reports.model import GradeReport
+from grader.sandbox.limits import Limits
 from grader.sandbox.placement import CoreSlots, claim_core
 from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.registry import TASKS
@@ -46,8 +47,10 @@ def scenario_world(scenario: Scenario) -> Any:
 
 
 def run_scenario(controller_path: str, scenario: Scenario,
-                 replay_dir: str | None = None) -> ScenarioRun:
-    """Run one scenario (in a worker process) and return its outcome as plain data."""
+                 replay_dir: str | None = None, limits: Limits | None = None) -> ScenarioRun:
+    """Run one scenario (in a worker process) and return its outcome as plain data.
+
+    ``limits``: the controller's (:class:`Limits`' defaults when None)."""
     from grader.analysis.locomotion import run_summary
     from grader.episode import run_episode
     from grader.world.arena import outline
@@ -60,7 +63,7 @@ def run_scenario(controller_path: str, scenario: Scenario,
         replay = ReplayOptions(path=Path(replay_dir) / f"{scenario.name}.gif")
     episode = run_episode(controller_path, spec, scenario.duration_s,  # type: ignore[arg-type]
                           sensor_script=to_sensor_script(scenario.sensors), seed=scenario.seed,
-                          replay=replay, hold_body=scenario.hold_body)
+                          replay=replay, hold_body=scenario.hold_body, limits=limits)
     summary = run_summary(episode, scenario.name)
     summary["hold_body"] = scenario.hold_body
     if episode.replay_path:
@@ -116,7 +119,7 @@ def _ungradable_reason(runs: dict[str, ScenarioRun]) -> str | None:
 def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
           task_ids: list[str] | None = None, jobs: int | None = None,
           progress: Progress | None = None, replays: bool | str | Path = False,
-          config: GradingConfig | None = None) -> GradeReport:
+          config: GradingConfig | None = None, limits: Limits | None = None) -> GradeReport:
     """Grade ``controller_path``; ConfigError for bad scenario files, KeyError for task ids.
 
     ``replays`` may be True (GIFs in a temporary folder next to nothing: pass a folder to
@@ -148,7 +151,7 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
             progress("start", s.name, 0, total)
     if n_jobs == 1:
         for s in scenarios:
-            runs[s.name] = run_scenario(controller, s, replay_dir)
+            runs[s.name] = run_scenario(controller, s, replay_dir, limits)
             if progress:
                 progress("done", s.name, len(runs), total)
     else:
@@ -164,7 +167,8 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                 cores.put(core)
         with ProcessPoolExecutor(max_workers=n_jobs, mp_context=context,
                                  initializer=claim_core, initargs=(cores,)) as pool:
-            futures = {pool.submit(run_scenario, controller, s, replay_dir): s for s in ordered}
+            futures = {pool.submit(run_scenario, controller, s, replay_dir, limits): s
+                       for s in ordered}
             for fut in as_completed(futures):
                 s = futures[fut]
                 runs[s.name] = fut.result()

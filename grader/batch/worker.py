@@ -31,7 +31,7 @@ from grader.batch.discovery import Submission
 from grader.config import GradingConfig, load_config
 from grader.reports.model import GradeReport
 from grader.reports.outputs import write_outputs
-from grader.sandbox.limits import LIMITS_ENV, Limits
+from grader.sandbox.limits import Limits
 from grader.sandbox.placement import pin_to
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import ENDING_CODES
@@ -49,14 +49,13 @@ def grade_submission(sub: Submission, work: Path, scenarios: str | None,
     """
     signal.signal(signal.SIGTERM, _stop)  # runs the finally clauses: children are killed
     pin_to(core)
-    os.environ[LIMITS_ENV] = limits.to_env()
     outcome: dict[str, Any]
     stage = Path(tempfile.mkdtemp(prefix=f"{sub.name}-", dir=staging_root))
     try:
         os.chmod(stage, 0o755)
         controller = sub.stage(stage / "submission")
         config = load_config(scenarios)
-        report = grade_with_probe(controller, config, task_ids)
+        report = grade_with_probe(controller, config, task_ids, limits)
         report.controller = sub.label
         out = work / "report"
         write_outputs(report, json_path=out / "report.json", report_dir=out)
@@ -74,8 +73,8 @@ def _stop(signum: int, _frame: object) -> None:
     sys.exit(128 + signum)
 
 
-def grade_with_probe(controller: Path, config: GradingConfig,
-                     task_ids: list[str]) -> GradeReport:
+def grade_with_probe(controller: Path, config: GradingConfig, task_ids: list[str],
+                     limits: Limits | None = None) -> GradeReport:
     """Grade ``controller`` (one scenario at a time) after the start-up probe."""
     from grader.grading import grade, run_scenario
 
@@ -83,10 +82,10 @@ def grade_with_probe(controller: Path, config: GradingConfig,
     scenarios = config.scenarios_for(wanted)
     if scenarios:
         probe = min(scenarios, key=lambda s: (s.duration_s, s.name))
-        run = run_scenario(str(controller), probe)
+        run = run_scenario(str(controller), probe, limits=limits)
         if run.status != "ok" and (run.recording is None or run.recording.n == 0):
             return _not_gradable(config, wanted, run)
-    return grade(controller, task_ids=wanted, jobs=1, config=config)
+    return grade(controller, task_ids=wanted, jobs=1, config=config, limits=limits)
 
 
 def _not_gradable(config: GradingConfig, wanted: list[str], run: Any) -> GradeReport:

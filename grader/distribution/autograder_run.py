@@ -77,7 +77,6 @@ def _grade(submission: Path, config, limits: Limits):  # type: ignore[no-untyped
     from grader.batch.discovery import folder_submission
     from grader.batch.worker import grade_with_probe
     from grader.reports.model import GradeReport
-    from grader.sandbox.limits import LIMITS_ENV
 
     if not submission.is_dir():
         raise FileNotFoundError(f"no submission folder at {submission}")
@@ -87,12 +86,11 @@ def _grade(submission: Path, config, limits: Limits):  # type: ignore[no-untyped
                            reason=f"no controller to grade: {sub.problem}",
                            max_score=float(sum(t.points
                                                for t in config.assignment.tasks.values())))
-    os.environ[LIMITS_ENV] = limits.to_env()
     scratch = Path(tempfile.mkdtemp(prefix="salamander-gradescope-"))
     try:
         os.chmod(scratch, 0o711)
         controller = sub.stage(scratch / "submission")
-        report = grade_with_probe(controller, config, [])
+        report = grade_with_probe(controller, config, [], limits)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     report.controller = sub.controller

@@ -2,14 +2,8 @@
 
 from __future__ import annotations
 
-import json
 import os
-from dataclasses import asdict, dataclass, fields, replace
-
-#: environment variable holding a JSON object of :class:`Limits` fields; read by
-#: :meth:`Limits.from_env` (how ``batch`` and ``run_autograder`` pass their limits down
-#: to ``grade()``'s episodes; the controller child never sees it)
-LIMITS_ENV = "SALAMANDER_GRADER_LIMITS"
+from dataclasses import asdict, dataclass
 
 
 def default_run_as() -> str:
@@ -64,29 +58,3 @@ class Limits:
 
     def to_dict(self) -> dict[str, float | int | str | bool]:
         return asdict(self)
-
-    @classmethod
-    def from_env(cls, environ: dict[str, str] | None = None) -> Limits:
-        """The defaults, with the fields set in ``$SALAMANDER_GRADER_LIMITS`` (JSON) changed.
-
-        A malformed value is a ValueError naming the variable and the bad key.
-        """
-        text = (os.environ if environ is None else environ).get(LIMITS_ENV, "").strip()
-        if not text:
-            return cls()
-        try:
-            data = json.loads(text)
-        except ValueError as exc:
-            raise ValueError(f"{LIMITS_ENV} is not valid JSON: {exc}") from None
-        if not isinstance(data, dict):
-            raise ValueError(f"{LIMITS_ENV} must be a JSON object of limits")
-        known = {f.name: f.type for f in fields(cls)}
-        unknown = sorted(set(data) - set(known))
-        if unknown:
-            raise ValueError(f"{LIMITS_ENV}: unknown limit(s) {', '.join(unknown)}; "
-                             f"known: {', '.join(known)}")
-        return replace(cls(), **data)
-
-    def to_env(self) -> str:
-        """The value of ``$SALAMANDER_GRADER_LIMITS`` that :meth:`from_env` reads back."""
-        return json.dumps(self.to_dict())

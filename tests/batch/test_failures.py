@@ -74,10 +74,10 @@ def test_a_grader_exception_without_an_earlier_grade_is_not_gradable(tmp_path, s
 def test_a_dead_or_hung_worker_does_not_stop_the_batch(tmp_path, small_class, monkeypatch):
     real = worker.grade_with_probe
 
-    def dies_on_bob(controller, config, task_ids):
+    def dies_on_bob(controller, config, task_ids, limits):
         if controller.name == "bob.py":
             os.kill(os.getpid(), signal.SIGKILL)
-        return real(controller, config, task_ids)
+        return real(controller, config, task_ids, limits)
 
     monkeypatch.setattr(worker, "grade_with_probe", dies_on_bob)
     result = rows(run_batch(small_class, options(tmp_path)))
@@ -85,7 +85,7 @@ def test_a_dead_or_hung_worker_does_not_stop_the_batch(tmp_path, small_class, mo
     assert result["bob"]["status"] == "grader_error"
     assert "the grading process died (signal 9)" in result["bob"]["message"]
 
-    def hangs(controller, config, task_ids):
+    def hangs(controller, config, task_ids, limits):
         time.sleep(3600)
 
     monkeypatch.setattr(worker, "grade_with_probe", hangs)

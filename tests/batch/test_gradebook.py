@@ -93,6 +93,11 @@ def test_nothing_of_a_student_reaches_the_outputs_or_deletes_anything(graded):
         == graded["scenarios_before"]
 
 
+def test_the_limits_given_to_batch_are_the_ones_its_runs_keep(graded):
+    # --step-s 1 (the default is 2): the hung controller is stopped after 1 s of waiting
+    assert "within 1 s" in graded["rows"]["sleep_forever"]["message"]
+
+
 def test_the_batch_finishes_within_its_limits(graded):
     # 28 files on 2 jobs; every hostile one is stopped by a limit of a few seconds
     assert graded["wall"] < 150

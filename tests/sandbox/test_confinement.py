@@ -14,7 +14,7 @@ from conftest import CONTROLLERS, FAST
 from fake_simulation import FakeSimulation
 
 from grader.episode import run_in_simulation
-from grader.sandbox.limits import LIMITS_ENV, Limits
+from grader.sandbox.limits import Limits
 from grader.sandbox.process import child_user, landlock_abi
 
 PROBE = CONTROLLERS / "hostile" / "probe_surroundings.py"
@@ -80,13 +80,3 @@ def test_as_root_run_as_switches_user_and_the_process_limit_holds(tmp_path):
 def test_an_unknown_user_is_a_clear_error():
     with pytest.raises(ValueError, match="no such user"):
         child_user("no-such-user-salamander")
-
-
-def test_limits_come_back_from_the_environment():
-    limits = Limits(wall_s=7.5, cpu_s=9, run_as="nobody", confine_files=False)
-    assert Limits.from_env({LIMITS_ENV: limits.to_env()}) == limits
-    assert Limits.from_env({}) == Limits()
-    with pytest.raises(ValueError, match=r"unknown limit.*walltime"):
-        Limits.from_env({LIMITS_ENV: json.dumps({"walltime": 3})})
-    with pytest.raises(ValueError, match="not valid JSON"):
-        Limits.from_env({LIMITS_ENV: "{"})

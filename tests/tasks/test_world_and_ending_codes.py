@@ -18,7 +18,7 @@ import pytest
 
 from grader.config import default_scenarios_dir, load_config
 from grader.grading import grade
-from grader.sandbox.limits import LIMITS_ENV
+from grader.sandbox.limits import Limits
 from grader.tasks.context import TaskContext
 from grader.tasks.registry import TASKS
 from tests.tasks.synthetic import Student, bench_run
@@ -27,7 +27,7 @@ from tests.tasks.synthetic_world import world_run
 ROOT = Path(__file__).resolve().parents[2]
 REFERENCE = ROOT / "reference" / "salamander_reference.py"
 ENDINGS = ROOT / "tests" / "controllers" / "endings"
-SHORT_LIMITS = '{"step_s": 1, "startup_s": 2, "wall_s": 5}'
+SHORT_LIMITS = Limits(step_s=1, startup_s=2, wall_s=5)
 
 
 def codes(result) -> list[str]:
@@ -136,13 +136,8 @@ def test_no_mode_switch_is_no_mode_transition_on_the_bench(tmp_path, bench_set):
 
 # -- the controller's ending -------------------------------------------------------------
 
-@pytest.fixture
-def short_limits(monkeypatch):
-    monkeypatch.setenv(LIMITS_ENV, SHORT_LIMITS)
-
-
-def test_stuck_controller_is_controller_timeout(short_limits):
-    report = grade(ENDINGS / "sleep_forever.py", task_ids=["swim_legs"])
+def test_stuck_controller_is_controller_timeout():
+    report = grade(ENDINGS / "sleep_forever.py", task_ids=["swim_legs"], limits=SHORT_LIMITS)
     assert report.gradable  # it ran for 0.5 s before it hung
     task = report.tasks[0]
     assert task.status == "error" and task.score == 0
@@ -151,8 +146,8 @@ def test_stuck_controller_is_controller_timeout(short_limits):
     assert report.scenarios[0]["controller_status"] == "timeout"
 
 
-def test_exit_before_the_first_step_is_exited_early_and_ungradable(short_limits):
-    report = grade(ENDINGS / "sys_exit_at_start.py", task_ids=["swim_legs"])
+def test_exit_before_the_first_step_is_exited_early_and_ungradable():
+    report = grade(ENDINGS / "sys_exit_at_start.py", task_ids=["swim_legs"], limits=SHORT_LIMITS)
     assert not report.gradable and report.score == 0
     assert "sys.exit" in report.reason
     task = report.tasks[0]
@@ -160,16 +155,16 @@ def test_exit_before_the_first_step_is_exited_early_and_ungradable(short_limits)
     assert [d.code for d in task.diagnostics] == ["controller_exited_early"]
 
 
-def test_exit_during_the_run_is_exited_early_but_gradable(short_limits):
-    report = grade(ENDINGS / "returns_after_2s.py", task_ids=["swim_legs"])
+def test_exit_during_the_run_is_exited_early_but_gradable():
+    report = grade(ENDINGS / "returns_after_2s.py", task_ids=["swim_legs"], limits=SHORT_LIMITS)
     assert report.gradable
     task = report.tasks[0]
     assert task.status == "error" and task.score == 0
     assert task.diagnostics[0].code == "controller_exited_early"
 
 
-def test_reference_within_the_same_limits_ends_normally(short_limits):
-    report = grade(REFERENCE, task_ids=["swim_legs"])
+def test_reference_within_the_same_limits_ends_normally():
+    report = grade(REFERENCE, task_ids=["swim_legs"], limits=SHORT_LIMITS)
     task = report.tasks[0]
     assert task.status == "passed" and task.score == task.max_score
     assert not {"controller_timeout", "controller_exited_early"} & set(codes(task))
