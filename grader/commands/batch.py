@@ -17,10 +17,9 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from dataclasses import replace
 from pathlib import Path
 
-from grader.sandbox.limits import Limits
+from grader.commands.limit_options import add_limit_options, limits_from_args
 
 PROG = "salamander-grader batch"
 
@@ -44,35 +43,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                         help="when run as root, run student code as USER "
                              "(default: nobody; '' to keep root)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
-    limits = parser.add_argument_group("limits per run (see docs/teaching-assistants.md)")
-    for name, help_text in (("wall_s", "controller wall-clock seconds per run"),
-                            ("step_s", "seconds per control step"),
-                            ("startup_s", "seconds to the first robot.step()"),
-                            ("cpu_s", "CPU seconds of the controller's process"),
-                            ("memory_mb", "address space of the controller (MB)"),
-                            ("max_extra_processes", "processes it may start"),
-                            ("file_size_mb", "largest file or log it may write (MB)"),
-                            ("log_bytes", "bytes of its output kept for the report")):
-        default = getattr(Limits(), name)
-        limits.add_argument("--" + name.replace("_", "-"), type=type(default), metavar="X",
-                            dest=name, help=f"{help_text} (default {default:g})")
+    add_limit_options(parser)
     return parser
-
-
-def limits_from_args(args: argparse.Namespace) -> Limits:
-    """The Limits the options ask for (ValueError for a value that is not positive)."""
-    changes = {}
-    for name in ("wall_s", "step_s", "startup_s", "cpu_s", "memory_mb",
-                 "max_extra_processes", "file_size_mb", "log_bytes"):
-        value = getattr(args, name, None)
-        if value is not None:
-            if value < 0 or (value == 0 and name != "max_extra_processes"):
-                raise ValueError(f"--{name.replace('_', '-')} must be positive, not {value:g}")
-            changes[name] = value
-    from grader.sandbox.limits import default_run_as
-
-    run_as = default_run_as() if args.run_as is None else args.run_as
-    return replace(Limits(), run_as=run_as, **changes)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -84,7 +56,10 @@ def run(args: argparse.Namespace) -> int:
         print(f"{PROG}: error: --jobs must be at least 1, not {args.jobs}", file=sys.stderr)
         return 2
     try:
-        limits = limits_from_args(args)
+        from grader.sandbox.limits import default_run_as
+
+        limits = limits_from_args(
+            args, run_as=default_run_as() if args.run_as is None else args.run_as)
         if limits.run_as:
             from grader.sandbox.process import child_user
 

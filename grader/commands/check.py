@@ -20,6 +20,7 @@ import tempfile
 import traceback
 from pathlib import Path
 
+from grader.commands.limit_options import add_limit_options, limits_from_args
 from grader.config.errors import ConfigError
 
 PROG = "salamander-grader check"
@@ -48,6 +49,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     parser.add_argument("--replays", action="store_true",
                         help="record a GIF of each world scenario into the report")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
+    add_limit_options(parser)
     return parser
 
 
@@ -91,7 +93,8 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         path = _validate(args)
-    except UsageError as exc:
+        limits = limits_from_args(args)
+    except (UsageError, ValueError) as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     replays: bool | str = False
@@ -100,7 +103,8 @@ def run(args: argparse.Namespace) -> int:
                    else tempfile.mkdtemp(prefix="salamander-replays-"))
     try:
         report = grade(path, scenarios_dir=args.scenarios, task_ids=args.tasks, jobs=args.jobs,
-                       progress=_ProgressLine(not args.quiet), replays=replays)
+                       progress=_ProgressLine(not args.quiet), replays=replays,
+                       limits=limits)
     except ConfigError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2

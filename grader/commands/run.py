@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from grader.commands.limit_options import add_limit_options, limits_from_args
 from grader.commands.scenarios import UnknownScenario, find_scenario, find_world
 from grader.config.errors import ConfigError
 
@@ -43,6 +44,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     parser.add_argument("--json", metavar="FILE", help="write the run summary as JSON")
     parser.add_argument("--record", metavar="FILE.gif", help="write a GIF replay of the run")
     parser.add_argument("--gui", action="store_true", help="show the PyBullet window")
+    add_limit_options(parser)
     parser.add_argument("--seed", type=int, default=None,
                         help="seed of the run (default: the scenario's, 0 for a world)")
     return parser
@@ -103,7 +105,8 @@ def _summary_lines(summary: dict[str, Any], episode: Any) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     try:
         path, scenario, duration = _check(args)
-    except UsageError as exc:
+        limits = limits_from_args(args)
+    except (UsageError, ValueError) as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
     try:
@@ -118,7 +121,8 @@ def run(args: argparse.Namespace) -> int:
         seed = scenario.seed if args.seed is None else args.seed
         episode = run_episode(path, scenario.world, duration,
                               sensor_script=scenario.sensor_script, replay=replay,
-                              gui=args.gui, seed=seed, hold_body=scenario.hold_body)
+                              gui=args.gui, seed=seed, hold_body=scenario.hold_body,
+                              limits=limits)
         summary = run_summary(episode, scenario.name)
         summary["seed"] = seed
         summary["hold_body"] = scenario.hold_body

@@ -61,6 +61,8 @@ def test_a_syntax_error_is_not_graded_which_is_not_a_zero(tmp_path: Path) -> Non
     ([str(TEMPLATE), "--task", "flying"], "unknown task flying"),
     ([str(TEMPLATE), "--scenarios", "no/such/dir"], "--scenarios: not a folder"),
     ([str(TEMPLATE), "--jobs", "0"], "--jobs must be 1 or more"),
+    ([str(TEMPLATE), "--step-s", "0"], "--step-s must be positive, not 0"),
+    ([str(TEMPLATE), "--memory-mb", "-5"], "--memory-mb must be positive, not -5"),
 ])
 def test_usage_errors_exit_2_with_one_clear_line(args: list[str], message: str) -> None:
     out = check(*args)
@@ -68,6 +70,16 @@ def test_usage_errors_exit_2_with_one_clear_line(args: list[str], message: str) 
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], out.stderr
     assert "Traceback" not in out.stderr
+
+
+def test_limit_options_reach_the_controller_runs(tmp_path: Path) -> None:
+    hung = ROOT / "tests" / "controllers" / "endings" / "sleep_forever.py"
+    out = check(str(hung), *QUICK, "--step-s", "1", "--json", str(tmp_path / "h.json"))
+    data = json.loads((tmp_path / "h.json").read_text())
+    (diagnostic,) = data["tasks"][0]["diagnostics"]
+    assert diagnostic["code"] == "controller_timeout"
+    assert "within 1 s" in diagnostic["message"]  # not the default 2 s
+    assert out.returncode == 0  # graded (it ran before it hung): a low score, not an error
 
 
 def test_a_bad_scenario_file_names_the_file_and_the_key(tmp_path: Path) -> None:

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 from conftest import CONTROLLERS, FAST
 
-import grader.episode
 from grader import cli
 from grader.episode import run_episode
 
@@ -36,9 +35,10 @@ ENDING_STATUS = {
 }
 
 
-@pytest.fixture
-def small_limits(monkeypatch):
-    monkeypatch.setattr(grader.episode, "Limits", lambda: FAST)
+#: the command-line form of the small test limits (every timeout within seconds)
+SMALL_LIMITS = ["--wall-s", str(FAST.wall_s), "--step-s", str(FAST.step_s),
+                "--startup-s", str(FAST.startup_s), "--cpu-s", str(FAST.cpu_s),
+                "--memory-mb", str(FAST.memory_mb), "--log-bytes", str(FAST.log_bytes)]
 
 
 def run_cli(args: list[str], tmp_path: Path) -> tuple[int, dict]:
@@ -48,19 +48,23 @@ def run_cli(args: list[str], tmp_path: Path) -> tuple[int, dict]:
 
 
 @pytest.mark.parametrize("name", sorted(ENDING_STATUS))
-def test_run_exits_normally_whatever_the_controller_does(name, tmp_path, small_limits):
-    code, summary = run_cli([ENDINGS / name, "--scenario", "walk_flat", "--duration", "6"],
-                            tmp_path)
+def test_run_exits_normally_whatever_the_controller_does(name, tmp_path):
+    code, summary = run_cli([ENDINGS / name, "--scenario", "walk_flat", "--duration", "6",
+                             *SMALL_LIMITS], tmp_path)
     assert code == 0
     assert summary["controller_status"] == ENDING_STATUS[name]
     assert summary["controller_message"]
     assert summary["sim_time_s"] <= 6.0
+    if ENDING_STATUS[name] == "timeout":  # the limits given on the command line held
+        assert f"{FAST.step_s:g} s" in summary["controller_message"] \
+            or f"{FAST.startup_s:g} s" in summary["controller_message"], summary
 
 
-def test_a_syntax_error_through_run(tmp_path, small_limits):
+def test_a_syntax_error_through_run(tmp_path):
     broken = tmp_path / "broken.py"
     broken.write_text("from controller import Robot\nrobot = Robot(\n")
-    code, summary = run_cli([broken, "--scenario", "swim_open_water"], tmp_path)
+    code, summary = run_cli([broken, "--scenario", "swim_open_water", *SMALL_LIMITS],
+                            tmp_path)
     assert code == 0
     assert summary["controller_status"] == "error"
     assert "SyntaxError" in summary["controller_message"]
