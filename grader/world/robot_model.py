@@ -82,19 +82,25 @@ GIRDLE_SEGMENT = SegmentShape(
 
 @dataclass(frozen=True)
 class Hydro:
-    """Webots ImmersionProperties of one body: drag coefficients (axial x, lateral y, up z)."""
+    """Webots ImmersionProperties of one body.
+
+    ``drag``: ``dragForceCoefficients`` (x, y, z of the body). With ``referenceArea``
+    "xyz-projection" (the spine) each applies to the immersed area projected on the
+    plane normal to its axis; with the default "immersed area" (the legs, whose
+    ImmersionProperties set no referenceArea) Webots uses ``drag[0]`` alone, on the
+    whole immersed surface, in every direction.
+    """
 
     drag: tuple[float, float, float]
     viscous_torque: float = 0.0
+    projected: bool = True
 
 
 HEAD_HYDRO = Hydro(drag=(1.0, 2.0, 1.0), viscous_torque=5.0)
 SMALL_HYDRO = Hydro(drag=(0.0, 3.1, 1.3), viscous_torque=5.0)
 GIRDLE_HYDRO = Hydro(drag=(0.75, 1.8, 0.95), viscous_torque=5.0)
-#: In the limb's own frame: x along the limb, y across it in the plane of the leg's
-#: hinge axis, z the direction the limb sweeps when the leg turns (Webots' frames).
-FEMUR_HYDRO = Hydro(drag=(0.15, 0.0, 0.15))
-TIBIA_HYDRO = Hydro(drag=(0.15, 0.95, 0.15))
+FEMUR_HYDRO = Hydro(drag=(0.15, 0.0, 0.15), projected=False)
+TIBIA_HYDRO = Hydro(drag=(0.15, 0.95, 0.15), projected=False)
 
 
 @dataclass(frozen=True)
@@ -147,6 +153,16 @@ class LegGeometry:
     #: points down (its lowest point 0.043 m below the hinge, the proto's 0.044 stance)
     foot_radius: float = 0.013
     foot_thickness: float = 0.0075
+    #: the proto's femur bounding object: a hip cylinder at 0.004 from the hinge and a
+    #: capsule at 0.016, both along the femur; the tibia's: a capsule at 0.0225 from the
+    #: knee, along the tibia (cylinder part lengths; the capsules' radius is the limbs')
+    hip_radius: float = 0.00975
+    hip_length: float = 0.008
+    hip_at: float = 0.004
+    femur_capsule_length: float = 0.016
+    femur_capsule_at: float = 0.016
+    tibia_capsule_length: float = 0.042
+    tibia_capsule_at: float = 0.0225
 
 
 LEG = LegGeometry()

@@ -1,22 +1,37 @@
-"""Water: Webots' Fluid + ImmersionProperties model, for all bodies at once.
+"""Water: Webots' fluid dynamics (its ODE extension) for the salamander, all at once.
 
-For every "hydro element" (a spine body, a femur, a tibia) and every physics step:
+As Webots does it (``src/ode/ode/src/fluid_dynamics`` in Webots' sources), for every
+*geometry* of a body's bounding object (a spine body: its cylinder and its box; a leg:
+hip cylinder, femur capsule, tibia capsule, foot disc) and every step:
 
-- drag in the element's own frame, axis by axis, ``F_i = -sign(v_i) rho c_i A_i v_i^2``
-  (Webots writes no 1/2), ``A_i`` the area projected on the plane normal to axis i,
-  scaled by the immersed fraction;
-- viscous torque ``-mu k omega``, scaled by the immersed fraction;
-- buoyancy ``rho g V_immersed``, straight up.
+- buoyancy ``rho g V_immersed``, up;
+- drag from the velocity of the *body's* centre of mass (not the geometry's), with
+  no 1/2 factor:
+  - spine ("xyz-projection"): axis by axis in the body frame,
+    ``F_i = -sign(v_i) rho c_i A_i v_i^2``, ``A_i`` the immersed area projected on the
+    plane normal to axis i. For a box Webots computes those areas exactly; here the box
+    is taken level (``[by d, bx d, bx by]`` at depth ``d``). For a cylinder Webots has
+    them only fully immersed (``[r h, r h, pi r^2]``) or partly immersed within 0.001 rad
+    of upright (``[r d, r d, pi r^2]``); otherwise they are 0, and so is its drag. The
+    salamander floats with its cylinders partly out, so that rule is kept as it is;
+  - legs ("immersed area", the default: their ImmersionProperties name none):
+    ``F = -rho c_x A_wet |v| v``, the whole immersed surface, in every direction;
+- viscous torque ``-mu k omega``, scaled by the immersed fraction of the geometry;
+- all of it applied at the centre of the immersed volume.
 
-The immersed fraction comes from the element's vertical extent in the world (its
-half-extents projected on z) against the surface height. Buoyancy acts at the centre
-of the immersed part; in this model that centre lies on the vertical through the
-element's centre, and a vertical force has the same moment anywhere along its line,
-so drag and buoyancy are summed and applied at the element's centre in one call.
+The immersed fraction of a geometry comes from its vertical extent in the world (its
+half-extents projected on z) against the surface. A leg's four geometries are one
+element here: they share the leg's velocity and, in the isotropic mode, their drags
+simply add; they are merged at their centre of volume. Each element's force is one
+``applyExternalForce`` at its point, each spine body's viscous torque one
+``applyExternalTorque``; everything else is numpy over all elements.
 
-Everything is numpy over all elements; the only per-link Python work is the
-``applyExternalForce`` / ``applyExternalTorque`` calls PyBullet requires (forces last
-one step, as in FARMS), and links that are out of the water get none.
+Simplified against Webots: a box's projected areas are those of a level box (Webots
+cuts the tilted box exactly; the robot floats level within a few degrees), and a
+viscous torque scales with the immersed fraction (Webots: immersed over total area).
+Not in Webots at all: :attr:`Fluid.heave_damping` (see there), and the forces are
+recomputed every :data:`UPDATE_EVERY` physics steps rather than every one (0.220 against
+0.223 BL/s).
 """
 
 from __future__ import annotations
@@ -34,6 +49,9 @@ from grader.world.bullet import pb
 from grader.world.robot_urdf import foot_position, tibia_direction
 
 _chain = chain.from_iterable
+#: Webots counts a partly immersed cylinder's projected areas only within 0.001 rad of
+#: upright (``sin theta < 0.001`` in ``immersion_revolution_data.cpp``)
+_UPRIGHT_COS = math.sqrt(1.0 - 0.001**2)
 _exhaust = partial(deque, maxlen=0)  # runs an iterator to its end, keeps nothing
 GRAVITY = 9.81
 #: Physics steps between two computations of the water's forces (held in between).
@@ -57,81 +75,93 @@ class Fluid:
 
 @dataclass
 class HydroElements:
-    """Static description of every element, as arrays (E = number of elements)."""
+    """Static description of every geometry, as arrays (E = number of geometries)."""
 
     link: np.ndarray  # (E,) PyBullet link index (-1 = root)
-    rotation: np.ndarray  # (E, 3, 3) element frame in link frame
-    offset: np.ndarray  # (E, 3) element centre in link frame
-    coeff_area: np.ndarray  # (E, 3) c_i * A_i
+    offset: np.ndarray  # (E, 3) geometry centre in the link frame
+    half_extent: np.ndarray  # (E, 3) half-extents along the link frame's axes
     volume: np.ndarray  # (E,)
-    half_extent: np.ndarray  # (E, 3) half-extents in the element frame
+    #: (E, 3) c_i * A_i with A_i the full projected areas ("xyz-projection"; 0 for legs)
+    coeff_area: np.ndarray
+    #: (E,) 1 for a cylinder whose projected areas follow Webots' upright rule
+    upright_rule: np.ndarray
+    #: (E,) c_x * wetted surface ("immersed area" geometries; 0 for the spine)
+    coeff_wet: np.ndarray
     viscous: np.ndarray  # (E,) k of the viscous torque
     waterplane: np.ndarray  # (E,) area seen from above (spine bodies; 0 for limbs)
 
 
-def _limb_frame(axis: np.ndarray, hinge: np.ndarray) -> np.ndarray:
-    """Columns x (along the limb), y (across it, in the plane with the hinge), z (sweep)."""
-    x = axis / np.linalg.norm(axis)
-    z = np.cross(hinge, x)
-    if np.linalg.norm(z) < 1e-9:  # limb along the hinge axis (the femur)
-        z = np.array([0.0, 0.0, 1.0])
-    z /= np.linalg.norm(z)
-    y = np.cross(z, x)
-    return np.column_stack([x, y, z])
+def _along(axis: np.ndarray, length: float, radius: float) -> np.ndarray:
+    """Half-extents, along the frame's axes, of a cylinder/capsule lying along ``axis``."""
+    a = np.abs(axis / np.linalg.norm(axis))
+    return a * (length / 2) + radius * np.sqrt(np.maximum(1.0 - a * a, 0.0))
 
 
 def build_elements(link_index: dict[str, int]) -> HydroElements:
-    links, rots, offsets, ca, vols, halves, visc, plane = [], [], [], [], [], [], [], []
+    rows: list[tuple] = []  # (link, offset, half, volume, cA, upright, cwet, k, plane)
     for body in m.SPINE:
-        s = body.shape
-        v_cyl = math.pi * s.cylinder_radius**2 * s.cylinder_height
-        v_box = float(np.prod(s.box_size))
-        centre_x = v_box * s.box_offset_x / (v_cyl + v_box)
-        length = s.box_size[0] + s.cylinder_radius
-        links.append(link_index[body.name])
-        rots.append(np.eye(3))
-        offsets.append([centre_x, 0.0, 0.0])
-        ca.append(np.array(body.hydro.drag) * np.array(s.projected_areas))
-        vols.append(s.volume)
-        halves.append([length / 2, s.box_size[1] / 2, s.height / 2])
-        visc.append(body.hydro.viscous_torque)
-        plane.append(s.projected_areas[2])
+        s, hydro = body.shape, body.hydro
+        assert hydro.projected, "spine bodies use Webots' xyz-projection"
+        link = link_index[body.name]
+        c = np.array(hydro.drag)
+        r, h = s.cylinder_radius, s.cylinder_height
+        bx, by, bz = s.box_size
+        rows.append((link, (s.box_offset_x, 0.0, 0.0), (bx / 2, by / 2, bz / 2), bx * by * bz,
+                     c * np.array([by * bz, bx * bz, bx * by]), 0.0, 0.0,
+                     hydro.viscous_torque, bx * by))
+        rows.append((link, (0.0, 0.0, 0.0), (r, r, h / 2), math.pi * r * r * h,
+                     c * np.array([r * h, r * h, math.pi * r * r]), 1.0, 0.0,
+                     hydro.viscous_torque, 0.5 * math.pi * r * r))
     leg = m.LEG
-    hinge = np.array([0.0, -1.0, 0.0])
+    r = leg.femur_radius
     for mount in m.LEGS:
         link = link_index[f"leg_{mount.motor[-1]}"]
         side = mount.side
-        femur_axis = np.array([0.0, side, 0.0])
-        knee = femur_axis * leg.femur_length
-        tib = np.array(tibia_direction(side))
-        foot = np.array(foot_position(side))
-        for hydro, axis, centre, length, radius in (
-            (m.FEMUR_HYDRO, femur_axis, knee / 2, leg.femur_length, leg.femur_radius),
-            (m.TIBIA_HYDRO, tib, (knee + foot) / 2, leg.tibia_length, leg.tibia_radius),
-        ):
-            links.append(link)
-            rots.append(_limb_frame(axis, hinge))
-            offsets.append(centre)
-            areas = np.array([math.pi * radius**2, 2 * radius * length, 2 * radius * length])
-            ca.append(np.array(hydro.drag) * areas)
-            vols.append(math.pi * radius**2 * length)
-            halves.append([length / 2, radius, radius])
-            visc.append(hydro.viscous_torque)
-            plane.append(0.0)
+        femur = np.array([0.0, side, 0.0])
+        knee = femur * leg.femur_length
+        tibia = np.array(tibia_direction(side))
+        geoms = (  # (hydro, centre, half-extents, volume, wetted surface)
+            (m.FEMUR_HYDRO, femur * leg.hip_at, _along(femur, leg.hip_length, leg.hip_radius),
+             math.pi * leg.hip_radius**2 * leg.hip_length,
+             2 * math.pi * leg.hip_radius * (leg.hip_radius + leg.hip_length)),
+            (m.FEMUR_HYDRO, femur * leg.femur_capsule_at,
+             _along(femur, leg.femur_capsule_length + 2 * r, r),
+             math.pi * r * r * (leg.femur_capsule_length + 4 * r / 3),
+             2 * math.pi * r * (leg.femur_capsule_length + 2 * r)),
+            (m.TIBIA_HYDRO, knee + tibia * leg.tibia_capsule_at,
+             _along(tibia, leg.tibia_capsule_length + 2 * r, r),
+             math.pi * r * r * (leg.tibia_capsule_length + 4 * r / 3),
+             2 * math.pi * r * (leg.tibia_capsule_length + 2 * r)),
+            (m.TIBIA_HYDRO, np.array(foot_position(side)), np.full(3, leg.foot_radius),
+             math.pi * leg.foot_radius**2 * leg.foot_thickness,
+             2 * math.pi * leg.foot_radius * (leg.foot_radius + leg.foot_thickness)),
+        )
+        # One element per leg: its geometries share the leg's velocity and, in the
+        # isotropic "immersed area" mode, their drags just add up; they are merged at
+        # their centre of volume, with the leg's whole vertical extent (the legs hang
+        # below the body, almost always wholly under water or wholly out).
+        assert not any(g[0].projected for g in geoms), "legs use Webots' immersed area"
+        volumes = np.array([g[3] for g in geoms])
+        centres = np.array([g[1] for g in geoms])
+        centre = volumes @ centres / volumes.sum()
+        half = np.max([np.abs(g[1] - centre) + g[2] for g in geoms], axis=0)
+        rows.append((link, tuple(centre), tuple(half), float(volumes.sum()), np.zeros(3),
+                     0.0, sum(g[0].drag[0] * g[4] for g in geoms), 0.0, 0.0))
+    cols = list(zip(*rows, strict=True))
     return HydroElements(
-        link=np.array(links), rotation=np.array(rots), offset=np.array(offsets),
-        coeff_area=np.array(ca), volume=np.array(vols), half_extent=np.array(halves),
-        viscous=np.array(visc), waterplane=np.array(plane),
+        link=np.array(cols[0]), offset=np.array(cols[1], dtype=float),
+        half_extent=np.array(cols[2], dtype=float), volume=np.array(cols[3]),
+        coeff_area=np.array(cols[4]), upright_rule=np.array(cols[5]),
+        coeff_wet=np.array(cols[6]), viscous=np.array(cols[7]), waterplane=np.array(cols[8]),
     )
 
 
 class Water:
     """Applies the water's forces to one robot before each physics step.
 
-    The per-step work is written for speed (it runs 250 times per simulated second):
+    The per-step work is written for speed (it runs 125 times per simulated second):
     velocities are taken into each link's frame once, and everything that depends only
-    on the robot's geometry (element offsets from the centre of mass, limb frames,
-    the cross-product matrices) is folded into constant arrays at construction.
+    on the robot's geometry is folded into constant arrays at construction.
     """
 
     def __init__(self, client: int, body_id: int, link_index: dict[str, int],
@@ -145,36 +175,35 @@ class Water:
         self.elements = el
         # (sorted(set()) rather than np.unique, whose first call imports numpy.ma)
         self.links = np.array(sorted(set(el.link.tolist())))  # root (-1) first
-        self._children = [int(i) for i in self.links if i >= 0]
+        self._links_list = [int(i) for i in self.links]
+        self._children = [i for i in self._links_list if i >= 0]
         self._row = np.searchsorted(self.links, el.link)
         self._n_links = len(self.links)
-        # centre of mass of each element's link, in that link's frame
-        com_local = np.zeros((len(el.link), 3))
-        for e, link in enumerate(el.link):
-            if link == -1:
-                com_local[e] = base_inertial[0]
-            else:
-                info = pb.getDynamicsInfo(body_id, int(link), physicsClientId=client)
-                com_local[e] = info[3]
-        #: element centre relative to its link's centre of mass, link frame
-        self._d = el.offset - com_local
-        rel_t = np.transpose(el.rotation, (0, 2, 1))  # link frame -> element frame
-        skew = np.zeros((len(el.link), 3, 3))
-        d = self._d
-        skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -d[:, 2], d[:, 1], -d[:, 0]
-        skew[:, 1, 0], skew[:, 2, 0], skew[:, 2, 1] = d[:, 2], -d[:, 1], d[:, 0]
-        # element velocity (element frame) = Rel^T (v_link + w_link x d) = M @ [v; w]
-        self._m = np.concatenate([rel_t, rel_t @ -skew], axis=2)  # (E, 3, 6)
-        self._rel = el.rotation
-        self._d_col = self._d[:, :, None]
+        self._links_e = [int(i) for i in el.link]
+        #: the spine's geometries come first, two per body (box, cylinder), in order
+        self._n_spine = 2 * len(m.SPINE)
+        self._spine_links = self._links_e[0:self._n_spine:2]
+        assert self._spine_links == self._links_e[1:self._n_spine:2]
+        com_local = np.zeros((self._n_links, 3))
+        for row, link in enumerate(self._links_list):
+            com_local[row] = (base_inertial[0] if link == -1 else
+                              pb.getDynamicsInfo(body_id, link, physicsClientId=client)[3])
+        #: geometry centre relative to its link's centre of mass, link frame
+        self._d_col = (el.offset - com_local[self._row])[:, :, None]
         self._neg_ca_rho = -(el.coeff_area * fluid.density)
+        self._neg_cw_rho = -(el.coeff_wet * fluid.density)
+        self._not_upright_rule = el.upright_rule == 0
+        #: the limbs' geometries come after the spine's
+        self._first_limb = int(np.argmax(el.coeff_wet > 0))
+        assert np.all(el.coeff_wet[self._first_limb:] > 0)
+        assert np.all(el.coeff_wet[:self._first_limb] == 0)
+        self._neg_cw_rho_limbs = self._neg_cw_rho[self._first_limb:].copy()
         self._buoy = el.volume * fluid.density * GRAVITY
-        self._neg_visc = -(el.viscous * fluid.viscosity)
+        self._neg_visc_body = -(el.viscous[0:self._n_spine:2] * fluid.viscosity)
+        assert np.all(el.viscous[self._n_spine:] == 0)  # the limbs have none
         self._half = el.half_extent
         self._heave = fluid.heave_damping * fluid.density * el.waterplane
-        self._links_e = [int(i) for i in el.link]
         self._base_to_head = pb.invertTransform(*base_inertial)
-        self._has_torque_list = (el.viscous > 0.0).tolist()
         self._tick = -1
         #: argument tuples of the applyExternalForce / applyExternalTorque calls to repeat
         self._force_calls: list[tuple] = []
@@ -195,6 +224,15 @@ class Water:
         self._compute()
         self._reapply()
 
+    def held_forces(self) -> list[tuple[int, list[float], list[float]]]:
+        """(link, force, world point) of each wet geometry, as last computed."""
+        return [(call[1], call[2], call[3]) for call in self._force_calls]
+
+    def compute_now(self) -> None:
+        """Recompute the forces from the current state (the next :meth:`apply` holds
+        them or replaces them, as its cadence says)."""
+        self._compute()
+
     def _reapply(self) -> None:
         # (a C-level loop: ~26 calls a physics step, and a Python for loop's own
         # overhead was a quarter of their cost)
@@ -203,8 +241,8 @@ class Water:
 
     def _compute(self) -> None:
         c, b = self.client, self.body_id
-        # (positional arguments: PyBullet parses keywords at a cost, 4 calls per element
-        # per step; one flat fromiter: nested lists cost more to convert than the maths)
+        # (positional arguments: PyBullet parses keywords at a cost; one flat fromiter:
+        # nested lists cost more to convert than the maths)
         pos, quat = pb.getBasePositionAndOrientation(b, c)
         _, quat = pb.multiplyTransforms(pos, quat, *self._base_to_head, c)  # head frame axes
         lin, ang = pb.getBaseVelocity(b, c)
@@ -214,33 +252,48 @@ class Water:
         for s in states:
             parts += (s[0], s[6], s[7], gm(s[5]))
         per_link = np.fromiter(_chain(parts), float, 18 * self._n_links)
-        flat = per_link.reshape(self._n_links, 18)[self._row]  # (E, 18): com, v, w, R by rows
+        per_link = per_link.reshape(self._n_links, 18)  # com, v, w, R by rows
+        flat = per_link[self._row]  # the same, for each geometry
         rot = flat[:, 9:18].reshape(-1, 3, 3)
-        # (matmul rather than einsum: the same sums, a third of the call overhead)
-        local = (flat[:, 3:9].reshape(-1, 2, 3) @ rot).reshape(-1, 6)  # R^T v, R^T w
-        vel = (self._m @ local[:, :, None])[:, :, 0]  # element velocity, element frame
-        frame = rot @ self._rel  # element axes in the world
-        up_el = frame[:, 2, :]  # world z in the element frame
-        centre = flat[:, 0:3] + (rot @ self._d_col)[:, :, 0]
-        # (bare ufuncs rather than np.clip / .sum / flatnonzero: their Python wrappers
+        v_world = flat[:, 3:6]
+        v_body = (v_world[:, None, :] @ rot)[:, 0, :]  # R^T v: the body's frame
+        up = rot[:, 2, :]  # world z in the body frame
+        point = flat[:, 0:3] + (rot @ self._d_col)[:, :, 0]  # geometry centre, world
+        # (bare ufuncs rather than np.clip / .sum / np.cross: their Python wrappers
         # cost more than the arithmetic on arrays this small)
-        add_rows = np.add.reduce
-        hz = add_rows(np.abs(up_el) * self._half, axis=1)
-        frac = np.minimum(np.maximum((self.fluid.level - centre[:, 2] + hz) / (2.0 * hz), 0.0),
-                          1.0)
-        wet = frac.nonzero()[0].tolist()
-        if not wet:
-            self._force_calls, self._torque_calls = [], []
-            return
-        f_el = self._neg_ca_rho * vel * np.abs(vel) * frac[:, None]
-        force = (frame @ f_el[:, :, None])[:, :, 0]
-        vz = add_rows(up_el * vel, axis=1)  # vertical velocity of each centre
-        force[:, 2] += frac * (self._buoy - self._heave * vz)
-        torque = (self._neg_visc * frac)[:, None] * flat[:, 6:9]
-        # PyBullet's LINK_FRAME point for multibody links is not the centre of mass
-        # frame one would expect; world-frame forces at world points are unambiguous.
-        forces, torques, centres = force.tolist(), torque.tolist(), centre.tolist()
-        links, has_torque, world = self._links_e, self._has_torque_list, pb.WORLD_FRAME
-        self._force_calls = [(b, links[e], forces[e], centres[e], world, c) for e in wet]
-        self._torque_calls = [(b, links[e], torques[e], world, c)
-                              for e in wet if has_torque[e]]
+        hz = np.add.reduce(np.abs(up) * self._half, axis=1)
+        frac = np.minimum(np.maximum(
+            (self.fluid.level - point[:, 2] + hz) / (hz + hz), 0.0), 1.0)
+        # projected areas: x and y scale with the depth, z is whole once wet; a
+        # cylinder's count only fully immersed or within 0.001 rad of upright
+        counted = self._not_upright_rule | (frac >= 1.0) | (np.abs(up[:, 2]) > _UPRIGHT_COS)
+        f_body = self._neg_ca_rho * v_body * np.abs(v_body)
+        f_body *= counted[:, None]
+        f_body[:, :2] *= frac[:, None]
+        f_body[:, 2] *= np.ceil(frac)  # 1 once wet
+        force = (rot @ f_body[:, :, None])[:, :, 0]
+        legs = self._first_limb  # "immersed area" geometries: isotropic, -c A |v| v
+        v_leg = v_world[legs:]
+        force[legs:] += ((self._neg_cw_rho_limbs * frac[legs:]
+                          * np.sqrt(np.add.reduce(v_leg * v_leg, axis=1)))[:, None] * v_leg)
+        force[:, 2] += frac * (self._buoy - self._heave * v_world[:, 2])
+        # at the centre of the immersed part: the slab below the surface
+        point[:, 2] -= (1.0 - frac) * hz
+        # viscous torque, per body: its two geometries share k and omega
+        spine = self._n_spine
+        frac_body = frac[0:spine:2] + frac[1:spine:2]
+        torque = (self._neg_visc_body * frac_body)[:, None] * flat[0:spine:2, 6:9]
+        forces, points, torques = force.tolist(), point.tolist(), torque.tolist()
+        links, world = self._links_e, pb.WORLD_FRAME
+        fracs = frac.tolist()
+        if min(fracs) > 0.0:  # swimming: everything is wet
+            self._force_calls = [(b, link, f, p, world, c)
+                                 for link, f, p in zip(links, forces, points, strict=True)]
+            self._torque_calls = [(b, link, t, world, c)
+                                  for link, t in zip(self._spine_links, torques, strict=True)]
+        else:
+            self._force_calls = [(b, links[e], forces[e], points[e], world, c)
+                                 for e, f in enumerate(fracs) if f > 0.0]
+            wet_body = frac_body.tolist()
+            self._torque_calls = [(b, link, torques[i], world, c)
+                                  for i, link in enumerate(self._spine_links) if wet_body[i] > 0.0]

@@ -1,0 +1,88 @@
+"""The water model follows Webots' fluid code (src/ode/ode/src/fluid_dynamics)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from grader.world import robot_model as m
+from grader.world.bullet import pb
+from grader.world.simulation import Simulation
+from grader.world.water import build_elements
+
+
+@pytest.fixture(scope="module")
+def elements():
+    names = [b.name for b in m.SPINE] + [f"leg_{mount.motor[-1]}" for mount in m.LEGS]
+    return build_elements({name: i - 1 for i, name in enumerate(names)})
+
+
+def test_each_spine_body_is_its_box_and_its_cylinder_with_webots_areas(elements) -> None:
+    for i, body in enumerate(m.SPINE):
+        s, c = body.shape, np.array(body.hydro.drag)
+        bx, by, bz = s.box_size
+        r, h = s.cylinder_radius, s.cylinder_height
+        box, cyl = 2 * i, 2 * i + 1
+        assert np.allclose(elements.coeff_area[box], c * [by * bz, bx * bz, bx * by])
+        assert np.allclose(elements.coeff_area[cyl], c * [r * h, r * h, math.pi * r * r])
+        assert elements.upright_rule[cyl] == 1 and elements.upright_rule[box] == 0
+        assert elements.volume[box] + elements.volume[cyl] == pytest.approx(s.volume)
+
+
+def test_legs_drag_on_their_whole_wetted_surface_with_the_x_coefficient(elements) -> None:
+    leg = m.LEG
+    r = leg.femur_radius
+
+    def capsule(h):
+        return 2 * math.pi * r * (h + 2 * r)
+
+    def cylinder(radius, h):
+        return 2 * math.pi * radius * (radius + h)
+
+    wetted = (cylinder(leg.hip_radius, leg.hip_length) + capsule(leg.femur_capsule_length)
+              + capsule(leg.tibia_capsule_length)
+              + cylinder(leg.foot_radius, leg.foot_thickness))
+    limbs = elements.coeff_wet > 0
+    assert limbs.sum() == 4
+    assert np.allclose(elements.coeff_wet[limbs], 0.15 * wetted)  # c_x of femur and tibia
+    assert np.all(elements.coeff_area[limbs] == 0)  # no projected areas: "immersed area"
+
+
+def _water_after(roll: float, velocity: tuple[float, float, float]):
+    sim = Simulation("swim_open_water", duration_s=1.0)
+    sim.reset()
+    c, b = sim.client, sim.robot.id
+    head, _ = sim.robot.head_frame()
+    # PyBullet places the root by its centre of mass frame: turn the head frame itself
+    com, orn = pb.multiplyTransforms(head, pb.getQuaternionFromEuler((roll, 0.0, 0.0)),
+                                     *sim.robot.base_inertial)
+    pb.resetBasePositionAndOrientation(b, com, orn, physicsClientId=c)
+    pb.resetBaseVelocity(b, velocity, (0.0, 0.0, 0.0), physicsClientId=c)
+    sim.water.compute_now()
+    forces = sim.water.held_forces()
+    links = sim.water.elements.link.tolist()
+    sim.close()
+    assert len(forces) == len(links), "the robot at rest should be wet all over"
+    return forces, links
+
+
+def test_a_partly_immersed_cylinder_drags_only_within_0_001_rad_of_upright() -> None:
+    upright, _ = _water_after(0.0, (0.0, 0.3, 0.0))
+    tilted, _ = _water_after(0.002, (0.0, 0.3, 0.0))
+    head_box, head_cyl = 0, 1
+    assert upright[head_cyl][1][1] < -1e-3  # sideways motion, sideways drag
+    assert abs(tilted[head_cyl][1][1]) < 1e-9  # Webots has no areas for it: no drag
+    assert tilted[head_box][1][1] == pytest.approx(upright[head_box][1][1], rel=0.05)
+
+
+def test_a_leg_drags_straight_against_its_own_motion() -> None:
+    forces, links = _water_after(0.0, (0.2, 0.1, 0.0))
+    limb_rows = [e for e, f in enumerate(forces) if e >= 2 * len(m.SPINE)]
+    assert len(limb_rows) == 4
+    for e in limb_rows:
+        fx, fy = forces[e][1][0], forces[e][1][1]
+        assert fx < 0 and fy < 0
+        assert fy / fx == pytest.approx(0.1 / 0.2, rel=1e-6)  # isotropic: -c A |v| v
+    assert links[limb_rows[0]] != links[0]
