@@ -56,6 +56,13 @@ class Plane:
     z: float = 0.0
     name: str = "ground"
     solid: bool = True
+    #: colour in replays and the GUI: grass, or :data:`UNDER_WATER` for a floor under
+    #: water (PyBullet's renderers draw no translucent surface, so the floor shows it)
+    rgba: tuple[float, float, float, float] = (0.55, 0.7, 0.45, 1.0)
+
+
+#: the colour of ground seen through water
+UNDER_WATER = (0.22, 0.42, 0.68, 1.0)
 
 
 def wall(start: tuple[float, float], end: tuple[float, float], *, height: float = 0.7,
@@ -105,7 +112,7 @@ def build(client: int, arena: ArenaSpec) -> list[int]:
             # a plane has no visual in PyBullet (it prints a warning); a thin box does
             vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(30.0, 30.0, 0.001),
                                        visualFramePosition=(0.0, 0.0, -0.001),
-                                       rgbaColor=(0.55, 0.7, 0.45, 1.0), physicsClientId=client)
+                                       rgbaColor=part.rgba, physicsClientId=client)
             body = pb.createMultiBody(0.0, col, vis, (0.0, 0.0, part.z), physicsClientId=client)
             if not part.solid:
                 continue

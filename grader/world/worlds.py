@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from grader.world.arena import ArenaSpec, Box, Plane, WaterRegion, wall
+from grader.world.arena import UNDER_WATER, ArenaSpec, Box, Plane, WaterRegion, wall
 from grader.world.water import Fluid
 
 #: Head height that floats the robot at rest (80 % of its volume under water).
@@ -42,7 +42,7 @@ def _wall_at_45(floor: tuple[Box | Plane, ...], base_z: float) -> tuple[Box | Pl
 
 
 def _open_water() -> tuple[Box | Plane, ...]:
-    return (Plane(z=-3.0, name="lake floor", solid=False),)
+    return (Plane(z=-3.0, name="lake floor", solid=False, rgba=UNDER_WATER),)
 
 
 def _webots_arena() -> ArenaSpec:
@@ -52,7 +52,7 @@ def _webots_arena() -> ArenaSpec:
     t = 0.2
     parts: list[Box | Plane] = [
         Box(centre=(0.0, 4.43, -0.75), size=(8.0, 3.14, 1.0), obstacle=False,
-            name="pool floor", rgba=(0.45, 0.55, 0.6, 1)),
+            name="pool floor", rgba=UNDER_WATER),
         Box(centre=(0.0, -(6 + half_y) / 2, 0.25 - 0.25), size=(8.0, 6 - half_y, 0.5),
             obstacle=False, name="land", rgba=(0.55, 0.7, 0.45, 1)),
         Box(centre=(0.0, 0.0, -t / 2 / math.cos(slope)), size=(8.0, slope_len, t),
@@ -75,7 +75,7 @@ def _pool_arena() -> ArenaSpec:
     x, y = 2.5, 1.75
     base = -0.6
     parts: tuple[Box | Plane, ...] = (
-        Plane(z=-0.5, name="pool floor", solid=False),
+        Plane(z=-0.5, name="pool floor", solid=False, rgba=UNDER_WATER),
         wall((-x, -y), (x, -y), base_z=base), wall((x, -y), (x, y), base_z=base),
         wall((x, y), (-x, y), base_z=base), wall((-x, y), (-x, -y), base_z=base),
     )
