@@ -42,19 +42,6 @@ class SegmentShape:
         return math.pi * self.cylinder_radius**2 * self.cylinder_height + bx * by * bz
 
     @property
-    def projected_areas(self) -> tuple[float, float, float]:
-        """Areas projected on the planes normal to x, y, z (Webots' "xyz-projection").
-
-        The front half of the cylinder sticks out ahead of the box; the rest overlaps it.
-        """
-        bx, by, bz = self.box_size
-        r, h = self.cylinder_radius, self.cylinder_height
-        a_x = max(by, 2 * r) * max(bz, h)
-        a_y = (bx + r) * max(bz, h)
-        a_z = bx * by + 0.5 * math.pi * r**2
-        return (a_x, a_y, a_z)
-
-    @property
     def height(self) -> float:
         return max(self.box_size[2], self.cylinder_height)
 

@@ -191,13 +191,12 @@ class Water:
         #: geometry centre relative to its link's centre of mass, link frame
         self._d_col = (el.offset - com_local[self._row])[:, :, None]
         self._neg_ca_rho = -(el.coeff_area * fluid.density)
-        self._neg_cw_rho = -(el.coeff_wet * fluid.density)
         self._not_upright_rule = el.upright_rule == 0
         #: the limbs' geometries come after the spine's
         self._first_limb = int(np.argmax(el.coeff_wet > 0))
         assert np.all(el.coeff_wet[self._first_limb:] > 0)
         assert np.all(el.coeff_wet[:self._first_limb] == 0)
-        self._neg_cw_rho_limbs = self._neg_cw_rho[self._first_limb:].copy()
+        self._neg_cw_rho_limbs = -(el.coeff_wet[self._first_limb:] * fluid.density)
         self._buoy = el.volume * fluid.density * GRAVITY
         self._neg_visc_body = -(el.viscous[0:self._n_spine:2] * fluid.viscosity)
         assert np.all(el.viscous[self._n_spine:] == 0)  # the limbs have none
