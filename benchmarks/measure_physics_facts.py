@@ -62,6 +62,14 @@ def main() -> None:
               f"{course.t[first]:.1f} s, at y = {course.gps[first, 1]:.2f} m; "
               f"end y = {course.gps[-1, 1]:.2f} m; contact steps "
               f"{int((course.wall_contacts > 0).sum())}")
+    for nudge in (0.0, 1e-12, 1e-9, 1e-6, 1e-4):
+        free = drive("webots_world", 60.0, Gait(mode="auto", spine_offset=None, nudge=nudge))
+        swim = free.mode == SWIM
+        when = f"swimming after {free.t[int(np.argmax(swim))]:.1f} s" if swim.any() else \
+            "never in the water"
+        print(f"webots_world from the sample's start, body free, nudge {nudge:g}: {when}; "
+              f"end y = {free.gps[-1, 1]:.2f} m; contact steps "
+              f"{int((free.wall_contacts > 0).sum())}")
 
 
 if __name__ == "__main__":

@@ -73,7 +73,9 @@ def test_eyes_turn_it_away_from_the_wall_on_land() -> None:
 
 
 def test_swims_faster_than_it_walks(swim) -> None:
-    walk = drive("walk_flat", 10.0, Gait(mode="walk"))
+    """Against walking as the world runs grade it, body straight (the handout's
+    C-shaped walking body is chaotic: 0 to 0.21 BL/s, see below)."""
+    walk = drive("walk_flat", 10.0, Gait(mode="walk"), hold_body="always")
     assert forward_speed_bl_s(swim) > forward_speed_bl_s(walk) > 0
 
 
@@ -118,6 +120,18 @@ def test_webots_world_walks_down_the_slope_into_the_pool_and_swims_on() -> None:
     assert rec.gps[first_swim, 1] > -0.5  # it walked to the shore (y = 0)
     assert rec.mode[first_swim:].mean() > 0.9
     assert rec.gps[-1, 1] > rec.gps[first_swim, 1] + 1.0  # and swam on into the pool
+
+
+def test_from_the_samples_own_start_it_walks_into_the_pool_and_swims() -> None:
+    """The sample's behaviour, for this exact input: from the plateau, body free (the
+    handout's gait), down the slope into the pool within a minute. Chaotic like all
+    walking with that body: nudges of 1e-12 to 1e-6 rad reach the water after 14 to
+    34 s, one of 1e-4 not within 60 s; graded runs start on the slope, body held."""
+    rec = drive("webots_world", 60.0, Gait(mode="auto", spine_offset=None))
+    assert rec.mode.any(), "never reached the water"
+    first_swim = int(np.argmax(rec.mode == SWIM))
+    assert rec.gps[first_swim, 1] > -0.5  # at the shore (y = 0), down the slope
+    assert rec.gps[-1, 1] > 2.0  # and swam on into the pool
 
 
 def test_holding_the_body_makes_the_land_to_water_walk_robust() -> None:
