@@ -31,7 +31,7 @@ tasks:
       envelope_abs: 0.12
       lag_deg: 12
       match_nrmse: 0.25
-      min_swim_speed_bl_s: 0.15
+      min_swim_speed_bl_s: 0.10   # the reference swims 0.22; at the edge of the amplitude and frequency tolerances 0.14
 
   swim_legs:
     title: "Swimming: legs"

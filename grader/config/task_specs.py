@@ -49,7 +49,7 @@ TASK_SPECS: dict[str, TaskSpec] = {
                 "envelope_abs": (0.12, "max error of amplitude/mean amplitude on any joint"),
                 "lag_deg": (12.0, "error allowed on the mean neighbour phase lag (degrees)"),
                 "match_nrmse": (0.25, "RMS error against the reference / reference RMS"),
-                "min_swim_speed_bl_s": (0.15, "forward speed in swim_open_water (BL/s)"),
+                "min_swim_speed_bl_s": (0.10, "forward speed in swim_open_water (BL/s)"),
             },
         ),
         TaskSpec(

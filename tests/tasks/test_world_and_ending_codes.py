@@ -168,3 +168,17 @@ def test_reference_within_the_same_limits_ends_normally():
     task = report.tasks[0]
     assert task.status == "passed" and task.score == task.max_score
     assert not {"controller_timeout", "controller_exited_early"} & set(codes(task))
+
+
+def test_a_wave_within_the_other_tolerances_is_not_called_slow(tmp_path):
+    """The swimming-speed threshold must not take back what the amplitude tolerance
+    allows: a wave 18% too small passes every other check, so it must swim clear of the
+    threshold (with a margin: the world's speeds move whenever its physics is refined)."""
+    text = REFERENCE.read_text()
+    assert text.count("SWIM_AMPL = 1.0 ") == 1
+    path = tmp_path / "softer_wave.py"
+    path.write_text(text.replace("SWIM_AMPL = 1.0 ", "SWIM_AMPL = 0.82 "))
+    task = grade(path, task_ids=["swim_body_wave"]).tasks[0]
+    assert task.score == task.max_score, codes(task)
+    need = load_config().assignment.tasks["swim_body_wave"].tolerances["min_swim_speed_bl_s"]
+    assert task.metrics["swim_open_water_forward_speed_bl_s"] >= 1.5 * need
