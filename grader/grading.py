@@ -159,14 +159,11 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
         ordered = sorted(scenarios, key=lambda s: (-s.duration_s, s.name))
         # each worker on a core of its own, so that no two pair up on one (see placement)
         context = multiprocessing.get_context()
-        cores = context.Queue()
         slots = CoreSlots(n_jobs)
-        for _ in range(n_jobs):
-            core = slots.take()
-            if core is not None:
-                cores.put(core)
-        with ProcessPoolExecutor(max_workers=n_jobs, mp_context=context,
-                                 initializer=claim_core, initargs=(cores,)) as pool:
+        cores = [core for core in (slots.take() for _ in range(n_jobs)) if core is not None]
+        claimed = context.Value("i", 0)  # how many workers have taken their core
+        with ProcessPoolExecutor(max_workers=n_jobs, mp_context=context, initializer=claim_core,
+                                 initargs=(claimed, cores)) as pool:
             futures = {pool.submit(run_scenario, controller, s, replay_dir, limits): s
                        for s in ordered}
             for fut in as_completed(futures):

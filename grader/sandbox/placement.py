@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+from typing import Any
 
 
 def allowed_cores() -> list[int]:
@@ -105,13 +106,12 @@ class CoreSlots:
             self._free.sort()
 
 
-def claim_core(cores: object) -> None:
-    """Pool initializer: pin this worker to the next core of ``cores`` (a queue filled
-    from :class:`CoreSlots`), or to none when the queue is empty."""
-    import queue
-
-    try:
-        core = cores.get_nowait()  # type: ignore[attr-defined]
-    except queue.Empty:
-        return
-    pin_to(core)
+def claim_core(claimed: Any, cores: list[int]) -> None:
+    """Pool initializer: pin this worker to the next of ``cores`` (from :class:`CoreSlots`;
+    none once they are all taken). ``claimed``: a shared ``multiprocessing.Value`` counting
+    the workers served so far (a counter, not a queue: no feeder thread, no race)."""
+    with claimed.get_lock():
+        index = claimed.value
+        claimed.value += 1
+    if index < len(cores):
+        pin_to(cores[index])

@@ -111,3 +111,30 @@ def test_slots_hand_out_distinct_cores_and_take_them_back():
 def test_slots_pin_nobody_when_workers_outnumber_cores():
     slots = CoreSlots(len(allowed_cores()) + 1)
     assert slots.take() is None
+
+
+@needs_two_cores
+def test_pool_workers_each_take_a_core_of_their_own():
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from grader.sandbox.placement import claim_core
+
+    cores = allowed_cores()[:2]
+    context = multiprocessing.get_context()
+    claimed = context.Value("i", 0)
+    with ProcessPoolExecutor(max_workers=2, mp_context=context, initializer=claim_core,
+                             initargs=(claimed, cores)) as pool:
+        seen: set[frozenset[int]] = set()
+        for _ in range(20):  # until both workers have answered
+            seen |= set(pool.map(_my_affinity, range(8)))
+            if len(seen) == 2:
+                break
+    assert seen == {frozenset({cores[0]}), frozenset({cores[1]})}
+
+
+def _my_affinity(_: int) -> frozenset[int]:
+    import time
+
+    time.sleep(0.05)  # long enough for both workers to be busy
+    return frozenset(os.sched_getaffinity(0))
