@@ -16,7 +16,9 @@ hip cylinder, femur capsule, tibia capsule, foot disc) and every step:
     salamander floats with its cylinders partly out, so that rule is kept as it is;
   - legs ("immersed area", the default: their ImmersionProperties name none):
     ``F = -rho c_x A_wet |v| v``, the whole immersed surface, in every direction;
-- viscous torque ``-mu k omega``, scaled by the immersed fraction of the geometry;
+- viscous torque ``-mu k omega``, scaled by the geometry's immersed area over its whole
+  area (for a box Webots' "immersed area" is the sum of its three projected areas, so
+  the ratio never passes 1/2);
 - all of it applied at the centre of the immersed volume.
 
 The immersed fraction of a geometry comes from its vertical extent in the world (its
@@ -26,9 +28,9 @@ simply add; they are merged at their centre of volume. Each element's force is o
 ``applyExternalForce`` at its point, each spine body's viscous torque one
 ``applyExternalTorque``; everything else is numpy over all elements.
 
-Simplified against Webots: a box's projected areas are those of a level box (Webots
-cuts the tilted box exactly; the robot floats level within a few degrees), and a
-viscous torque scales with the immersed fraction (Webots: immersed over total area).
+Simplified against Webots: a box's projected areas, and a cylinder's immersed area, are
+those of a level geometry (Webots cuts a tilted one exactly; the robot floats level
+within a few degrees).
 Not in Webots at all: :attr:`Fluid.heave_damping` (see there), and the forces are
 recomputed every :data:`UPDATE_EVERY` physics steps rather than every one (0.220 against
 0.223 BL/s).
@@ -88,6 +90,9 @@ class HydroElements:
     #: (E,) c_x * wetted surface ("immersed area" geometries; 0 for the spine)
     coeff_wet: np.ndarray
     viscous: np.ndarray  # (E,) k of the viscous torque
+    #: (E,) immersed area / whole area = area_depth * fraction + area_base * (wet or not)
+    area_depth: np.ndarray
+    area_base: np.ndarray
     waterplane: np.ndarray  # (E,) area seen from above (spine bodies; 0 for limbs)
 
 
@@ -98,7 +103,7 @@ def _along(axis: np.ndarray, length: float, radius: float) -> np.ndarray:
 
 
 def build_elements(link_index: dict[str, int]) -> HydroElements:
-    rows: list[tuple] = []  # (link, offset, half, volume, cA, upright, cwet, k, plane)
+    rows: list[tuple] = []  # the fields of HydroElements, in order, per element
     for body in m.SPINE:
         s, hydro = body.shape, body.hydro
         assert hydro.projected, "spine bodies use Webots' xyz-projection"
@@ -106,12 +111,15 @@ def build_elements(link_index: dict[str, int]) -> HydroElements:
         c = np.array(hydro.drag)
         r, h = s.cylinder_radius, s.cylinder_height
         bx, by, bz = s.box_size
+        box_area = 2 * (by * bz + bx * bz + bx * by)
         rows.append((link, (s.box_offset_x, 0.0, 0.0), (bx / 2, by / 2, bz / 2), bx * by * bz,
                      c * np.array([by * bz, bx * bz, bx * by]), 0.0, 0.0,
-                     hydro.viscous_torque, bx * by))
+                     hydro.viscous_torque, (by * bz + bx * bz) / box_area, bx * by / box_area,
+                     bx * by))
+        # a cylinder wet to depth d: its bottom disc and side, 2 pi r (r + d), over the whole
         rows.append((link, (0.0, 0.0, 0.0), (r, r, h / 2), math.pi * r * r * h,
                      c * np.array([r * h, r * h, math.pi * r * r]), 1.0, 0.0,
-                     hydro.viscous_torque, 0.5 * math.pi * r * r))
+                     hydro.viscous_torque, h / (r + h), r / (r + h), 0.5 * math.pi * r * r))
     leg = m.LEG
     r = leg.femur_radius
     for mount in m.LEGS:
@@ -146,13 +154,14 @@ def build_elements(link_index: dict[str, int]) -> HydroElements:
         centre = volumes @ centres / volumes.sum()
         half = np.max([np.abs(g[1] - centre) + g[2] for g in geoms], axis=0)
         rows.append((link, tuple(centre), tuple(half), float(volumes.sum()), np.zeros(3),
-                     0.0, sum(g[0].drag[0] * g[4] for g in geoms), 0.0, 0.0))
+                     0.0, sum(g[0].drag[0] * g[4] for g in geoms), 0.0, 0.0, 0.0, 0.0))
     cols = list(zip(*rows, strict=True))
     return HydroElements(
         link=np.array(cols[0]), offset=np.array(cols[1], dtype=float),
         half_extent=np.array(cols[2], dtype=float), volume=np.array(cols[3]),
         coeff_area=np.array(cols[4]), upright_rule=np.array(cols[5]),
-        coeff_wet=np.array(cols[6]), viscous=np.array(cols[7]), waterplane=np.array(cols[8]),
+        coeff_wet=np.array(cols[6]), viscous=np.array(cols[7]), area_depth=np.array(cols[8]),
+        area_base=np.array(cols[9]), waterplane=np.array(cols[10]),
     )
 
 
@@ -199,6 +208,7 @@ class Water:
         self._neg_cw_rho_limbs = -(el.coeff_wet[self._first_limb:] * fluid.density)
         self._buoy = el.volume * fluid.density * GRAVITY
         self._neg_visc_body = -(el.viscous[0:self._n_spine:2] * fluid.viscosity)
+        self._area_depth, self._area_base = el.area_depth, el.area_base
         assert np.all(el.viscous[self._n_spine:] == 0)  # the limbs have none
         self._half = el.half_extent
         self._heave = fluid.heave_damping * fluid.density * el.waterplane
@@ -269,7 +279,8 @@ class Water:
         f_body = self._neg_ca_rho * v_body * np.abs(v_body)
         f_body *= counted[:, None]
         f_body[:, :2] *= frac[:, None]
-        f_body[:, 2] *= np.ceil(frac)  # 1 once wet
+        wet = np.ceil(frac)  # 1 once wet
+        f_body[:, 2] *= wet
         force = (rot @ f_body[:, :, None])[:, :, 0]
         legs = self._first_limb  # "immersed area" geometries: isotropic, -c A |v| v
         v_leg = v_world[legs:]
@@ -280,7 +291,8 @@ class Water:
         point[:, 2] -= (1.0 - frac) * hz
         # viscous torque, per body: its two geometries share k and omega
         spine = self._n_spine
-        frac_body = frac[0:spine:2] + frac[1:spine:2]
+        ratio = self._area_depth * frac + self._area_base * wet  # immersed / whole area
+        frac_body = ratio[0:spine:2] + ratio[1:spine:2]
         torque = (self._neg_visc_body * frac_body)[:, None] * flat[0:spine:2, 6:9]
         forces, points, torques = force.tolist(), point.tolist(), torque.tolist()
         links, world = self._links_e, pb.WORLD_FRAME

@@ -126,7 +126,7 @@ def test_from_the_samples_own_start_it_walks_into_the_pool_and_swims() -> None:
     """The sample's behaviour, for this exact input: from the plateau, body free (the
     handout's gait), down the slope into the pool within a minute. Chaotic like all
     walking with that body: nudges of 1e-12 to 1e-6 rad reach the water after 14 to
-    34 s, one of 1e-4 not within 60 s; graded runs start on the slope, body held."""
+    27 s, one of 1e-4 not within 60 s; graded runs start on the slope, body held."""
     rec = drive("webots_world", 60.0, Gait(mode="auto", spine_offset=None))
     assert rec.mode.any(), "never reached the water"
     first_swim = int(np.argmax(rec.mode == SWIM))

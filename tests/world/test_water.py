@@ -31,6 +31,22 @@ def test_each_spine_body_is_its_box_and_its_cylinder_with_webots_areas(elements)
         assert elements.volume[box] + elements.volume[cyl] == pytest.approx(s.volume)
 
 
+def test_viscous_torque_scales_with_webots_immersed_area_ratio(elements) -> None:
+    """Webots: -(immersed area / whole area) mu k omega; a box's immersed area is the sum
+    of its projected areas, so a box under water counts half, a cylinder all of it."""
+    for i, body in enumerate(m.SPINE):
+        bx, by, bz = body.shape.box_size
+        r, h = body.shape.cylinder_radius, body.shape.cylinder_height
+        box, cyl = 2 * i, 2 * i + 1
+        whole = elements.area_depth + elements.area_base  # ratio when wholly under water
+        assert whole[box] == pytest.approx(0.5)
+        assert whole[cyl] == pytest.approx(1.0)
+        half = 0.5 * elements.area_depth + elements.area_base  # wet to half its height
+        assert half[box] == pytest.approx((by * bz / 2 + bx * bz / 2 + bx * by)
+                                          / (2 * (by * bz + bx * bz + bx * by)))
+        assert half[cyl] == pytest.approx((r + h / 2) / (r + h))
+
+
 def test_legs_drag_on_their_whole_wetted_surface_with_the_x_coefficient(elements) -> None:
     leg = m.LEG
     r = leg.femur_radius
