@@ -18,19 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
+from grader.world import robot_model
+
 #: Order of the 10 motors in every (N, 10) array: target_angle[0..9] of the handout.
-MOTOR_NAMES: tuple[str, ...] = (
-    "motor_1",
-    "motor_2",
-    "motor_3",
-    "motor_4",
-    "motor_5",
-    "motor_6",
-    "motor_leg_1",
-    "motor_leg_2",
-    "motor_leg_3",
-    "motor_leg_4",
-)
+MOTOR_NAMES: tuple[str, ...] = robot_model.MOTORS
 N_BODY = 6
 N_LEGS = 4
 N_MOTORS = N_BODY + N_LEGS

@@ -242,3 +242,12 @@ def test_the_traceback_shows_the_students_frames_only():
     assert 'File "raise_after_5s.py", line 7, in compute' in episode.traceback
     assert "runpy" not in episode.traceback and "_grader" not in episode.traceback
     assert episode.recording.n == round(5.024 / 0.032)
+
+
+def test_the_childs_motor_order_is_the_worlds():
+    """The child's protocol module keeps its own copy (it imports nothing of the grader)."""
+    from grader.sandbox.webots import _grader_protocol as proto
+    from grader.world import robot_model
+
+    assert proto.MOTOR_NAMES == robot_model.MOTORS
+    assert proto.N_MOTORS == len(robot_model.MOTORS)

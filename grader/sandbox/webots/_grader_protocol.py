@@ -52,6 +52,8 @@ EXIT_RETURNED = '{"kind": "returned"}'
 
 
 #: The 10 targets of every step, in this order: target_angle[0..9] of the handout.
+#: (A copy of grader.world.robot_model.MOTORS: the child imports nothing of the grader;
+#: a test keeps the two equal.)
 MOTOR_NAMES = (
     "motor_1",
     "motor_2",
