@@ -31,7 +31,7 @@ from grader.analysis.waveform import fit_body
 from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
-from grader.tasks.scoring import Scorecard, ending_result
+from grader.tasks.scoring import Scorecard
 from grader.world.gait_mode import TO_SWIM_BELOW_SURFACE, TO_WALK_BELOW_SURFACE
 from grader.world.recording import MODE_NAMES, SWIM, WALK
 
@@ -54,9 +54,6 @@ PARKED_ROWS = 4
 MIN_MODE_ROWS = 4
 
 def grade(ctx: TaskContext) -> TaskResult:
-    ended = ending_result(ctx, DESCRIPTION)
-    if ended is not None:
-        return ended
     card = Scorecard(ctx, DESCRIPTION)
     benches = [r for r in ctx.runs.values()
                if r.scenario.is_bench and r.recording is not None and r.recording.n]

@@ -14,7 +14,7 @@ from grader.analysis.avoidance import EyeSegment, eye_segments, wave_frequency
 from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
-from grader.tasks.scoring import Scorecard, ending_result
+from grader.tasks.scoring import Scorecard
 from grader.world.recording import MODE_NAMES, MOTOR_NAMES, WALK
 
 #: body joint limit (rad), as Webots reports it for motor_1..6; the template clamps to it
@@ -64,9 +64,6 @@ def _eye_figure(run: ScenarioRun) -> Figure:
 
 
 def grade(ctx: TaskContext) -> TaskResult:
-    ended = ending_result(ctx, DESCRIPTION)
-    if ended is not None:
-        return ended
     card = Scorecard(ctx, DESCRIPTION)
     tol = ctx.config.tolerances
     segs: list[tuple[str, EyeSegment]] = []

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from types import ModuleType
 
 from grader.tasks import (
     amphibious_course,
@@ -14,21 +15,28 @@ from grader.tasks import (
 )
 from grader.tasks.context import TaskContext
 from grader.tasks.result import TaskResult
+from grader.tasks.scoring import ending_result
 
-TASKS: dict[str, Callable[[TaskContext], TaskResult]] = {
-    "swim_body_wave": swim_body_wave.grade,
-    "swim_legs": swim_legs.grade,
-    "walk_body": walk_body.grade,
-    "walk_legs": walk_legs.grade,
-    "obstacle_avoidance": obstacle_avoidance.grade,
-    "amphibious_course": amphibious_course.grade,
+_MODULES = {
+    "swim_body_wave": swim_body_wave,
+    "swim_legs": swim_legs,
+    "walk_body": walk_body,
+    "walk_legs": walk_legs,
+    "obstacle_avoidance": obstacle_avoidance,
+    "amphibious_course": amphibious_course,
 }
 
-DESCRIPTIONS: dict[str, str] = {
-    "swim_body_wave": swim_body_wave.DESCRIPTION,
-    "swim_legs": swim_legs.DESCRIPTION,
-    "walk_body": walk_body.DESCRIPTION,
-    "walk_legs": walk_legs.DESCRIPTION,
-    "obstacle_avoidance": obstacle_avoidance.DESCRIPTION,
-    "amphibious_course": amphibious_course.DESCRIPTION,
+
+def _graded(module: ModuleType) -> Callable[[TaskContext], TaskResult]:
+    """The module's ``grade``, after the check every task shares: a run it needs that
+    did not end normally makes the task an error, with the ending's code."""
+    def grade(ctx: TaskContext) -> TaskResult:
+        ended = ending_result(ctx, module.DESCRIPTION)
+        return ended if ended is not None else module.grade(ctx)
+
+    return grade
+
+
+TASKS: dict[str, Callable[[TaskContext], TaskResult]] = {
+    tid: _graded(module) for tid, module in _MODULES.items()
 }

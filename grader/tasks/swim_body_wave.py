@@ -17,7 +17,7 @@ from grader.tasks.context import TaskContext
 from grader.tasks.figures import joints_figure, path_figure
 from grader.tasks.reference_source import trace_for
 from grader.tasks.result import Diagnostic, TaskResult
-from grader.tasks.scoring import Scorecard, ending_result
+from grader.tasks.scoring import Scorecard
 from grader.world.recording import SWIM
 
 DESCRIPTION = (
@@ -35,9 +35,6 @@ def _deg(x: float) -> float:
 
 
 def grade(ctx: TaskContext) -> TaskResult:
-    ended = ending_result(ctx, DESCRIPTION)
-    if ended is not None:
-        return ended
     card = Scorecard(ctx, DESCRIPTION)
     tol = ctx.config.tolerances
     c = ctx.assignment.constants

@@ -17,7 +17,7 @@ from grader.analysis.legs import circular_distance, leg_motion, relative_phases
 from grader.tasks.context import TaskContext
 from grader.tasks.figures import joints_figure, path_figure
 from grader.tasks.result import Diagnostic, TaskResult
-from grader.tasks.scoring import Scorecard, ending_result
+from grader.tasks.scoring import Scorecard
 from grader.world.recording import MOTOR_NAMES, WALK
 
 DESCRIPTION = (
@@ -33,9 +33,6 @@ DESCRIPTION = (
 
 
 def grade(ctx: TaskContext) -> TaskResult:
-    ended = ending_result(ctx, DESCRIPTION)
-    if ended is not None:
-        return ended
     card = Scorecard(ctx, DESCRIPTION)
     tol = ctx.config.tolerances
     c = ctx.assignment.constants
