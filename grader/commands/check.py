@@ -21,13 +21,10 @@ import traceback
 from pathlib import Path
 
 from grader.commands.limit_options import add_limit_options, limits_from_args
+from grader.commands.usage import UsageError, check_output_folders, existing_controller
 from grader.config.errors import ConfigError
 
 PROG = "salamander-grader check"
-
-
-class UsageError(Exception):
-    """Bad command-line input: reported in one line, exit status 2."""
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -54,17 +51,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 
 
 def _validate(args: argparse.Namespace) -> Path:
-    path = Path(args.controller)
-    if not path.is_file():
-        raise UsageError(f"controller file not found: {args.controller}")
+    path = existing_controller(args.controller)
     if args.scenarios is not None and not Path(args.scenarios).is_dir():
         raise UsageError(f"--scenarios: not a folder: {args.scenarios}")
     if args.jobs is not None and args.jobs < 1:
         raise UsageError(f"--jobs must be 1 or more, not {args.jobs}")
-    for option in ("json", "junit"):
-        target = getattr(args, option)
-        if target and not Path(target).resolve().parent.is_dir():
-            raise UsageError(f"--{option}: folder does not exist: {Path(target).parent}")
+    check_output_folders(args, ("json", "junit"))
     return path
 
 

@@ -16,13 +16,10 @@ from typing import Any
 
 from grader.commands.limit_options import add_limit_options, limits_from_args
 from grader.commands.scenarios import UnknownScenario, find_scenario, find_world
+from grader.commands.usage import UsageError, check_output_folders, existing_controller
 from grader.config.errors import ConfigError
 
 PROG = "salamander-grader run"
-
-
-class UsageError(Exception):
-    """Bad command-line input: reported in one line, exit status 2."""
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -51,9 +48,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 
 
 def _check(args: argparse.Namespace) -> tuple[Path, Any, float]:
-    path = Path(args.controller)
-    if not path.is_file():
-        raise UsageError(f"controller file not found: {args.controller}")
+    path = existing_controller(args.controller)
     try:
         scenario = (find_world(args.world) if args.world is not None
                     else find_scenario(args.scenario, args.scenarios))
@@ -66,10 +61,7 @@ def _check(args: argparse.Namespace) -> tuple[Path, Any, float]:
         raise UsageError(f"--duration must be a positive number of seconds, not {duration:g}")
     if args.gui and not os.environ.get("DISPLAY"):
         raise UsageError("--gui needs a display (DISPLAY is not set)")
-    for option in ("json", "record"):
-        target = getattr(args, option)
-        if target and not Path(target).resolve().parent.is_dir():
-            raise UsageError(f"--{option}: folder does not exist: {Path(target).parent}")
+    check_output_folders(args, ("json", "record"))
     return path, scenario, duration
 
 
