@@ -250,4 +250,4 @@ def test_the_childs_motor_order_is_the_worlds():
     from grader.world import robot_model
 
     assert proto.MOTOR_NAMES == robot_model.MOTORS
-    assert proto.N_MOTORS == len(robot_model.MOTORS)
+    assert len(robot_model.MOTORS) == proto.N_MOTORS
