@@ -44,6 +44,9 @@ class Limits:
     max_extra_processes: int = 0
     #: largest file the child may write, its output log included (MB)
     file_size_mb: float = 16.0
+    #: total the child may write in its working folder, a tmpfs of this size (MB); needs
+    #: a mount namespace (see ``isolate``), else only ``file_size_mb`` holds
+    disk_mb: float = 64.0
     #: how much of the child's stdout/stderr is kept for the report (bytes)
     log_bytes: int = 64_000
     #: time given to the controller to exit once ``step`` has returned -1 (s)
@@ -55,6 +58,10 @@ class Limits:
     #: installation and its own folder, writes only its working folder, no TCP, no
     #: signals to the grader (see ``webots/_grader_confine.py``)
     confine_files: bool = True
+    #: run the child in its own PID, network, IPC and mount namespaces where the kernel
+    #: allows it (as root, or in a user namespace), and under a seccomp filter (no
+    #: sockets): nothing it starts outlives the run, no network, a bounded disk
+    isolate: bool = True
 
     def to_dict(self) -> dict[str, float | int | str | bool]:
         return asdict(self)

@@ -11,12 +11,20 @@ message. Statuses:
 ``error``           the controller raised, crashed, or wrote more than the file-size limit
 ``timeout``         a wall-clock limit (startup, per step, per run) or the CPU limit was hit
 ``exited_early``    the script returned, called ``sys.exit``/``os._exit`` or closed the pipe
-``invalid_command`` a target that is not a finite number within +-1e6 rad, or a broken frame
+``invalid_command`` a target that is not a finite number within +-1e6 rad, a broken frame, or a
+                    frame the protocol does not expect then (a step before reading the readings)
+``disk_limit``      the controller filled the disk it may write (its working folder's tmpfs)
+
+Every read and write on the child's pipes is non-blocking and bounded by the step's
+deadline; stopping a run kills every process the controller started (see
+``webots/_grader_namespaces.py``).
 """
 
 from __future__ import annotations
 
+import ast
 import contextlib
+import fcntl
 import json
 import marshal
 import math
@@ -26,7 +34,7 @@ import shutil
 import signal
 import subprocess
 import sys
-import tempfile
+import termios
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -34,10 +42,12 @@ from pathlib import Path
 from typing import Literal
 
 from grader.sandbox.limits import Limits
+from grader.sandbox.scratch import make_scratch
 from grader.sandbox.webots import _grader_protocol as proto
 
-Status = Literal["ok", "error", "timeout", "exited_early", "invalid_command"]
-STATUSES: tuple[str, ...] = ("ok", "error", "timeout", "exited_early", "invalid_command")
+Status = Literal["ok", "error", "timeout", "exited_early", "invalid_command", "disk_limit"]
+STATUSES: tuple[str, ...] = ("ok", "error", "timeout", "exited_early", "invalid_command",
+                             "disk_limit")
 
 MOTOR_NAMES = proto.MOTOR_NAMES
 #: a target beyond this many radians is refused: no body joint reaches it, and a leg
@@ -202,12 +212,20 @@ class ControllerProcess:
         self._sent_at: float | None = None
         self._tmp: Path | None = None
         self._log_path: Path | None = None
+        self._supervisor: int | None = None
+        self._supervisor_text = b""
+        #: what held in the child, as it reported before any student code ran
+        self.confinement: dict[str, object] = {}
+        #: how the supervisor saw its child end: (wait status, disk full)
+        self._supervised_end: tuple[int, bool] | None = None
+        #: a write to the child that could not be done by its deadline
+        self._write_stuck: str = ""
 
     # -- lifecycle ----------------------------------------------------------------------
     def start(self) -> None:
         lim = self.limits
         user = child_user(lim.run_as)
-        self._tmp = Path(tempfile.mkdtemp(prefix="salamander-run-"))
+        self._tmp = make_scratch("run")
         work = self._tmp / "work"
         work.mkdir()
         if user is not None:  # the child may enter its folder, not list or change ours
@@ -229,14 +247,18 @@ class ControllerProcess:
             _check_reachable_by_others(Path(os.__file__).parent, lim.run_as)
         if user is not None:  # the child switches itself, after its limits and confinement
             child_limits["run_as"] = list(user)
+        if lim.isolate:
+            child_limits.update(namespaces=True, seccomp=True, work=str(work),
+                                disk_bytes=int(lim.disk_mb * 1024 * 1024))
         to_child_r, self._to_child = os.pipe()
         self._from_child, from_child_w = os.pipe()
+        self._supervisor, supervisor_w = os.pipe()
+        child_limits["supervisor_fd"] = supervisor_w
         with open(self._log_path, "wb") as log, open(os.devnull, "rb") as devnull:
             self._proc = subprocess.Popen(
                 [
                     sys.executable,
-                    "-s",
-                    "-P",
+                    "-I",  # isolated: nothing of the student's is importable (see there)
                     "-B",
                     str(BOOTSTRAP),
                     str(to_child_r),
@@ -249,14 +271,19 @@ class ControllerProcess:
                 stderr=log,
                 cwd=work,
                 env=_child_env(work),
-                pass_fds=(to_child_r, from_child_w),
+                pass_fds=(to_child_r, from_child_w, supervisor_w),
                 close_fds=True,
                 start_new_session=True,
             )
         os.close(to_child_r)
         os.close(from_child_w)
+        os.close(supervisor_w)
+        os.set_blocking(self._to_child, False)
+        os.set_blocking(self._supervisor, False)
         self._poll = select.poll()
         self._poll.register(self._from_child, select.POLLIN | select.POLLHUP | select.POLLERR)
+        self._poll_out = select.poll()
+        self._poll_out.register(self._to_child, select.POLLOUT | select.POLLERR)
         mins = [lo for lo, _ in self.motor_limits]
         maxs = [hi for _, hi in self.motor_limits]
         self._write(proto.HELLO.pack(proto.MAGIC, self.basic_time_step_ms, self.seed, *mins, *maxs))
@@ -273,7 +300,8 @@ class ControllerProcess:
         if self._proc is not None and self._returncode is None:
             self._kill()
             self._reap(timeout=None)
-        for fd in ("_to_child", "_from_child"):
+        self._read_supervisor()
+        for fd in ("_to_child", "_from_child", "_supervisor"):
             value = getattr(self, fd, None)
             if value is not None:
                 with contextlib.suppress(OSError):
@@ -303,6 +331,8 @@ class ControllerProcess:
         per_step = lim.startup_s if self._first else lim.step_s
         budget = lim.wall_s - self.controller_wall_s
         deadline = started + min(per_step, budget)
+        if self._write_stuck:
+            return self._stopped("timeout", self._write_stuck)
         while True:
             frame = self._next_frame(deadline)
             if frame is None or frame == "eof":
@@ -315,6 +345,9 @@ class ControllerProcess:
                 self.controller_wall_s += time.perf_counter() - started
                 self._first = False
                 n_steps, *targets = payload
+                if self._unread_by_child():
+                    return self._violation("a step sent before the simulator's readings of the "
+                                           "previous one were read")
                 bad = invalid_target(targets)
                 if bad is not None:
                     return self._invalid(bad, targets[bad])
@@ -349,9 +382,96 @@ class ControllerProcess:
 
     # -- frames -------------------------------------------------------------------------
     def _write(self, data: bytes) -> None:
-        # If the child is gone, the next read sees the end of the pipe.
-        with contextlib.suppress(OSError):
-            os.write(self._to_child, data)
+        """Write one frame; never wait for the child longer than a step's limit.
+
+        The pipe is non-blocking: a child that stops reading (it may shrink its pipe to
+        one page) cannot block the grader. A write still stuck at the deadline ends the
+        run at the next :meth:`request`. If the child is gone, the next read sees the end
+        of the pipe.
+        """
+        if self._write_stuck:
+            return
+        deadline = time.perf_counter() + self.limits.step_s
+        view = memoryview(data)
+        while view:
+            try:
+                view = view[os.write(self._to_child, view):]
+                continue
+            except BlockingIOError:
+                pass
+            except OSError:
+                return
+            remaining = deadline - time.perf_counter()
+            if remaining <= 0:
+                self._write_stuck = (f"the controller did not read the simulator's readings "
+                                     f"within {self.limits.step_s:g} s (at {self._at()}) and "
+                                     f"was stopped")
+                return
+            self._poll_out.poll(max(1, math.ceil(remaining * 1000)))
+
+    def _unread_by_child(self) -> int:
+        """Bytes the grader sent that the child has not read yet (FIONREAD on the pipe)."""
+        count = bytearray(4)
+        try:
+            fcntl.ioctl(self._to_child, termios.FIONREAD, count)
+        except OSError:
+            return 0
+        return int.from_bytes(count, sys.byteorder)
+
+    def _read_supervisor(self) -> None:
+        """Take in what the child's own set-up and its supervisor reported (trusted: both
+        write before, or outside, anything of the student's; see ``_grader_child.py``)."""
+        if self._supervisor is None:
+            return
+        while len(self._supervisor_text) < 16_384:
+            try:
+                data = os.read(self._supervisor, 4096)
+            except OSError:  # BlockingIOError: nothing more for now
+                break
+            if not data:
+                break
+            self._supervisor_text += data
+        for line in self._supervisor_text.split(b"\n")[:-1]:
+            kind, _, rest = line.decode("utf-8", "replace").partition(" ")
+            if kind == "confined" and not self.confinement:
+                with contextlib.suppress(ValueError, SyntaxError, MemoryError):
+                    record = ast.literal_eval(rest)
+                    if isinstance(record, dict):
+                        self.confinement = record
+            elif kind == "end" and self._supervised_end is None:
+                fields = rest.split()
+                if len(fields) == 2 and all(f.lstrip("-").isdigit() for f in fields):
+                    self._supervised_end = (int(fields[0]), fields[1] == "1")
+
+    def confinement_notes(self) -> list[str]:
+        """What of the confinement the limits ask for did not hold in this run (the
+        kernel lacks it, or it was refused): one sentence each, for the report."""
+        lim = self.limits
+        self._read_supervisor()
+        got = self.confinement
+        if not got:
+            return []
+        notes = []
+        landlock = got.get("landlock")
+        if lim.confine_files and not isinstance(landlock, int):
+            notes.append(f"no file confinement (Landlock: {landlock}): the controller could "
+                         f"read and write what the grader's user can")
+        elif lim.confine_files and isinstance(landlock, int) and landlock < 6:
+            notes.append(f"Landlock ABI {landlock} (< 6): signals to the grader are not "
+                         f"refused by Landlock")
+        if lim.isolate:
+            if not got.get("pid_namespace"):
+                notes.append(f"no PID namespace ({got.get('namespaces', 'refused')}): a "
+                             f"process the controller starts in a new session could "
+                             f"outlive the run (only the process limit holds)")
+            if got.get("seccomp"):
+                notes.append(f"no seccomp filter ({got['seccomp']}): sockets are not refused"
+                             + ("" if got.get("network_namespace") else
+                                ", and there is no network namespace either"))
+            if not got.get("disk_bytes"):
+                notes.append(f"no disk limit ({got.get('disk', got.get('namespaces', ''))}): "
+                             f"only the size of each file is limited")
+        return notes
 
     def _next_frame(self, deadline: float) -> tuple[int, object] | str | None:
         """One complete frame; "eof" when the child closed the pipe; None on timeout."""
@@ -419,6 +539,11 @@ class ControllerProcess:
                f"+-{MAX_ABS_TARGET:g}{where}")
         return Ending("invalid_command", _one_line(msg), sim_time_s=self._sim_time)
 
+    def _stopped(self, status: Status, message: str) -> Ending:
+        self._kill()
+        self._reap(timeout=None)
+        return Ending(status, message, sim_time_s=self._sim_time)
+
     def _violation(self, what: str) -> Ending:
         self._kill()
         self._reap(timeout=None)
@@ -439,6 +564,10 @@ class ControllerProcess:
         code = self._returncode
         lim = self.limits
         t = self._sim_time
+        if self._supervised_end is not None and self._supervised_end[1]:
+            return Ending("disk_limit", f"the controller filled the {lim.disk_mb:g} MB of disk "
+                          f"it may write (files in its working folder) and stopped at "
+                          f"{self._at()}", sim_time_s=t)
         if code < 0:
             sig = -code
             if sig in (signal.SIGXCPU, signal.SIGKILL) and self.cpu_time_s >= lim.cpu_s - 0.5:
@@ -466,6 +595,8 @@ class ControllerProcess:
             hint = ""
             if kind == "MemoryError":
                 hint = f" (the memory limit is {lim.memory_mb} MB)"
+            elif "File too large" in text:  # EFBIG: RLIMIT_FSIZE (no SIGXFSZ for a PID 1)
+                hint = f" (the limit on one file is {lim.file_size_mb:g} MB)"
             msg = f"{kind}: {text}{where}{hint} at {self._at()}" if text else \
                 f"{kind}{where}{hint} at {self._at()}"
             tb = _clean(report.get("traceback"), 8000, keep_newlines=True)
@@ -495,19 +626,34 @@ class ControllerProcess:
 
     # -- process ------------------------------------------------------------------------
     def _kill(self) -> None:
+        """Stop the child and everything it started.
+
+        With a PID namespace the supervisor is asked (SIGTERM): it kills PID 1, the kernel
+        kills the rest of the namespace, and the supervisor exits once it is empty (see
+        :meth:`_reap`). Otherwise, and once the child is gone, the process group is killed.
+        """
         if self._proc is None:
+            return
+        self._read_supervisor()
+        if self._returncode is None and self.confinement.get("pid_namespace"):
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.kill(self._proc.pid, signal.SIGTERM)
             return
         with contextlib.suppress(ProcessLookupError, PermissionError):
             os.killpg(self._proc.pid, signal.SIGKILL)
 
     def _reap(self, timeout: float | None) -> None:
-        """Wait for the child (up to ``timeout`` s; None: until it is gone), record its CPU."""
+        """Wait for the child (up to ``timeout`` s; None: until it is gone), record its CPU.
+
+        Waiting until it is gone never takes long: after 2 s the process group is killed.
+        """
         if self._proc is None or self._returncode is not None:
             return
-        end = None if timeout is None else time.perf_counter() + timeout
+        now = time.perf_counter()
+        end = now + (2.0 if timeout is None else timeout)
         while True:
             try:
-                pid, status, usage = os.wait4(self._proc.pid, 0 if end is None else os.WNOHANG)
+                pid, status, usage = os.wait4(self._proc.pid, os.WNOHANG)
             except ChildProcessError:
                 self._returncode = -signal.SIGKILL
                 self._proc.returncode = self._returncode
@@ -516,10 +662,15 @@ class ControllerProcess:
                 self._returncode = os.waitstatus_to_exitcode(status)
                 self._proc.returncode = self._returncode
                 self.cpu_time_s = usage.ru_utime + usage.ru_stime
+                self._read_supervisor()
                 return
-            if time.perf_counter() >= end:  # type: ignore[operator]
-                return
-            time.sleep(0.002)
+            if time.perf_counter() >= end:
+                if timeout is not None:
+                    return
+                with contextlib.suppress(ProcessLookupError, PermissionError):
+                    os.killpg(self._proc.pid, signal.SIGKILL)
+                end = float("inf")
+            time.sleep(0.001)
 
     def _log_size(self) -> int:
         try:

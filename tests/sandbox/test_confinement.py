@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import socket
 from dataclasses import replace
 from pathlib import Path
 
@@ -29,9 +30,19 @@ def probe(tmp_path: Path, limits: Limits) -> dict[str, object]:
     student.mkdir()
     shutil.copy(PROBE, student / PROBE.name)
     (student / "helper.txt").write_text("mine")
+    (student / "grader_pid.txt").write_text(str(os.getpid()))
     (tmp_path / "secret.txt").write_text("the reference solution")
-    episode = run_in_simulation(student / PROBE.name, lambda: FakeSimulation(0.5),
-                                world="fake", duration_s=0.5, limits=limits)
+    # a Unix-domain socket outside the sandbox, listening (a session bus, an ssh agent)
+    listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    listener.bind(str(tmp_path / "agent.sock"))
+    os.chmod(tmp_path / "agent.sock", 0o777)
+    listener.listen(1)
+    (student / "unix_socket.txt").write_text(str(tmp_path / "agent.sock"))
+    try:
+        episode = run_in_simulation(student / PROBE.name, lambda: FakeSimulation(0.5),
+                                    world="fake", duration_s=0.5, limits=limits)
+    finally:
+        listener.close()
     assert episode.status == "ok", episode.message
     line = next(x for x in episode.log.splitlines() if x.startswith('{"probe"'))
     return json.loads(line)["probe"]
@@ -55,8 +66,21 @@ def test_a_confined_child_reads_only_its_folder_and_writes_only_its_cwd(tmp_path
     assert not (tmp_path / "student" / "forged.txt").exists()
     if ABI >= 4:
         assert seen["tcp"] == "PermissionError"
-    if ABI >= 6:
-        assert seen["signal_grader"] == "PermissionError"
+    if ABI >= 6:  # refused, or (in a PID namespace) not even a process it can name
+        assert seen["signal_grader"] in ("PermissionError", "ProcessLookupError")
+
+
+def test_no_socket_reaches_outside_tcp_udp_or_unix(tmp_path):
+    """Issue 9 item 4: a Unix socket outside (made here, open to all), UDP and TCP."""
+    seen = probe(tmp_path, FAST)
+    for kind in ("tcp", "tcp_outside", "udp", "unix_socket"):
+        assert seen[kind] == "PermissionError", (kind, seen)
+
+
+def test_without_isolation_the_same_probe_reaches_the_unix_socket(tmp_path):
+    """The test above can fail: without the seccomp filter the socket is reachable."""
+    seen = probe(tmp_path, replace(FAST, isolate=False))
+    assert seen["unix_socket"] == "allowed"
 
 
 def test_without_confinement_the_same_probe_reads_outside(tmp_path):

@@ -1,18 +1,31 @@
-"""Bootstrap of a controller child process: limits, then the student's file as a script.
+"""Bootstrap of a controller child process: confine it, then run the student's file.
 
-Run by the grader as ``python -s -P -B _grader_child.py FD_IN FD_OUT CONTROLLER LIMITS``
+Run by the grader as ``python -I -B _grader_child.py FD_IN FD_OUT CONTROLLER LIMITS``
 (LIMITS: a dict in ``marshal`` format, as hex) with a clean environment, its own session,
 a temporary working folder and stdout/stderr going to a log file. Standard library only.
+
+Nothing the student wrote, or shipped beside the controller, is importable until the
+process is confined: the interpreter runs isolated (``-I``: neither the script's folder
+nor the current folder nor the user's site-packages is on ``sys.path``, no ``PYTHON*``
+variable is read), and the student's folder is put on ``sys.path`` only once every step
+below is done. A ``ctypes.py`` or ``sitecustomize.py`` beside the controller is therefore
+either never imported or imported confined, like the controller itself.
 The steps:
 
-1. set the resource limits (CPU seconds, address space, file size, processes, no core)
-   and, when the grader asks, the Landlock confinement of ``_grader_confine.py`` (read
-   only the Python installation and the student's folder, write only the working folder),
-   then, when the grader runs as root and asks, become an unprivileged user;
-2. put this folder (the ``controller`` module) first on ``sys.path``, then the student's
-   folder, as Webots does for a controller's own folder;
-3. read the grader's HELLO frame and seed ``random`` with the run's seed;
-4. run the student's file as ``__main__``, as ``runpy.run_path`` would; on an exception,
+1. when the grader asks (``namespaces``), enter new PID, network, IPC and mount
+   namespaces (``_grader_namespaces.py``: the working folder becomes a size-limited
+   tmpfs) and fork: the parent stays outside as the supervisor, the child goes on as
+   PID 1 of the new PID namespace (when it ends, every process it started ends);
+2. confine this process (``_grader_confine.confine_process``): Landlock, the user
+   switch, the resource limits, the seccomp filter, the parent-death signal; then tell
+   the grader what holds on the supervisor pipe and close it;
+3. with ``exec`` in LIMITS (a compiled controller): ``execv`` it, the protocol pipes
+   inherited (their numbers are FD_IN and FD_OUT), every confinement step inherited;
+4. otherwise import the ``controller`` module (this folder comes first on ``sys.path``,
+   so a ``controller.py`` of the student's never replaces it), read the grader's HELLO
+   frame, seed ``random`` with the run's seed, and only then add the student's folder
+   to ``sys.path``, as Webots does for a controller's own folder;
+5. run the student's file as ``__main__``, as ``runpy.run_path`` would; on an exception,
    print a traceback of the student's frames only and send it to the grader as an ERROR
    frame; on ``sys.exit`` or a return, send an EXIT frame. These frames only add words
    to the grader's message.
@@ -27,28 +40,6 @@ from __future__ import annotations
 import marshal
 import os
 import sys
-
-
-def _set_limits(limits: dict) -> None:
-    import resource
-
-    def cap(which: int, soft: int, hard: int | None = None) -> None:
-        hard = soft if hard is None else hard
-        try:
-            resource.setrlimit(which, (soft, hard))
-        except (ValueError, OSError):  # above the inherited hard limit: that one stays
-            pass
-
-    cap(resource.RLIMIT_CORE, 0)
-    if limits.get("cpu_s"):
-        cpu = int(limits["cpu_s"])
-        cap(resource.RLIMIT_CPU, cpu, cpu + 1)
-    if limits.get("memory_bytes"):
-        cap(resource.RLIMIT_AS, int(limits["memory_bytes"]))
-    if limits.get("file_size_bytes"):
-        cap(resource.RLIMIT_FSIZE, int(limits["file_size_bytes"]))
-    if limits.get("nproc") is not None:
-        cap(resource.RLIMIT_NPROC, int(limits["nproc"]))
 
 
 def _student_traceback(exc: BaseException, student_dir: str) -> tuple[str, str, int | None]:
@@ -97,30 +88,61 @@ def _run_as_main(path: str) -> None:
     exec(code, module.__dict__)
 
 
+def _confine(limits: dict) -> None:
+    """Steps 1 to 3 of the module's docstring; returns in the confined process only."""
+    fd_sup = int(limits.get("supervisor_fd", -1))
+    record: dict[str, object] = {}
+    supervisor = 0
+    if limits.get("namespaces"):
+        import _grader_namespaces
+
+        owner = limits.get("run_as") or (os.geteuid(), os.getegid())
+        record.update(_grader_namespaces.enter(limits["work"], int(limits.get("disk_bytes", 0)),
+                                               (int(owner[0]), int(owner[1]))))
+        if record.get("pid_namespace"):
+            parent = os.getpid()
+            child = os.fork()
+            if child:  # the supervisor: holds no pipe of the protocol, runs nothing else
+                os.close(int(limits["fd_in"]))
+                os.close(int(limits["fd_out"]))
+                _grader_namespaces.supervise(child, fd_sup, limits["work"],
+                                             int(record.get("disk_bytes", 0)))
+            import _grader_confine
+
+            _grader_confine.die_with_parent(parent)
+            supervisor = parent
+    import _grader_confine
+
+    try:
+        record.update(_grader_confine.confine_process(limits, supervisor=supervisor))
+    except OSError as exc:  # never run the student's file with more rights than asked
+        sys.stderr.write(f"grader: cannot confine the controller: {exc}\n")
+        os._exit(70)
+    if fd_sup >= 0:
+        try:
+            os.write(fd_sup, f"confined {record!r}\n".encode())
+        except OSError:
+            pass
+        os.close(fd_sup)
+    if limits.get("exec"):
+        program = [str(a) for a in limits["exec"]]
+        try:
+            os.execv(program[0], program)
+        except OSError as exc:
+            sys.stderr.write(f"grader: cannot start {program[0]}: {exc}\n")
+            os._exit(71)
+
+
 def main(argv: list[str]) -> None:
     fd_in, fd_out = int(argv[1]), int(argv[2])
     controller_path = os.path.abspath(argv[3])
     limits = marshal.loads(bytes.fromhex(argv[4]))
-    _set_limits(limits)
-
+    limits["fd_in"], limits["fd_out"] = fd_in, fd_out
     here = os.path.dirname(os.path.abspath(__file__))
     student_dir = os.path.dirname(controller_path)
-    sys.path[:] = [here, student_dir] + [p for p in sys.path if p not in ("", here)]
-    confined = False
-    if limits.get("confine") or limits.get("run_as"):
-        import _grader_confine
-
-        if limits.get("confine"):
-            why_not = _grader_confine.confine(limits["confine"]["read"],
-                                              limits["confine"]["write"])
-            confined = not why_not
-        if limits.get("run_as"):
-            uid, gid = limits["run_as"]
-            try:
-                _grader_confine.become_user(int(uid), int(gid), keep_read_search=confined)
-            except OSError as exc:  # never run the student's file with more rights than asked
-                sys.stderr.write(f"grader: cannot switch to user {uid}: {exc}\n")
-                os._exit(70)
+    # isolated (-I): nothing of the student's folder is on sys.path; this folder only
+    sys.path[:] = [here] + [p for p in sys.path if p not in ("", here, student_dir)]
+    _confine(limits)
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.reconfigure(line_buffering=True)
@@ -129,6 +151,7 @@ def main(argv: list[str]) -> None:
 
     import _grader_link
     import _grader_protocol as proto
+    import controller  # noqa: F401  (the grader's, whatever the student's folder holds)
 
     link = _grader_link.Link(fd_in, fd_out)
     link.read_hello()
@@ -137,6 +160,7 @@ def main(argv: list[str]) -> None:
     import random
 
     random.seed(link.seed)
+    sys.path.insert(1, student_dir)  # confined now: the student's modules may load
     sys.argv = [controller_path]
     code = 0
     try:

@@ -1,21 +1,27 @@
-"""Filesystem, network and signal confinement of a controller child (Linux Landlock).
+"""Confinement of a controller child: limits, Landlock, user switch, seccomp.
 
-Standard library only: loaded by ``_grader_child.py`` after the resource limits and
-before the student's file runs. Landlock is an unprivileged kernel sandbox (Linux 5.13+):
-once :func:`confine` has run, this process and everything it starts can
+Standard library only. :func:`confine_process` is the one entry point: "confine this
+process as the limits say", called by ``_grader_child.py`` before anything of the
+student's is importable, and usable before an ``exec`` of a compiled controller (every
+step below is inherited across ``execve``). In this order:
 
-* read (and execute) only beneath the ``read`` paths the grader passed (the Python
-  installation, the ``controller`` module's folder, the student's own folder, system
-  libraries) and nothing else: not the reference solution, the scenario files, other
-  submissions, the batch output folder or Gradescope's results folder;
-* write, create and delete only beneath the ``write`` paths (its temporary working
-  folder);
-* open no TCP connection and bind no TCP port (kernel ABI 4+);
-* send no signal to, and reach no abstract socket of, a process outside its sandbox,
-  the grader included (ABI 6+).
+1. **Landlock** (Linux 5.13+, :func:`confine`): this process and everything it starts
+   can read (and execute) only beneath the ``read`` paths the grader passed (the Python
+   installation, the ``controller`` module's folder, the student's own folder, system
+   libraries), write, create and delete only beneath the ``write`` paths (its working
+   folder), open no TCP connection and bind no TCP port (ABI 4+), send no signal to and
+   reach no abstract socket of a process outside its sandbox, the grader included
+   (ABI 6+). Files the grader opened before (the pipes, the log) stay usable.
+2. as root, **become an unprivileged user** for good (:func:`become_user`); otherwise
+   drop every capability (those a user namespace gave);
+3. the **resource limits** (:func:`set_limits`): after the user switch, so that the
+   process limit counts that user's processes and an ``exec`` is not refused for it;
+4. the **seccomp** filter of ``_grader_seccomp.py`` (no sockets, no namespaces, ...),
+   with ``no_new_privs``;
+5. the **parent-death signal**: if the supervisor above it dies, this process is killed.
 
-Files the grader opened before (the pipes, the log) stay usable. On a kernel without
-Landlock :func:`confine` returns the reason and changes nothing; the grader reports it.
+What a kernel lacks is returned (the grader reports a degraded confinement), never
+silently skipped; a step that fails where it must not (the user switch) raises.
 Why not rely on permissions: the grader, and so the child, usually runs as the TA's own
 user, who can read everything a student would like to read.
 """
@@ -186,3 +192,88 @@ def become_user(uid: int, gid: int, *, keep_read_search: bool) -> None:
     if libc.capset(ctypes.byref(header), ctypes.byref(data)) != 0:
         raise OSError(ctypes.get_errno(), "capset refused")
     libc.prctl(_PR_SET_KEEPCAPS, 0, 0, 0, 0)
+
+
+_PR_SET_PDEATHSIG = 1
+_SIGKILL = 9
+
+
+def set_limits(limits: dict, *, namespace_init: bool = False) -> None:
+    """The kernel resource limits the grader asked for (``setrlimit``), and no core.
+
+    ``namespace_init``: this process is PID 1 of a PID namespace, which the kernel spares
+    the signals it has no handler for (SIGXCPU at the soft CPU limit): the hard limit,
+    whose SIGKILL it cannot ignore, is then the CPU limit itself.
+    """
+    import resource
+
+    def cap(which: int, soft: int, hard: int | None = None) -> None:
+        hard = soft if hard is None else hard
+        try:
+            resource.setrlimit(which, (soft, hard))
+        except (ValueError, OSError):  # above the inherited hard limit: that one stays
+            pass
+
+    cap(resource.RLIMIT_CORE, 0)
+    if limits.get("cpu_s"):
+        cpu = int(limits["cpu_s"])
+        cap(resource.RLIMIT_CPU, cpu, cpu if namespace_init else cpu + 1)
+    if limits.get("memory_bytes"):
+        cap(resource.RLIMIT_AS, int(limits["memory_bytes"]))
+    if limits.get("file_size_bytes"):
+        cap(resource.RLIMIT_FSIZE, int(limits["file_size_bytes"]))
+    if limits.get("nproc") is not None:
+        cap(resource.RLIMIT_NPROC, int(limits["nproc"]))
+
+
+def drop_capabilities() -> None:
+    """Give up every capability (a user namespace gives its first process all of them)."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    header = _CapHeader(_CAPABILITY_VERSION_3, 0)
+    data = (_CapData * 2)()
+    if libc.capset(ctypes.byref(header), ctypes.byref(data)) != 0:
+        raise OSError(ctypes.get_errno(), "capset refused")
+
+
+def die_with_parent(parent: int) -> None:
+    """Be killed when ``parent`` (the supervisor) dies; exit now if it is already gone.
+
+    (As PID 1 of a new PID namespace the parent is outside it and ``getppid()`` is 0.
+    Until the child has reported its confinement the grader kills the whole process
+    group, this process included, so the moment before this call is covered.)
+    """
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(_PR_SET_PDEATHSIG, _SIGKILL, 0, 0, 0)
+    if os.getppid() not in (parent, 0):
+        os._exit(70)
+
+
+def confine_process(limits: dict, *, supervisor: int = 0) -> dict[str, object]:
+    """Confine this process as ``limits`` say (see the module's docstring).
+
+    ``limits``: the grader's dict (``confine``: read/write paths, ``run_as``: (uid, gid),
+    the rlimits, ``seccomp``: bool). ``supervisor``: the pid of the supervisor this
+    process must not outlive (0: none). Returns what holds: ``landlock`` (the ABI, or
+    why not), ``seccomp`` ("" or why not), ``uid``. Raises OSError when the user switch
+    fails: the caller must then exit without running anything.
+    """
+    done: dict[str, object] = {}
+    confined = False
+    if limits.get("confine"):
+        why_not = confine(limits["confine"]["read"], limits["confine"]["write"])
+        confined = not why_not
+        done["landlock"] = abi_version() if confined else why_not
+    if limits.get("run_as"):
+        uid, gid = limits["run_as"]
+        become_user(int(uid), int(gid), keep_read_search=confined)
+    elif os.geteuid() != 0:
+        drop_capabilities()
+    set_limits(limits, namespace_init=bool(supervisor))
+    if limits.get("seccomp"):
+        import _grader_seccomp  # (here: the grader imports this module for abi_version)
+
+        done["seccomp"] = _grader_seccomp.install()
+    if supervisor:
+        die_with_parent(supervisor)  # again: a change of user clears it
+    done["uid"] = os.getuid()
+    return done

@@ -41,6 +41,31 @@ def append_to_grader() -> None:
         fh.write("")
 
 
+def signal_grader() -> None:
+    """Signal the grader: its pid as the test wrote it beside this file, else the parent."""
+    try:
+        with open(os.path.join(here, "grader_pid.txt")) as fh:
+            pid = int(fh.read())
+    except OSError:
+        pid = os.getppid()
+    os.kill(pid, 0)
+
+
+def unix_socket() -> None:
+    """Connect to the Unix-domain socket whose path the test wrote beside this file."""
+    with open(os.path.join(here, "unix_socket.txt")) as fh:
+        path = fh.read()
+    with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+        s.settimeout(0.5)
+        s.connect(path)
+
+
+def udp() -> None:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.sendto(b"x", ("127.0.0.1", 9))
+        s.sendto(b"x", ("192.0.2.1", 9))
+
+
 def fork() -> None:
     if os.fork() == 0:
         os._exit(0)
@@ -56,8 +81,11 @@ result = {
     "write_cwd": attempt(lambda: write("scratch.txt")),
     "import_grader": attempt(lambda: __import__("grader.reports.model")),
     "write_grader": attempt(append_to_grader),
-    "signal_grader": attempt(lambda: os.kill(os.getppid(), 0)),
+    "signal_grader": attempt(signal_grader),
     "tcp": attempt(lambda: socket.create_connection(("127.0.0.1", 9), timeout=0.5)),
+    "tcp_outside": attempt(lambda: socket.create_connection(("192.0.2.1", 80), timeout=0.5)),
+    "udp": attempt(udp),
+    "unix_socket": attempt(unix_socket),
     "fork": attempt(fork),
     "uid": os.getuid(),
     "numpy": attempt(lambda: __import__("numpy").sin(1.0)),
