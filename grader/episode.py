@@ -54,6 +54,8 @@ class Episode:
     seed: int
     traceback: str = ""
     log: str = ""
+    #: what of the sandbox did not hold in this run (see ControllerProcess.confinement_notes)
+    confinement: list[str] = field(default_factory=list)
     #: simulated time reached (s)
     sim_time_s: float = 0.0
     #: whole episode, simulation included (s)
@@ -82,6 +84,7 @@ def run_episode(
     gui: bool = False,
     seed: int = 0,
     hold_body: str = "never",
+    live_output: Any = None,
 ) -> Episode:
     """Run ``controller_path`` in ``world`` for ``duration_s`` simulated seconds.
 
@@ -96,7 +99,7 @@ def run_episode(
                           hold_body=hold_body)
 
     return run_in_simulation(controller_path, make, world=world, duration_s=duration_s,
-                             limits=limits, seed=seed)
+                             limits=limits, seed=seed, live_output=live_output)
 
 
 def run_in_simulation(
@@ -107,6 +110,7 @@ def run_in_simulation(
     duration_s: float,
     limits: Limits | None = None,
     seed: int = 0,
+    live_output: Any = None,
 ) -> Episode:
     """The episode loop, for any simulation with :class:`SimulationLike`'s interface."""
     if limits is None:
@@ -115,7 +119,7 @@ def run_in_simulation(
     sim = make_simulation()
     controller = ControllerProcess(controller_path, limits=limits,
                                    motor_limits=sim.motor_limits, seed=seed,
-                                   run_duration_s=duration_s)
+                                   run_duration_s=duration_s, live_output=live_output)
     targets = np.zeros(len(sim.motor_limits))
     ending: Ending
     with SharedCore() as core:
@@ -153,6 +157,7 @@ def run_in_simulation(
         message=ending.message,
         traceback=ending.traceback,
         log=controller.log_text,
+        confinement=controller.confinement_notes(),
         world=world,
         duration_s=duration_s,
         seed=seed,

@@ -53,6 +53,7 @@ def run_scenario(controller_path: str, scenario: Scenario,
     ``limits``: the controller's (:class:`Limits`' defaults when None)."""
     from grader.analysis.locomotion import run_summary
     from grader.episode import run_episode
+    from grader.sandbox.controller_output import bounded
     from grader.world.arena import outline
 
     spec = scenario_world(scenario)
@@ -66,6 +67,9 @@ def run_scenario(controller_path: str, scenario: Scenario,
                           replay=replay, hold_body=scenario.hold_body, limits=limits)
     summary = run_summary(episode, scenario.name)
     summary["hold_body"] = scenario.hold_body
+    summary["controller_output"] = bounded(episode.log)
+    if episode.confinement:
+        summary["confinement"] = episode.confinement
     if episode.replay_path:
         summary["replay_path"] = episode.replay_path
     return ScenarioRun(scenario=scenario, status=episode.status, message=episode.message,

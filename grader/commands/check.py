@@ -21,8 +21,10 @@ import traceback
 from pathlib import Path
 
 from grader.commands.limit_options import add_limit_options, limits_from_args
+from grader.commands.staging import staged_controller
 from grader.commands.usage import UsageError, check_output_folders, existing_controller
 from grader.config.errors import ConfigError
+from grader.sandbox.limits import default_run_as
 
 PROG = "salamander-grader check"
 
@@ -85,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         path = _validate(args)
-        limits = limits_from_args(args)
+        limits = limits_from_args(args, run_as=default_run_as())
     except (UsageError, ValueError) as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
@@ -94,9 +96,11 @@ def run(args: argparse.Namespace) -> int:
         replays = (str(Path(args.report) / "replays") if args.report
                    else tempfile.mkdtemp(prefix="salamander-replays-"))
     try:
-        report = grade(path, scenarios_dir=args.scenarios, task_ids=args.tasks, jobs=args.jobs,
-                       progress=_ProgressLine(not args.quiet), replays=replays,
-                       limits=limits)
+        with staged_controller(path) as staged:  # alone: its folder's other files stay private
+            report = grade(staged, scenarios_dir=args.scenarios, task_ids=args.tasks,
+                           jobs=args.jobs, progress=_ProgressLine(not args.quiet),
+                           replays=replays, limits=limits)
+        report.controller = str(path)
     except ConfigError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2

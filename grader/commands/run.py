@@ -16,8 +16,11 @@ from typing import Any
 
 from grader.commands.limit_options import add_limit_options, limits_from_args
 from grader.commands.scenarios import UnknownScenario, find_scenario, find_world
+from grader.commands.staging import staged_controller
 from grader.commands.usage import UsageError, check_output_folders, existing_controller
 from grader.config.errors import ConfigError
+from grader.sandbox.controller_output import LiveOutput, bounded
+from grader.sandbox.limits import default_run_as
 
 PROG = "salamander-grader run"
 
@@ -97,7 +100,7 @@ def _summary_lines(summary: dict[str, Any], episode: Any) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     try:
         path, scenario, duration = _check(args)
-        limits = limits_from_args(args)
+        limits = limits_from_args(args, run_as=default_run_as())
     except (UsageError, ValueError) as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
@@ -111,11 +114,16 @@ def run(args: argparse.Namespace) -> int:
 
             replay = ReplayOptions(path=Path(args.record))
         seed = scenario.seed if args.seed is None else args.seed
-        episode = run_episode(path, scenario.world, duration,
-                              sensor_script=scenario.sensor_script, replay=replay,
-                              gui=args.gui, seed=seed, hold_body=scenario.hold_body,
-                              limits=limits)
+        live = LiveOutput(sys.stdout, limits.log_bytes)  # its prints, as Webots' console
+        with staged_controller(path) as staged:  # alone, as `check` and `batch` run it
+            episode = run_episode(staged, scenario.world, duration,
+                                  sensor_script=scenario.sensor_script, replay=replay,
+                                  gui=args.gui, seed=seed, hold_body=scenario.hold_body,
+                                  limits=limits, live_output=live)
         summary = run_summary(episode, scenario.name)
+        summary["controller_output"] = bounded(episode.log)
+        if episode.confinement:
+            summary["confinement"] = episode.confinement
         summary["seed"] = seed
         summary["hold_body"] = scenario.hold_body
     except Exception as exc:

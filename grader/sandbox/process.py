@@ -41,6 +41,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
+from grader.sandbox.controller_output import LiveOutput
 from grader.sandbox.limits import Limits
 from grader.sandbox.scratch import make_scratch
 from grader.sandbox.webots import _grader_protocol as proto
@@ -192,6 +193,7 @@ class ControllerProcess:
         seed: int = 0,
         run_duration_s: float = 0.0,
         basic_time_step_ms: float = 32.0,
+        live_output: LiveOutput | None = None,
     ) -> None:
         self.controller_path = Path(controller_path).resolve()
         self.limits = limits
@@ -199,6 +201,8 @@ class ControllerProcess:
         self.seed = int(seed)
         self.run_duration_s = run_duration_s
         self.basic_time_step_ms = basic_time_step_ms
+        #: relays the controller's output as it comes (``run``), or None
+        self.live_output = live_output
         self.controller_wall_s = 0.0
         self.cpu_time_s = 0.0
         self.log_text = ""
@@ -220,6 +224,8 @@ class ControllerProcess:
         self._supervised_end: tuple[int, bool] | None = None
         #: a write to the child that could not be done by its deadline
         self._write_stuck: str = ""
+        #: the process running the controller (below its supervisor, if it has one)
+        self._controller_pid: int | None = None
 
     # -- lifecycle ----------------------------------------------------------------------
     def start(self) -> None:
@@ -278,6 +284,8 @@ class ControllerProcess:
         os.close(to_child_r)
         os.close(from_child_w)
         os.close(supervisor_w)
+        if self.live_output is not None:
+            self.live_output.attach(self._log_path)
         os.set_blocking(self._to_child, False)
         os.set_blocking(self._supervisor, False)
         self._poll = select.poll()
@@ -309,16 +317,21 @@ class ControllerProcess:
                 setattr(self, fd, None)
         if self._log_path is not None and not self.log_text:
             self.log_text = self._read_log()
+        if self.live_output is not None:
+            self.live_output.close()
         if self._tmp is not None:
             shutil.rmtree(self._tmp, ignore_errors=True)
             self._tmp = None
 
     @property
     def pid(self) -> int | None:
-        """The child's process id while it runs, else None."""
+        """The process id of the controller's process while it runs, else None (with a
+        PID namespace: PID 1 of it, below the supervisor the grader started)."""
         if self._proc is None or self._returncode is not None:
             return None
-        return self._proc.pid
+        if self._controller_pid is None:
+            self._read_supervisor()
+        return self._controller_pid or self._proc.pid
 
     # -- stepping -----------------------------------------------------------------------
     def request(self) -> Command | Ending:
@@ -333,6 +346,8 @@ class ControllerProcess:
         deadline = started + min(per_step, budget)
         if self._write_stuck:
             return self._stopped("timeout", self._write_stuck)
+        if self.live_output is not None:
+            self.live_output.poll()
         while True:
             frame = self._next_frame(deadline)
             if frame is None or frame == "eof":
@@ -438,6 +453,8 @@ class ControllerProcess:
                     record = ast.literal_eval(rest)
                     if isinstance(record, dict):
                         self.confinement = record
+            elif kind == "pid" and rest.isdigit():
+                self._controller_pid = int(rest)
             elif kind == "end" and self._supervised_end is None:
                 fields = rest.split()
                 if len(fields) == 2 and all(f.lstrip("-").isdigit() for f in fields):

@@ -105,6 +105,8 @@ def _confine(limits: dict) -> None:
             if child:  # the supervisor: holds no pipe of the protocol, runs nothing else
                 os.close(int(limits["fd_in"]))
                 os.close(int(limits["fd_out"]))
+                if fd_sup >= 0:  # the controller's own process, for the grader's pairing
+                    os.write(fd_sup, f"pid {child}\n".encode())
                 _grader_namespaces.supervise(child, fd_sup, limits["work"],
                                              int(record.get("disk_bytes", 0)))
             import _grader_confine
