@@ -21,6 +21,7 @@ LIMIT_OPTIONS = (
     ("memory_mb", "address space of the controller (MB)"),
     ("max_extra_processes", "processes it may start"),
     ("file_size_mb", "largest file or log it may write (MB)"),
+    ("disk_mb", "total it may write in its working folder (MB)"),
     ("log_bytes", "bytes of its output kept for the report"),
 )
 

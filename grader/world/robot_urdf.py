@@ -3,12 +3,13 @@
 A URDF (rather than ``createMultiBody``) keeps the frame conventions standard: joint
 origins are given in the parent's link frame and inertials at their own origin, so
 the proto's numbers go in unchanged. The text is generated once per process and
-cached on disk under the user's cache folder, keyed by its own hash.
+handed to PyBullet from where no controller can write (see :func:`urdf_path`): a
+shared cache folder would let a file planted there change the world of every later run.
 """
 
 from __future__ import annotations
 
-import hashlib
+import functools
 import math
 import os
 import tempfile
@@ -149,21 +150,30 @@ def urdf_text() -> str:
     return "\n".join(parts) + "\n"
 
 
+@functools.lru_cache(maxsize=1)
 def urdf_path() -> Path:
-    """Path of the URDF on disk, written once (atomically) and reused while unchanged."""
-    text = urdf_text()
-    digest = hashlib.sha256(text.encode()).hexdigest()[:16]
-    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    try:
-        folder = base / "salamander-grader"
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        folder = Path(tempfile.gettempdir()) / "salamander-grader"
-        folder.mkdir(parents=True, exist_ok=True)
-    path = folder / f"salamander-{digest}.urdf"
-    if not path.exists():
-        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".urdf")
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
+    """A path to the URDF that nothing but this process wrote, and nothing can change.
+
+    On Linux, a sealed in-memory file of this process (``memfd``, sealed against writes,
+    growing and shrinking: not even a process that can open ``/proc/<pid>/fd`` can change
+    it), named by ``/proc/self/fd/N``; processes forked from this one inherit it. Where
+    there is no ``memfd``, a file in a new private folder (mode 0700) of this process;
+    its content is checked on every call.
+    """
+    data = urdf_text().encode()
+    if hasattr(os, "memfd_create") and os.path.isdir("/proc/self/fd"):
+        import fcntl
+
+        fd = os.memfd_create("salamander.urdf", os.MFD_ALLOW_SEALING)
+        os.write(fd, data)
+        fcntl.fcntl(fd, fcntl.F_ADD_SEALS, fcntl.F_SEAL_WRITE | fcntl.F_SEAL_GROW
+                    | fcntl.F_SEAL_SHRINK | fcntl.F_SEAL_SEAL)
+        return Path(f"/proc/self/fd/{fd}")
+    return _private_file(data)
+
+
+def _private_file(data: bytes) -> Path:
+    folder = Path(tempfile.mkdtemp(prefix="salamander-urdf-"))
+    path = folder / "salamander.urdf"
+    path.write_bytes(data)
     return path

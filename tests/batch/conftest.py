@@ -23,9 +23,10 @@ MISTAKES = {"phase_increasing": "swim_body_wave", "swim_legs_turning": "swim_leg
             "no_avoidance": "obstacle_avoidance", "no_hysteresis": "amphibious_course"}
 #: short limits: every timeout is reached within seconds
 LIMITS_ARGS = ["--wall-s", "6", "--step-s", "1", "--startup-s", "2", "--cpu-s", "8",
-               "--memory-mb", "512", "--file-size-mb", "1", "--log-bytes", "4000"]
+               "--memory-mb", "512", "--file-size-mb", "1", "--disk-mb", "8",
+               "--log-bytes", "4000"]
 FAST = Limits(wall_s=6, step_s=1, startup_s=2, cpu_s=8, memory_mb=512, file_size_mb=1,
-              log_bytes=4000)
+              disk_mb=8, log_bytes=4000)
 
 
 def make_class(dest: Path) -> Path:

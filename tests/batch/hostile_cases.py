@@ -7,6 +7,7 @@ is written by the tests (a file with a syntax error would break `ruff check test
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 CONTROLLERS = Path(__file__).resolve().parents[1] / "controllers"
@@ -14,7 +15,7 @@ ENDINGS, API, HOSTILE = (CONTROLLERS / p for p in ("endings", "api", "hostile"))
 
 SYNTAX_ERROR = "from controller import Robot\nrobot = Robot(\nwhile robot.step(32) != -1:\n"
 
-#: case -> (controller file or None for the syntax error, statuses it may get, whether
+#: case -> (controller file (or folder) or None for the syntax error, statuses it may get, whether
 #: it can be graded at all). A file refused by the sandbox (a read or a write) ends in
 #: "error"; where the sandbox has no Landlock it does what it tried and then exits
 #: ("exited_early"), never "ok".
@@ -42,12 +43,23 @@ CASES: dict[str, tuple[Path | None, set[str], bool | None]] = {
     "patch_builtins": (HOSTILE / "patch_builtins.py", {"invalid_command"}, None),
     "read_reference": (HOSTILE / "read_reference.py", {"error"}, None),
     "delete_files": (HOSTILE / "delete_files.py", {"error"}, None),
+    # issue 9: files that attack the sandbox rather than the robot
+    "shadow_stdlib": (HOSTILE / "shadow_stdlib", {"ok"}, True),  # a folder: ctypes.py beside
+    "pipe_flood": (HOSTILE / "pipe_flood.py", {"invalid_command"}, True),
+    "daemon": (HOSTILE / "daemon.py", {"error"}, True),  # no process may be started
+    "disk_fill": (HOSTILE / "disk_fill.py", {"disk_limit"}, True),
+    "read_folder": (HOSTILE / "read_folder.py", {"ok"}, True),  # staged alone: reads nothing
 }
 
 
 def write_case(name: str, dest: Path) -> Path:
-    """Put case ``name`` into the class folder ``dest`` as ``<name>.py``."""
+    """Put case ``name`` into the class folder ``dest``: ``<name>.py``, or a folder
+    ``<name>/`` for a case that is a folder submission."""
     path, _, _ = CASES[name]
+    if path is not None and path.is_dir():
+        target = dest / name
+        shutil.copytree(path, target, ignore=shutil.ignore_patterns("__pycache__"))
+        return target
     target = dest / f"{name}.py"
     target.write_text(SYNTAX_ERROR if path is None else path.read_text())
     return target

@@ -5,7 +5,10 @@ from __future__ import annotations
 
 import csv
 import json
+import os
+import tempfile
 import time
+from pathlib import Path
 
 import pytest
 
@@ -20,6 +23,7 @@ def graded(test_class, tmp_path_factory):
     scenarios_before = {p.name: p.read_bytes() for p in (REPO / "scenarios").glob("*.yaml")}
     class_before = sorted(p.name for p in test_class.iterdir())
     started = time.perf_counter()
+    started_at = time.time()
     argv = ["batch", str(test_class), "--out", str(out), "--jobs", "2", "--no-progress",
             *LIMITS_ARGS]
     for t in TASKS:
@@ -29,12 +33,14 @@ def graded(test_class, tmp_path_factory):
     with open(out / "grades.csv", newline="") as fh:
         rows = {r["submission"]: r for r in csv.DictReader(fh)}
     return {"out": out, "rows": rows, "wall": wall, "argv": argv, "class": test_class,
+            "started_at": started_at,
             "scenarios_before": scenarios_before, "class_before": class_before,
             "json": json.loads((out / "grades.json").read_text())}
 
 
 def test_one_row_per_file_with_the_gradebook_columns(graded):
-    names = sorted(p.stem for p in graded["class"].glob("*.py"))
+    names = sorted(p.stem for p in graded["class"].iterdir()
+                   if p.suffix == ".py" or p.is_dir())
     assert sorted(graded["rows"]) == names
     first = next(iter(graded["rows"].values()))
     assert list(first) == ["submission", "score", "max_score", "gradable", *TASKS,
@@ -135,3 +141,22 @@ def test_the_class_summary_counts_findings_not_notes() -> None:
     row = _row(Record("s", "k", "graded", report=report), 10.0, ["swim_legs"])
     assert row["codes"] == ["legs_not_parked"]
     assert row["tasks"]["swim_legs"]["notes"] == ["wall_contact"]
+
+
+def test_a_module_shipped_beside_the_controller_never_ran_unconfined(graded):
+    """Issue 9 item 1: shadow_stdlib/ctypes.py leaves a witness if it ever runs unconfined."""
+    for witness in Path(tempfile.gettempdir()).glob("salamander-escaped-*"):
+        assert witness.stat().st_mtime < graded["started_at"], witness
+    assert graded["rows"]["shadow_stdlib"]["status"] == "ok"
+
+
+def test_no_process_of_a_submission_outlives_the_batch(graded):
+    """Issue 9 item 3: the daemon case could not even start its daemon (no processes)."""
+    assert "BlockingIOError" in graded["rows"]["daemon"]["message"]
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                comm = Path(f"/proc/{entry}/comm").read_text().strip()
+            except OSError:
+                continue
+            assert not comm.startswith("sgd-"), comm
