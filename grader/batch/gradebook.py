@@ -82,6 +82,9 @@ def _ending(report: dict[str, Any]) -> tuple[str, str]:
             return status, f"{s.get('scenario')}: {s.get('controller_message', '')}"
     if not report.get("gradable"):
         return "error", report.get("reason", "")
+    degraded = sorted({n for s in report.get("scenarios", []) for n in s.get("confinement", [])})
+    if degraded:  # the sandbox was weaker than asked: say so on the row
+        return "ok", "every run went to its end; degraded confinement: " + "; ".join(degraded)
     return "ok", "every run went to its end"
 
 

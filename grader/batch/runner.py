@@ -39,6 +39,7 @@ from grader.batch.worker import OUTCOME, grade_submission
 from grader.config import default_scenarios_dir, load_config
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import CoreSlots
+from grader.sandbox.scratch import make_scratch
 
 REPORTS_DIR = "reports"
 
@@ -87,7 +88,7 @@ def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> Bat
         raise KeyError(f"unknown task {', '.join(unknown)}; tasks are {', '.join(all_ids)}")
     task_ids = [t for t in all_ids if t in options.task_ids] if options.task_ids else all_ids
     jobs = max(1, options.jobs or os.cpu_count() or 1)
-    scratch = Path(tempfile.mkdtemp(prefix="salamander-batch-"))
+    scratch = make_scratch("batch")  # names its owner: removed by a later run if we are killed
     os.chmod(scratch, 0o711)  # a child may enter its own staging folder, not list others
     try:
         subs = discover(submissions, scratch / "unpacked")

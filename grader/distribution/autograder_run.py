@@ -18,7 +18,6 @@ import argparse
 import os
 import shutil
 import sys
-import tempfile
 import time
 import traceback
 from dataclasses import replace
@@ -86,7 +85,9 @@ def _grade(submission: Path, config, limits: Limits):  # type: ignore[no-untyped
                            reason=f"no controller to grade: {sub.problem}",
                            max_score=float(sum(t.points
                                                for t in config.assignment.tasks.values())))
-    scratch = Path(tempfile.mkdtemp(prefix="salamander-gradescope-"))
+    from grader.sandbox.scratch import make_scratch
+
+    scratch = make_scratch("gradescope")
     try:
         os.chmod(scratch, 0o711)
         controller = sub.stage(scratch / "submission")

@@ -100,6 +100,7 @@ def render_html(report: GradeReport) -> str:
     parts += [_task_section(i, t) for i, t in enumerate(report.tasks, 1)]
     if report.scenarios:
         parts.append(_scenarios(report.scenarios))
+        parts.append(_controller_output(report.scenarios))
     if report.replays:
         parts.append(_replays(report.replays))
     parts.append(_footer(report))
@@ -230,9 +231,21 @@ def _figure(spec: Figure) -> str:
     )
 
 
+def _controller_output(scenarios: list[dict[str, Any]]) -> str:
+    """What the controller printed in each run (bounded when it was recorded)."""
+    blocks = [f"<h3>{esc(str(s.get('scenario', '')))}</h3><pre>{esc(s['controller_output'])}</pre>"
+              for s in scenarios if s.get("controller_output")]
+    if not blocks:
+        return ""
+    return ('<section id="output"><h2>What your controller printed</h2>'
+            "<p>Its standard output and errors, per run (long output keeps its head and "
+            "tail).</p>" + "".join(blocks) + "</section>")
+
+
 def _scenarios(scenarios: list[dict[str, Any]]) -> str:
     keys = [k for k in SCENARIO_COLUMNS if any(k in s for s in scenarios)]
-    keys += sorted({k for s in scenarios for k in s} - set(SCENARIO_COLUMNS))
+    keys += sorted({k for s in scenarios for k in s} - set(SCENARIO_COLUMNS)
+                   - {"controller_output"})
     head = "".join(f"<th>{esc(SCENARIO_COLUMNS.get(k, k))}</th>" for k in keys)
     rows = []
     for s in scenarios:

@@ -194,6 +194,7 @@ class ControllerProcess:
         run_duration_s: float = 0.0,
         basic_time_step_ms: float = 32.0,
         live_output: LiveOutput | None = None,
+        program: Sequence[str] | None = None,
     ) -> None:
         self.controller_path = Path(controller_path).resolve()
         self.limits = limits
@@ -203,6 +204,9 @@ class ControllerProcess:
         self.basic_time_step_ms = basic_time_step_ms
         #: relays the controller's output as it comes (``run``), or None
         self.live_output = live_output
+        #: a compiled controller: its argv, executed once the child is confined (it
+        #: speaks the protocol on the descriptors named in ``_grader_child.py``'s argv)
+        self.program = list(program) if program else None
         self.controller_wall_s = 0.0
         self.cpu_time_s = 0.0
         self.log_text = ""
@@ -256,6 +260,8 @@ class ControllerProcess:
         if lim.isolate:
             child_limits.update(namespaces=True, seccomp=True, work=str(work),
                                 disk_bytes=int(lim.disk_mb * 1024 * 1024))
+        if self.program:
+            child_limits["exec"] = self.program
         to_child_r, self._to_child = os.pipe()
         self._from_child, from_child_w = os.pipe()
         self._supervisor, supervisor_w = os.pipe()

@@ -121,6 +121,23 @@ def test_a_file_that_writes_fake_results_gets_only_its_own(autograder):
     assert "PermissionError" in text or "Permission denied" in text
 
 
+def test_a_module_beside_the_controller_cannot_forge_results_or_kill_the_grader(autograder):
+    """Issue 9 item 1: a ctypes.py beside the controller (it once wrote a results.json of
+    100 as root and killed run_autograder)."""
+    folder = CONTROLLERS / "hostile" / "shadow_stdlib"
+    results = run_autograder(autograder, {p.name: p.read_text() for p in folder.glob("*.py")})
+    assert "FORGED" not in json.dumps(results)
+    assert results["extra_data"]["gradable"] is True and results["score"] == 0.0
+    assert len(results["tests"]) > 0
+
+
+def test_a_controller_flooding_its_pipe_still_gets_its_results(autograder):
+    """Issue 9 item 2: the grader's writes never block; results.json is written."""
+    flood = (CONTROLLERS / "hostile" / "pipe_flood.py").read_text()
+    results = run_autograder(autograder, {"salamander.py": flood})
+    assert "broke the grader's protocol" in json.dumps(results)
+
+
 def test_a_syntax_error_is_ungradable_with_its_line(autograder):
     results = run_autograder(autograder, {"salamander.py": "from controller import Robot\n"
                                                            "robot = Robot(\n"})

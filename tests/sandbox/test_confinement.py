@@ -104,3 +104,31 @@ def test_as_root_run_as_switches_user_and_the_process_limit_holds(tmp_path):
 def test_an_unknown_user_is_a_clear_error():
     with pytest.raises(ValueError, match="no such user"):
         child_user("no-such-user-salamander")
+
+
+def test_what_did_not_hold_is_said_in_a_sentence_each():
+    """A kernel without namespaces, seccomp or Landlock: the run says what is missing."""
+    from grader.sandbox.process import ControllerProcess
+
+    proc = ControllerProcess(PROBE, limits=FAST, motor_limits=[(-1.0, 1.0)] * 10)
+    proc.confinement = {"namespaces": "unshare refused: Operation not permitted",
+                        "landlock": "Landlock is not available in this kernel",
+                        "seccomp": "no seccomp filter for the riscv64 architecture"}
+    notes = proc.confinement_notes()
+    assert len(notes) == 4
+    assert any("could outlive the run" in n for n in notes)
+    assert any("sockets are not refused" in n and "no network namespace" in n for n in notes)
+    assert any("only the size of each file" in n for n in notes)
+    assert any("no file confinement" in n for n in notes)
+    proc.confinement = {"pid_namespace": True, "network_namespace": True,
+                        "disk_bytes": 1, "landlock": 7, "seccomp": ""}
+    assert proc.confinement_notes() == []
+
+
+def test_a_degraded_confinement_is_on_the_gradebook_row():
+    from grader.batch.gradebook import _ending
+
+    report = {"gradable": True, "scenarios": [
+        {"scenario": "a", "controller_status": "ok", "confinement": ["no PID namespace"]}]}
+    status, message = _ending(report)
+    assert status == "ok" and "degraded confinement: no PID namespace" in message

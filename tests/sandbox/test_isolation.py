@@ -134,3 +134,19 @@ def test_a_planted_module_imported_by_the_student_runs_confined(tmp_path):
     first, _ = _start(student / "salamander.py")
     assert isinstance(first, Command)
     assert not marker.exists()
+
+
+def test_a_program_executed_after_confinement_keeps_every_confinement(tmp_path):
+    """The exec seam (for compiled controllers): PID 1 of its namespace, no way out."""
+    student = tmp_path / "student"
+    student.mkdir()
+    outside = tmp_path / "outside.txt"
+    script = (f"echo pid=$$ uid=$(id -u); echo x > {outside} || echo refused; "
+              f"echo y > inside.txt && echo wrote-cwd")
+    with ControllerProcess(student / "prog", limits=FAST, motor_limits=MOTOR_LIMITS,
+                           program=["/bin/sh", "-c", script]) as proc:
+        ending = proc.request()
+    assert getattr(ending, "status", None) == "exited_early"
+    assert "pid=1 " in proc.log_text and "refused" in proc.log_text, proc.log_text
+    assert "wrote-cwd" in proc.log_text
+    assert not outside.exists()
