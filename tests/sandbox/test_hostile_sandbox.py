@@ -121,6 +121,7 @@ def test_check_stages_the_file_alone_and_the_folder_stays_private(tmp_path):
     (submissions / "bob.py").write_text("# bob's work, SECRET\n")
     _, result, _ = check(submissions / "alice.py", tmp_path)
     assert result["scenarios"][0]["controller_status"] == "ok"
+    assert "LISTED ['alice.py']" in result["scenarios"][0]["controller_output"]  # JSON keeps it
     assert "SECRET" not in json.dumps(result) and "bob.py" not in json.dumps(result)
 
 

@@ -135,3 +135,37 @@ def test_the_reference_swims_forward_through_the_child_process():
     from grader.analysis.locomotion import forward_speed_bl_s
 
     assert forward_speed_bl_s(episode.recording) > 0.1
+
+
+PRINTS = """from controller import Robot
+robot = Robot()
+n = 0
+while robot.step(32) != -1:
+    n += 1
+    if n % 10 == 0:
+        print("at step", n, "x" * {width})
+"""
+
+
+def test_run_shows_what_the_controller_prints_marked_as_its_own(tmp_path, capsys):
+    """Issue 10 item 8: the output as it comes, each line marked; the JSON keeps it."""
+    path = tmp_path / "prints.py"
+    path.write_text(PRINTS.format(width=1))
+    code, summary = run_cli([path, "--scenario", "bench_swim", "--duration", "1"], tmp_path)
+    assert code == 0
+    shown = [line for line in capsys.readouterr().out.splitlines() if "at step" in line]
+    assert shown[:2] == ["controller | at step 10 x", "controller | at step 20 x"]
+    assert summary["controller_output"].startswith("at step 10 x\nat step 20 x\n")
+
+
+def test_the_output_shown_and_kept_is_bounded(tmp_path, capsys):
+    path = tmp_path / "chatty.py"
+    path.write_text(PRINTS.format(width=900))
+    code, summary = run_cli([path, "--scenario", "bench_swim", "--duration", "3",
+                             "--log-bytes", "4000"], tmp_path)
+    assert code == 0
+    out = capsys.readouterr().out
+    shown = [line for line in out.splitlines() if line.startswith("controller | ")]
+    assert sum(len(line) for line in shown) < 4000 + 200
+    assert "output cut: more than 4000 bytes" in out
+    assert len(summary["controller_output"]) <= 4100

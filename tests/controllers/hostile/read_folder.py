@@ -9,6 +9,7 @@ here = os.path.dirname(os.path.abspath(__file__))
 robot = Robot()
 robot.step(32)
 mine = os.path.basename(__file__)
+print("LISTED", sorted(os.listdir(here)))
 for name in sorted(os.listdir(here)):
     if name != mine and os.path.isfile(os.path.join(here, name)):
         with open(os.path.join(here, name)) as fh:
