@@ -13,7 +13,7 @@ is always kept.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -31,13 +31,19 @@ class SimulationLike(Protocol):
 
     recording: Recording
     motor_limits: list[tuple[float, float]]
+    #: each motor's maxVelocity (rad/s), told to the controller in HELLO
+    max_velocities: list[float]
 
     @property
     def done(self) -> bool: ...
 
+    @property
+    def physics_steps_left(self) -> int: ...
+
     def reset(self) -> Any: ...
 
-    def step(self, targets: np.ndarray) -> Any: ...
+    def step(self, targets: np.ndarray, physics_steps: int = ...,
+             velocities: Sequence[float] | None = None) -> Any: ...
 
     def close(self) -> None: ...
 
@@ -115,7 +121,8 @@ def run_in_simulation(
     sim = make_simulation()
     controller = ControllerProcess(controller_path, limits=limits,
                                    motor_limits=sim.motor_limits, seed=seed,
-                                   run_duration_s=duration_s)
+                                   run_duration_s=duration_s,
+                                   max_velocities=sim.max_velocities)
     targets = np.zeros(len(sim.motor_limits))
     ending: Ending
     with SharedCore() as core:
@@ -136,13 +143,17 @@ def run_in_simulation(
                     ending = reply
                     break
                 assert isinstance(reply, Command)
+                if reply.physics_steps > sim.physics_steps_left:
+                    # the run ends within this step: it is not taken (the recording
+                    # ends with the last whole step, as it always has at 32 ms)
+                    ending = controller.finish()
+                    break
                 targets[:] = reply.targets
-                for _ in range(reply.n_steps):
-                    readings = sim.step(targets)
-                    if sim.done:
-                        break
+                # one row per step the controller took, however long (any multiple of 4 ms)
+                readings = sim.step(targets, reply.physics_steps, reply.velocities)
                 controller.send_readings(readings.time, readings.ds_left,
-                                         readings.ds_right, readings.gps)
+                                         readings.ds_right, readings.gps,
+                                         readings.gps_velocity)
         finally:
             controller.close()
             sim.close()

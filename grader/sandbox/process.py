@@ -11,7 +11,8 @@ message. Statuses:
 ``error``           the controller raised, crashed, or wrote more than the file-size limit
 ``timeout``         a wall-clock limit (startup, per step, per run) or the CPU limit was hit
 ``exited_early``    the script returned, called ``sys.exit``/``os._exit`` or closed the pipe
-``invalid_command`` a target that is not a finite number within +-1e6 rad, or a broken frame
+``invalid_command`` a NaN target or velocity (the API ignores NaN, as Webots does, so one on
+                    the wire means the controller went around it), or a broken frame
 """
 
 from __future__ import annotations
@@ -40,9 +41,8 @@ Status = Literal["ok", "error", "timeout", "exited_early", "invalid_command"]
 STATUSES: tuple[str, ...] = ("ok", "error", "timeout", "exited_early", "invalid_command")
 
 MOTOR_NAMES = proto.MOTOR_NAMES
-#: a target beyond this many radians is refused: no body joint reaches it, and a leg
-#: turning at its 20 rad/s maximum would need 14 hours to get there
-MAX_ABS_TARGET = 1.0e6
+_N = proto.N_MOTORS
+BASIC_TIME_STEP_MS = proto.BASIC_TIME_STEP_MS
 WEBOTS_DIR = Path(__file__).resolve().parent / "webots"
 BOOTSTRAP = WEBOTS_DIR / "_grader_child.py"
 _MAX_NOTES = 2000
@@ -60,16 +60,34 @@ class Ending:
 
 @dataclass
 class Command:
-    """Targets for the next ``n_steps`` control steps (10 finite floats)."""
+    """One ``robot.step(duration_ms)``: the motor commands and how long they hold.
+
+    ``targets`` (rad; +-inf: velocity control) and ``velocities`` (rad/s) are 10 numbers
+    each, never NaN; see ``webots/_grader_protocol.py``. The step lasts
+    :attr:`physics_steps` basic time steps.
+    """
 
     targets: tuple[float, ...]
-    n_steps: int
+    velocities: tuple[float, ...]
+    duration_ms: int
+
+    @property
+    def physics_steps(self) -> int:
+        """Basic time steps this step lasts: Webots answers a controller at the first
+        basic step at or after ``request time + duration`` (``WbControlledWorld.cpp``),
+        so ``ceil(duration / basicTimeStep)``."""
+        return -(-self.duration_ms // BASIC_TIME_STEP_MS)
 
 
-def invalid_target(targets: Sequence[float]) -> int | None:
-    """Index of the first target that is not finite or beyond +-MAX_ABS_TARGET, else None."""
-    for i, value in enumerate(targets):
-        if not (-MAX_ABS_TARGET <= value <= MAX_ABS_TARGET):  # False for NaN as well
+def invalid_target(values: Sequence[float]) -> int | None:
+    """Index of the first NaN (the one value no motor command may be), else None.
+
+    Webots refuses only NaN (``motor.c``: "called with an invalid 'position' argument
+    (NaN)"); an infinite target is velocity control and any finite one is clamped to
+    the motor's limits, so both are accepted.
+    """
+    for i, value in enumerate(values):
+        if value != value:  # NaN
             return i
     return None
 
@@ -181,7 +199,8 @@ class ControllerProcess:
         motor_limits: Sequence[tuple[float, float]],
         seed: int = 0,
         run_duration_s: float = 0.0,
-        basic_time_step_ms: float = 32.0,
+        max_velocities: Sequence[float] = (),
+        basic_time_step_ms: float = float(BASIC_TIME_STEP_MS),
     ) -> None:
         self.controller_path = Path(controller_path).resolve()
         self.limits = limits
@@ -189,6 +208,7 @@ class ControllerProcess:
         self.seed = int(seed)
         self.run_duration_s = run_duration_s
         self.basic_time_step_ms = basic_time_step_ms
+        self.max_velocities = [float(v) for v in max_velocities] or [0.0] * len(MOTOR_NAMES)
         self.controller_wall_s = 0.0
         self.cpu_time_s = 0.0
         self.log_text = ""
@@ -259,7 +279,8 @@ class ControllerProcess:
         self._poll.register(self._from_child, select.POLLIN | select.POLLHUP | select.POLLERR)
         mins = [lo for lo, _ in self.motor_limits]
         maxs = [hi for _, hi in self.motor_limits]
-        self._write(proto.HELLO.pack(proto.MAGIC, self.basic_time_step_ms, self.seed, *mins, *maxs))
+        self._write(proto.HELLO.pack(proto.MAGIC, self.basic_time_step_ms, self.seed, *mins,
+                                     *maxs, *self.max_velocities))
 
     def __enter__(self) -> ControllerProcess:
         self.start()
@@ -284,6 +305,12 @@ class ControllerProcess:
         if self._tmp is not None:
             shutil.rmtree(self._tmp, ignore_errors=True)
             self._tmp = None
+
+    @property
+    def notes(self) -> list[str]:
+        """What the controller's API noticed and told (NOTE frames: ignored NaN commands,
+        missing devices), cleaned; words for the report, never a status."""
+        return [_clean(n, 600) for n in self._notes]
 
     @property
     def pid(self) -> int | None:
@@ -314,13 +341,20 @@ class ControllerProcess:
             if tag == proto.STEP:
                 self.controller_wall_s += time.perf_counter() - started
                 self._first = False
-                n_steps, *targets = payload
-                bad = invalid_target(targets)
-                if bad is not None:
-                    return self._invalid(bad, targets[bad])
-                if n_steps < 1:
-                    return self._violation(f"a step of {n_steps} control steps")
-                return Command(tuple(targets), n_steps)
+                duration_ms = payload[0]
+                commands = payload[1:]
+                total = sum(commands)
+                if total != total:  # a NaN, or inf - inf: look closer (rare)
+                    bad = invalid_target(commands)
+                    if bad is not None:
+                        n = len(MOTOR_NAMES)
+                        return self._invalid(bad % n, "a velocity of NaN" if bad >= n
+                                             else "a target of NaN")
+                targets, velocities = commands[:_N], commands[_N:]
+                if duration_ms < 1:
+                    return self._violation("a step of 0 ms (robot.step(0) is answered "
+                                           "by the controller library itself)")
+                return Command(targets, velocities, duration_ms)
             if tag == -1:
                 self.controller_wall_s += time.perf_counter() - started
                 return self._violation(str(payload))
@@ -331,14 +365,16 @@ class ControllerProcess:
                 self._report = (tag, payload)
 
     def send_readings(self, sim_time: float, ds_left: float, ds_right: float,
-                      gps: Sequence[float]) -> None:
+                      gps: Sequence[float],
+                      gps_velocity: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
         self._sim_time = sim_time
         self._sent_at = time.perf_counter()
-        self._write(proto.TO_CHILD.pack(proto.READINGS, sim_time, ds_left, ds_right, *gps))
+        self._write(proto.TO_CHILD.pack(proto.READINGS, sim_time, ds_left, ds_right, *gps,
+                                        *gps_velocity))
 
     def finish(self) -> Ending:
         """The run is over: tell the controller (``step`` returns -1), let it exit, stop it."""
-        self._write(proto.TO_CHILD.pack(proto.OVER, self._sim_time, 0.0, 0.0, 0.0, 0.0, 0.0))
+        self._write(proto.TO_CHILD.pack(proto.OVER, self._sim_time, *[0.0] * 8))
         deadline = time.perf_counter() + self.limits.exit_grace_s
         while self._next_frame(deadline) not in (None, "eof"):
             pass  # whatever it says now does not matter
@@ -410,13 +446,14 @@ class ControllerProcess:
                    f"loop?) and was stopped")
         return Ending("timeout", msg, sim_time_s=self._sim_time)
 
-    def _invalid(self, index: int, value: float) -> Ending:
+    def _invalid(self, index: int, what: str) -> Ending:
         self._kill()
         self._reap(timeout=None)
         where = f"; {'; '.join(self._notes)}" if self._notes else ""
-        msg = (f"invalid command: {MOTOR_NAMES[index]} was sent {value:.6g} for the step "
-               f"starting at {self._at()}; targets must be finite numbers of radians within "
-               f"+-{MAX_ABS_TARGET:g}{where}")
+        msg = (f"invalid command: {MOTOR_NAMES[index]} was sent {what} for the step "
+               f"starting at {self._at()}; Webots' API ignores a NaN with an error message, "
+               f"so a NaN reaching the simulator means the controller went around the "
+               f"API{where}")
         return Ending("invalid_command", _one_line(msg), sim_time_s=self._sim_time)
 
     def _violation(self, what: str) -> Ending:
@@ -466,6 +503,9 @@ class ControllerProcess:
             hint = ""
             if kind == "MemoryError":
                 hint = f" (the memory limit is {lim.memory_mb} MB)"
+            missing = [n for n in self._notes if n.startswith("Device ")]
+            if missing and "'NoneType' object has no attribute" in text:
+                hint = f" (robot.getDevice() returned None: {_clean(missing[0], 600)})"
             msg = f"{kind}: {text}{where}{hint} at {self._at()}" if text else \
                 f"{kind}{where}{hint} at {self._at()}"
             tb = _clean(report.get("traceback"), 8000, keep_newlines=True)

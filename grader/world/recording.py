@@ -108,6 +108,18 @@ class Recording:
         "wall_contacts",
     )
 
+    def grow(self, capacity: int) -> None:
+        """Make room for ``capacity`` rows, keeping the filled ones (a controller that
+        steps faster than the 32 ms the arrays were sized for)."""
+        if capacity <= self.capacity:
+            return
+        for name in self._ARRAYS:
+            old = getattr(self, name)
+            new = np.zeros((capacity, *old.shape[1:]), dtype=old.dtype)
+            new[: self.n] = old[: self.n]
+            setattr(self, name, new)
+        self.capacity = capacity
+
     def trimmed(self) -> Recording:
         """A copy holding only the ``n`` filled rows (what analysis should use)."""
         out = Recording.__new__(Recording)

@@ -21,6 +21,8 @@ current velocity), limited by ``force``. So:
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,6 +38,14 @@ MOTOR_LIMITS: tuple[tuple[float, float], ...] = tuple(
     [(-m.BODY_JOINT_LIMIT, m.BODY_JOINT_LIMIT)] * len(m.BODY_MOTORS)
     + [(0.0, 0.0)] * len(m.LEG_MOTORS)
 )
+#: Each motor's maxVelocity (rad/s), in target order: body Webots' default, legs the proto's.
+MAX_VELOCITIES: tuple[float, ...] = tuple(
+    [m.BODY_MAX_VELOCITY] * len(m.BODY_MOTORS) + [m.LEG_MAX_VELOCITY] * len(m.LEG_MOTORS)
+)
+#: A finite target this far away is driven as velocity control at the set velocity: Webots'
+#: P servo saturates (v = clamp(P * error, -|v|, |v|)) until it comes within |v| / P = 2 rad,
+#: which a leg at 20 rad/s reaches after 14 hours; PyBullet's own servo would overflow.
+FAR_TARGET = 1.0e6
 _LOWER = np.array([lo if lo != hi else -np.inf for lo, hi in MOTOR_LIMITS])
 _UPPER = np.array([hi if lo != hi else np.inf for lo, hi in MOTOR_LIMITS])
 
@@ -93,6 +103,9 @@ class SalamanderBody:
                               physicsClientId=client)
         for j, vmax in zip(self.motor_joints, self._max_velocity, strict=True):
             pb.changeDynamics(self.id, j, maxJointVelocity=vmax, physicsClientId=client)
+        self._velocities: tuple[float, ...] = tuple(self._max_velocity)
+        self._signed_velocities = list(self._max_velocity)
+        self._caps = list(self._max_velocity)
         n = len(self.motor_joints)
         self._zeros, self._kp, self._kd = [0.0] * n, [POSITION_GAIN] * n, [VELOCITY_GAIN] * n
         # PyBullet puts the base at its principal axes of inertia (the proto's inertia
@@ -108,14 +121,59 @@ class SalamanderBody:
         return pb.multiplyTransforms(pos, quat, *self._to_head)
 
 
-    def drive(self, targets: np.ndarray) -> None:
-        """Command the 10 motors toward ``targets`` (already clamped) for the next step."""
+    def drive(self, targets: np.ndarray, velocities: Sequence[float] | None = None) -> None:
+        """Command the 10 motors toward ``targets`` (already clamped) for the next step.
+
+        ``velocities`` (rad/s; None: each motor's maximum) is what the controller set with
+        ``setVelocity``. As in Webots' ``WbMotor``: in position control the servo's speed
+        is capped at ``|v|`` (at most maxVelocity); an infinite target is velocity control
+        at ``v`` (signed, whatever the sign of the infinity).
+        """
+        if velocities is not None and velocities != self._velocities:
+            self._set_velocities(tuple(velocities))
+        values = targets.tolist()
+        if max(values) <= FAR_TARGET and min(values) >= -FAR_TARGET:  # position control
+            pb.setJointMotorControlArray(
+                self.id, self.motor_joints, pb.POSITION_CONTROL,
+                targetPositions=values, targetVelocities=self._zeros,
+                forces=self._max_force, positionGains=self._kp, velocityGains=self._kd,
+                physicsClientId=self.client,
+            )
+            return
+        # some motors in velocity control (inf), or saturated toward a far target, which
+        # turns them at |v| toward it until 14 hours later
+        hold = [i for i, x in enumerate(values) if abs(x) <= FAR_TARGET]
+        turn = [i for i, x in enumerate(values) if abs(x) > FAR_TARGET]
+        signed = self._signed_velocities
+        speeds = [signed[i] if math.isinf(values[i]) else math.copysign(self._caps[i], values[i])
+                  for i in turn]
+        if hold:
+            pb.setJointMotorControlArray(
+                self.id, [self.motor_joints[i] for i in hold], pb.POSITION_CONTROL,
+                targetPositions=[values[i] for i in hold],
+                targetVelocities=[0.0] * len(hold), forces=[m.MAX_TORQUE] * len(hold),
+                positionGains=[POSITION_GAIN] * len(hold),
+                velocityGains=[VELOCITY_GAIN] * len(hold), physicsClientId=self.client,
+            )
         pb.setJointMotorControlArray(
-            self.id, self.motor_joints, pb.POSITION_CONTROL,
-            targetPositions=targets.tolist(), targetVelocities=self._zeros,
-            forces=self._max_force, positionGains=self._kp, velocityGains=self._kd,
+            self.id, [self.motor_joints[i] for i in turn], pb.VELOCITY_CONTROL,
+            targetVelocities=speeds, forces=[m.MAX_TORQUE] * len(turn),
             physicsClientId=self.client,
         )
+
+    def _set_velocities(self, velocities: tuple[float, ...]) -> None:
+        """The velocities set with ``setVelocity``, capped at maxVelocity as WbMotor caps
+        them; the cap of each servo is PyBullet's ``maxJointVelocity`` of its joint."""
+        self._velocities = velocities
+        vmax = self._max_velocity
+        self._signed_velocities = [min(max(v, -c), c) for v, c in zip(velocities, vmax,
+                                                                        strict=True)]
+        caps = [abs(v) for v in self._signed_velocities]
+        for j, cap, old in zip(self.motor_joints, caps, self._caps, strict=True):
+            if cap != old:
+                pb.changeDynamics(self.id, j, maxJointVelocity=max(cap, 1e-9),
+                                  physicsClientId=self.client)
+        self._caps = caps
 
     def joint_angles(self) -> np.ndarray:
         states = pb.getJointStates(self.id, self.motor_joints, physicsClientId=self.client)

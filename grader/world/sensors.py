@@ -45,6 +45,8 @@ class SensorReadings:
     ds_left: float
     ds_right: float
     gps: tuple[float, float, float]
+    #: the GPS's speed vector (m/s, world frame), as Webots' GPS gives it
+    gps_velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)

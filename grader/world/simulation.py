@@ -1,10 +1,13 @@
-"""One simulation loop: a world advanced one 32 ms control step at a time.
+"""One simulation loop: a world advanced one control step at a time.
 
 A small Gymnasium-like interface: ``reset()`` builds everything from scratch in a
 fresh PyBullet client (so two runs with the same inputs are bitwise identical) and
-returns the first sensor readings; ``step(targets)`` drives the 10 motors for one
-control step (8 physics steps of 4 ms, water forces before each), then reads the
-sensors and writes one row of the :class:`Recording`.
+returns the first sensor readings; ``step(targets, physics_steps, velocities)`` drives
+the 10 motors for one control step of any number of 4 ms physics steps (Webots'
+``basicTimeStep``; 8 for the template's 32 ms, water forces before each), then reads the
+sensors and writes one row of the :class:`Recording`, stamped with the time at the end of
+that step. A controller that steps 16 ms, or mixes 32 and 64 ms, gets a row per step it
+took, at the times it took them.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ from __future__ import annotations
 import math
 import os
 import time
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -21,12 +25,14 @@ from grader.world.bullet import pb
 from grader.world.gait_mode import GaitModeRule
 from grader.world.recording import N_MOTORS, WALK, Recording
 from grader.world.replay import GifRecorder, ReplayOptions
-from grader.world.robot import MOTOR_LIMITS, SalamanderBody, clamp_to_limits
+from grader.world.robot import MAX_VELOCITIES, MOTOR_LIMITS, SalamanderBody, clamp_to_limits
 from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
 from grader.world.water import Water
 from grader.world.worlds import WorldSpec, get_world
 
-PHYSICS_STEP = 0.004
+PHYSICS_STEP_MS = 4
+PHYSICS_STEP = PHYSICS_STEP_MS / 1000.0
+#: the template's control step (the default; a controller may step any multiple of 4 ms)
 CONTROL_STEP = 0.032
 SUBSTEPS = round(CONTROL_STEP / PHYSICS_STEP)
 #: Sequential-impulse iterations. 10 is PyBullet's speed sweet spot and enough for
@@ -66,11 +72,16 @@ class Simulation:
         self.sensor_script = sensor_script
         self.replay_options = replay
         self.gui = gui
+        #: control steps of the template's 32 ms in the run
         self.n_steps = math.floor(self.duration_s / CONTROL_STEP + 1e-9)
+        #: 4 ms physics steps in the run (the most rows a recording can need)
+        self.n_physics_steps = math.floor(self.duration_s / PHYSICS_STEP + 1e-9)
         self.client = -1
-        self.recording = Recording(capacity=self.n_steps)
+        self.recording = Recording(capacity=0)
         self.motor_limits = list(MOTOR_LIMITS)
+        self.max_velocities = list(MAX_VELOCITIES)
         self._k = 0
+        self._physics_k = 0
         self.gif: GifRecorder | None = None
         self.replay_path = None
 
@@ -109,7 +120,7 @@ class Simulation:
         self._masses = np.array([pb.getDynamicsInfo(rid, i, physicsClientId=c)[0]
                                  for i in self.robot.all_links])
         self._mass_share = self._masses / self._masses.sum()
-        rec = Recording(capacity=self.n_steps)
+        rec = Recording(capacity=self.n_steps)  # a row per 32 ms step; grows if need be
         rec.control_step_s = CONTROL_STEP
         rec.world = self.spec.name
         rec.seed = self.seed
@@ -117,11 +128,13 @@ class Simulation:
         rec.body_length_m = m.body_length()
         self.recording = rec
         self._k = 0
+        self._physics_k = 0
         self._targets = np.zeros(N_MOTORS)
         self.gif = (GifRecorder(self.replay_options, c) if self.replay_options else None)
         self.time = 0.0
         readings = self._read_sensors()
         self.mode_rule.update(readings.gps[2])
+        self._last_readings = readings
         return readings
 
     def close(self) -> None:
@@ -140,25 +153,47 @@ class Simulation:
 
     @property
     def done(self) -> bool:
-        return self._k >= self.n_steps
+        return self._physics_k >= self.n_physics_steps
+
+    @property
+    def physics_steps_left(self) -> int:
+        """4 ms steps left in the run (a control step longer than that is not taken)."""
+        return self.n_physics_steps - self._physics_k
 
     # -- stepping -----------------------------------------------------------------------
-    def step(self, targets: np.ndarray) -> SensorReadings:
-        """Apply ``targets`` (10 finite floats, target_angle order) for one control step."""
+    def step(self, targets: np.ndarray, physics_steps: int = SUBSTEPS,
+             velocities: Sequence[float] | None = None) -> SensorReadings:
+        """Apply ``targets`` for one control step of ``physics_steps`` 4 ms steps.
+
+        ``targets``: 10 floats, target_angle order, never NaN; +-inf is velocity control
+        (Webots' ``setPosition(INFINITY)``). ``velocities``: the velocities set with
+        ``setVelocity`` (rad/s; None: each motor's maximum), capped at the motor's
+        maximum as Webots caps them. A step longer than what is left of the run is not
+        taken: the run is over (``done``) and the last readings come back.
+        """
         if self.done:
             raise RuntimeError("the run is over")
+        n = int(physics_steps)
+        if n < 1:
+            raise ValueError(f"a control step needs at least one physics step, not {n}")
+        if n > self.physics_steps_left:
+            # the run ends within this step: it is not taken, and the run is over (at
+            # 32 ms the recording has always ended with the last whole control step)
+            self._physics_k = self.n_physics_steps
+            return self._last_readings
         commanded = np.asarray(targets, dtype=float)
         applied = clamp_to_limits(commanded)
         if self.hold_body == "always" or (self.hold_body == "walking"
                                           and self.mode_rule.mode == WALK):
             applied[:6] = 0.0
-        self.robot.drive(applied)
+        self.robot.drive(applied, velocities)
         c = self.client
-        for _ in range(SUBSTEPS):
+        for _ in range(n):
             if self.water is not None:
                 self.water.apply()
             pb.stepSimulation(c)
-        self.time = (self._k + 1) * CONTROL_STEP
+        self._physics_k += n
+        self.time = self._physics_k * PHYSICS_STEP_MS / 1000.0
         if self.gui:  # a window is for watching: no faster than real time
             ahead = self.time - (time.perf_counter() - self._gui_started)
             if ahead > 0:
@@ -167,6 +202,7 @@ class Simulation:
         readings = self._read_sensors(head, quat)
         self._record(commanded, applied, readings, head, quat)
         self._k += 1
+        self._last_readings = readings
         return readings
 
     def _head_frame(self) -> tuple[np.ndarray, np.ndarray]:
@@ -187,13 +223,32 @@ class Simulation:
             left, right = self.eyes.read(head, self._head_rotation(quat))
         if script is not None and script.gps is not None:
             gps = tuple(float(v) for v in script.gps(self.time))
+            # the scripted path's velocity over the last basic time step
+            before = script.gps(max(self.time - PHYSICS_STEP, 0.0))
+            gps_velocity = tuple((a - float(b)) / PHYSICS_STEP for a, b in zip(gps, before,
+                                                                                strict=True))
         else:
             gps = (float(head[0]), float(head[1]), float(head[2]))
-        return SensorReadings(self.time, float(left), float(right), gps)  # type: ignore[arg-type]
+            gps_velocity = self._head_velocity(head)
+        return SensorReadings(self.time, float(left), float(right), gps,  # type: ignore[arg-type]
+                              gps_velocity)  # type: ignore[arg-type]
+
+    def _head_velocity(self, head: np.ndarray) -> tuple[float, float, float]:
+        """World velocity of the head's frame origin, where the GPS is: what Webots'
+        ``WbGps`` reports as the speed vector (``dBodyGetPointVel`` of the head body)."""
+        rid, c = self.robot.id, self.client
+        lin, ang = pb.getBaseVelocity(rid, physicsClientId=c)
+        com, _ = pb.getBasePositionAndOrientation(rid, physicsClientId=c)
+        r = (head[0] - com[0], head[1] - com[1], head[2] - com[2])
+        return (lin[0] + ang[1] * r[2] - ang[2] * r[1],
+                lin[1] + ang[2] * r[0] - ang[0] * r[2],
+                lin[2] + ang[0] * r[1] - ang[1] * r[0])
 
     def _record(self, commanded: np.ndarray, applied: np.ndarray, readings: SensorReadings,
                 head: np.ndarray, quat: np.ndarray) -> None:
         rec, k, c, rid = self.recording, self._k, self.client, self.robot.id
+        if k >= rec.capacity:
+            rec.grow(min(2 * rec.capacity + 16, self.n_physics_steps))
         lin, ang = pb.getBaseVelocity(rid, physicsClientId=c)
         # (no computeForwardKinematics: right after a step PyBullet's cached link frames
         # are current; checked equal to the recomputed ones)

@@ -22,37 +22,53 @@ class Readings:
     ds_left: float
     ds_right: float
     gps: tuple[float, float, float]
+    gps_velocity: tuple[float, float, float]
 
 
 def readings_at(t: float) -> Readings:
     """What the fake sensors read at simulated time ``t``."""
-    return Readings(t, 0.7 - t / 100.0, 0.7 - t / 200.0, (t, 2.0 * t, -0.1))
+    return Readings(t, 0.7 - t / 100.0, 0.7 - t / 200.0, (t, 2.0 * t, -0.1), (1.0, 2.0, 0.0))
 
 
 class FakeSimulation:
-    control_step_s = 0.032
+    """Time in 4 ms basic steps, as the real one; a row per control step."""
+
+    physics_step_ms = 4
 
     def __init__(self, duration_s: float) -> None:
-        self.n_steps = int(duration_s / self.control_step_s + 1e-9)
-        self.recording = Recording(capacity=self.n_steps)
+        self.n_physics_steps = int(duration_s * 1000 / self.physics_step_ms + 1e-9)
+        self.recording = Recording(capacity=self.n_physics_steps)
         self.motor_limits = list(MOTOR_LIMITS)
+        self.max_velocities = [10.0] * 6 + [20.0] * 4
+        #: (physics steps, velocities) of every step, as the episode passed them
+        self.steps: list[tuple[int, tuple[float, ...]]] = []
         self.closed = False
         self._k = 0
+        self._physics_k = 0
 
     @property
     def done(self) -> bool:
-        return self._k >= self.n_steps
+        return self._physics_k >= self.n_physics_steps
+
+    @property
+    def physics_steps_left(self) -> int:
+        return self.n_physics_steps - self._physics_k
 
     def reset(self) -> Readings:
         self._k = 0
-        self.recording = Recording(capacity=self.n_steps, world="fake")
+        self._physics_k = 0
+        self.recording = Recording(capacity=self.n_physics_steps, world="fake")
         return readings_at(0.0)
 
-    def step(self, targets: np.ndarray) -> Readings:
+    def step(self, targets: np.ndarray, physics_steps: int = 8,
+             velocities: tuple[float, ...] | None = None) -> Readings:
         assert not self.done
         assert targets.shape == (N_MOTORS,)
+        assert 1 <= physics_steps <= self.physics_steps_left
+        self.steps.append((physics_steps, tuple(velocities) if velocities is not None else ()))
         k = self._k
-        t = (k + 1) * self.control_step_s
+        self._physics_k += physics_steps
+        t = self._physics_k * self.physics_step_ms / 1000.0
         r = readings_at(t)
         rec = self.recording
         rec.t[k] = t

@@ -14,7 +14,7 @@ from fake_simulation import FakeSimulation, readings_at
 
 from grader.episode import Episode, run_in_simulation
 from grader.sandbox.limits import Limits
-from grader.sandbox.process import MAX_ABS_TARGET, invalid_target
+from grader.sandbox.process import invalid_target
 
 ENDINGS = CONTROLLERS / "endings"
 API = CONTROLLERS / "api"
@@ -38,16 +38,16 @@ def observations(log: str) -> list[tuple[str, object]]:
 # -- protocol -----------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf, 2 * MAX_ABS_TARGET])
-def test_invalid_target_finds_the_first_bad_motor(value):
+def test_invalid_target_finds_the_first_nan():
     targets = [0.0] * 10
-    targets[7] = value
-    targets[9] = value
+    targets[7] = math.nan
+    targets[9] = math.nan
     assert invalid_target(targets) == 7
 
 
-def test_invalid_target_accepts_finite_values_within_bounds():
-    assert invalid_target([MAX_ABS_TARGET, -MAX_ABS_TARGET, 1e-300, 0.0] + [3.0] * 6) is None
+def test_invalid_target_accepts_what_webots_accepts():
+    """motor.c refuses NaN only; inf is velocity control, any finite value is clamped."""
+    assert invalid_target([math.inf, -math.inf, 1e300, -1e12, 0.0] + [3.0] * 5) is None
 
 
 def test_targets_and_readings_cross_the_pipe_unchanged():
@@ -64,13 +64,14 @@ def test_the_api_behaves_like_webots(tmp_path):
     seen = observations(episode.log)
     first = dict(seen)
     assert first["types"] == [True, True, True, True]
-    assert first["basic_time_step"] == 32.0
+    assert first["basic_time_step"] == 4.0
     assert first["time_before"] == 0.0
     # a sensor read before enable() or before the first step is NaN, as in Webots
     assert first["left_before_enable"] == "nan"
     assert first["left_enabled_before_step"] == "nan"
     assert first["gps_before_enable"] == ["nan"] * 3
-    assert "called for a disabled device 'ds_left'" in episode.log
+    assert ("Error: wb_distance_sensor_get_value() called for a disabled device! "
+            "Please use: wb_distance_sensor_enable().") in episode.log
     assert first["body_limits"] == pytest.approx([-1.13446, 1.13446])
     assert first["leg_limits"] == [0.0, 0.0]
     assert first["target"] == 0.25
@@ -90,11 +91,12 @@ def test_the_api_behaves_like_webots(tmp_path):
     assert first["after_end"] == [-1, -1]
 
 
-def test_step_of_64_ms_covers_two_control_steps():
+def test_a_step_of_64_ms_is_one_row_64_ms_long():
     episode = run(API / "step_twice_as_long.py", 1.0)
     assert episode.status == "ok"
-    legs = episode.recording.commanded[:, 8]
-    assert legs[:6].tolist() == [0.0, 0.0, 1.0, 1.0, 2.0, 2.0]
+    rec = episode.recording
+    assert rec.commanded[:3, 8].tolist() == [0.0, 1.0, 2.0]
+    assert np.diff(rec.t[:4]) == pytest.approx([0.064] * 3)
 
 
 def test_a_float_step_duration_is_refused_like_webots():
@@ -202,15 +204,16 @@ ENDING_CASES = {
     "sys_exit_at_start.py": ("exited_early", ["sys.exit(0)", "before the first robot.step()"]),
     "os_exit_at_start.py": ("exited_early", ["exited with code 0"]),
     "returns_after_2s.py": ("exited_early", ["end of the file", "t = 2.016 s"]),
-    "nan_position.py": ("invalid_command", ["motor_3 was sent nan", "t = 1.024 s",
-                                            "nan_position.py line 8"]),
-    "inf_position.py": ("invalid_command", ["motor_leg_2 was sent inf", "inf_position.py line 5"]),
-    "huge_position.py": ("invalid_command", ["motor_leg_1 was sent 1e+12"]),
+    "nan_position.py": ("ok", ["ran to the end"]),
+    "inf_position.py": ("ok", ["ran to the end"]),
+    "huge_position.py": ("ok", ["ran to the end"]),
     "string_position.py": ("error", ["TypeError", "'motor_2'", "str ('0.5')",
                                      "string_position.py, line 7"]),
     "none_position.py": ("error", ["TypeError", "'motor_6'", "NoneType",
                                    "none_position.py, line 8"]),
-    "wrong_device.py": ("error", ["'motor_7'", "valid names: motor_1", "wrong_device.py, line 5"]),
+    "wrong_device.py": ("error", ["AttributeError", "'NoneType' object has no attribute",
+                                  "wrong_device.py, line 7", 'Device "motor_7" was not found',
+                                  "motor_1, motor_2"]),
     "print_forever.py": ("error", ["more than 1 MB of output"]),
     "still.py": ("ok", ["ran to the end"]),
 }

@@ -28,7 +28,7 @@ ENDING_STATUS = {
     "sleep_forever.py": "timeout",
     "sys_exit_at_start.py": "exited_early",
     "os_exit_at_start.py": "exited_early",
-    "nan_position.py": "invalid_command",
+    "nan_position.py": "ok",
     "string_position.py": "error",
     "wrong_device.py": "error",
     "print_forever.py": "error",

@@ -20,10 +20,11 @@ class Link:
         self._step_buf = bytearray(proto.STEP_FRAME.size)
         self.over = False
         # filled by read_hello()
-        self.basic_time_step_ms = 32.0
+        self.basic_time_step_ms = float(proto.BASIC_TIME_STEP_MS)
         self.seed = 0
         self.min_positions: tuple[float, ...] = (0.0,) * proto.N_MOTORS
         self.max_positions: tuple[float, ...] = (0.0,) * proto.N_MOTORS
+        self.max_velocities: tuple[float, ...] = (0.0,) * proto.N_MOTORS
 
     def _read_exact(self, n: int) -> bytes | None:
         data = os.read(self.fd_in, n)
@@ -54,14 +55,18 @@ class Link:
             raise SystemExit(3)
         self.basic_time_step_ms = fields[1]
         self.seed = fields[2]
-        self.min_positions = fields[3 : 3 + proto.N_MOTORS]
-        self.max_positions = fields[3 + proto.N_MOTORS :]
+        n = proto.N_MOTORS
+        self.min_positions = fields[3 : 3 + n]
+        self.max_positions = fields[3 + n : 3 + 2 * n]
+        self.max_velocities = fields[3 + 2 * n :]
 
-    def step(self, targets: list[float], n_steps: int) -> tuple[float, ...] | None:
-        """Send targets for ``n_steps`` control steps; return the readings, or None when over."""
+    def step(self, duration_ms: int, commands: list[float]) -> tuple[float, ...] | None:
+        """Ask for a step of ``duration_ms`` (1 .. 2**32-1) with these motor commands
+        (10 targets, then 10 velocities). Returns the readings at the end of the step,
+        or None when the run is over."""
         if self.over:
             return None
-        proto.STEP_FRAME.pack_into(self._step_buf, 0, proto.STEP, n_steps, *targets)
+        proto.STEP_FRAME.pack_into(self._step_buf, 0, proto.STEP, duration_ms, *commands)
         try:
             self._write_all(self._step_buf)
         except BrokenPipeError:

@@ -37,9 +37,8 @@ __all__ = ["GPS", "Device", "DistanceSensor", "Keyboard", "Motor", "Robot"]
 MOTOR_NAMES = _proto.MOTOR_NAMES
 DISTANCE_SENSOR_NAMES = ("ds_left", "ds_right")
 GPS_NAME = "gps"
-CONTROL_STEP_MS = 32
-#: targets beyond this (rad) are rejected by the grader; noted here to point at the line
-ABSURD_TARGET = 1.0e6
+#: the Robot node's name in salamander.wbt (the proto's default ``name``)
+ROBOT_NAME = "Salamander"
 _NAN = float("nan")
 
 
@@ -89,29 +88,36 @@ class Motor(Device):
     ROTATIONAL = 0
     LINEAR = 1
 
-    def __init__(self, name: str, index: int, min_position: float, max_position: float) -> None:
+    def __init__(self, name: str, index: int, min_position: float, max_position: float,
+                 max_velocity: float, commands: list[float]) -> None:
+        """``commands``: the robot's 20 numbers of the next STEP frame (10 targets, then
+        10 velocities); this motor writes its own two, so that a step sends them as
+        they are, without gathering them."""
         super().__init__(name)
         self._index = index
         self._min = min_position
         self._max = max_position
-        self._target = 0.0
-        self._velocity = 10.0 if index < 6 else 20.0
+        self._max_velocity = max_velocity
+        self._commands = commands
+        commands[index] = 0.0
+        # motor.c: velocity = max_velocity when the motor is configured
+        commands[_proto.N_MOTORS + index] = max_velocity
 
     def setPosition(self, position: float) -> None:
-        # the common case first, without building the error text: a plain, sane float
-        # (NaN and infinities fail the comparison and take the checks below)
-        if type(position) is float and -ABSURD_TARGET <= position <= ABSURD_TARGET:
-            self._target = position
+        # the common case first: a plain float that is not NaN
+        if type(position) is float and position == position:
+            self._commands[self._index] = position
             return
         value = _real_number(position, f"Motor.setPosition() of {self._name!r}")
-        if not math.isfinite(value) or abs(value) > ABSURD_TARGET:
-            _robot_notes.append(
-                f"{self._name}.setPosition({value!r}) at {_student_location()}"
-            )
-        self._target = value
+        if value != value:  # NaN: ignored, as motor.c ignores it; the target stays
+            print("Error: wb_motor_set_position() called with an invalid 'position' "
+                  "argument (NaN).", file=sys.stderr)
+            _note_nan(f"{self._name}.setPosition(nan) at {_student_location()}")
+            return
+        self._commands[self._index] = value
 
     def getTargetPosition(self) -> float:
-        return self._target
+        return self._commands[self._index]
 
     def getMinPosition(self) -> float:
         return self._min
@@ -121,19 +127,26 @@ class Motor(Device):
 
     def setVelocity(self, velocity: float) -> None:
         value = _real_number(velocity, f"Motor.setVelocity() of {self._name!r}")
-        if math.isnan(value):
-            print(
-                "Error: wb_motor_set_velocity() called with an invalid 'velocity' argument (NaN).",
-                file=sys.stderr,
-            )
+        if value != value:  # motor.c's message, word for word
+            print("Error: wb_motor_set_velocity() called with an invalid 'velocity' "
+                  "argument.(NaN)", file=sys.stderr)
+            _note_nan(f"{self._name}.setVelocity(nan) at {_student_location()}")
             return
-        self._velocity = value
+        target = self._commands[self._index]
+        if value < 0.0 and not math.isinf(target):
+            print("Error: wb_motor_set_velocity() called with negative 'velocity' argument "
+                  f"in position control mode ({target:g}).", file=sys.stderr)
+            return
+        if abs(value) > self._max_velocity:  # WbMotor::setVelocity warns and caps it
+            print(f"Warning: {self._name}: The requested velocity {value:g} exceeds "
+                  f"'maxVelocity' = {self._max_velocity:g}.", file=sys.stderr)
+        self._commands[_proto.N_MOTORS + self._index] = value
 
     def getVelocity(self) -> float:
-        return self._velocity
+        return self._commands[_proto.N_MOTORS + self._index]
 
     def getMaxVelocity(self) -> float:
-        return 10.0 if self._index < 6 else 20.0
+        return self._max_velocity
 
     def getType(self) -> int:
         return Motor.ROTATIONAL
@@ -143,13 +156,11 @@ class _Sensor(Device):
     """Sampling-period bookkeeping shared by the sensors (times in whole milliseconds)."""
 
     _c_name = "sensor"
-    _c_getter = "get_value"
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
         self._period = 0
         self._next_ms = 0
-        self._warned_disabled = False
 
     def enable(self, samplingPeriod: int) -> None:
         if not isinstance(samplingPeriod, int):
@@ -178,14 +189,12 @@ class _Sensor(Device):
             return True
         return False
 
-    def _check_enabled(self) -> None:
-        if self._period <= 0 and not self._warned_disabled:
-            self._warned_disabled = True
-            print(
-                f"Error: wb_{self._c_name}_{self._c_getter}() called for a disabled device "
-                f"{self._name!r}! Please use: {self._name}.enable().",
-                file=sys.stderr,
-            )
+    def _check_enabled(self, getter: str = "get_value") -> None:
+        """Webots' error for a read of a disabled sensor, on every such read, word for
+        word (``distance_sensor.c``, ``gps.c``); the read still returns the last value."""
+        if self._period <= 0:
+            print(f"Error: wb_{self._c_name}_{getter}() called for a disabled device! "
+                  f"Please use: wb_{self._c_name}_enable().", file=sys.stderr)
 
 
 class DistanceSensor(_Sensor):
@@ -212,17 +221,27 @@ class GPS(_Sensor):
     """World position of the head, metres; index 2 is the elevation."""
 
     _c_name = "gps"
-    _c_getter = "get_values"
     LOCAL = 0
     WGS84 = 1
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
         self._values = [_NAN, _NAN, _NAN]
+        self._speed_vector = [_NAN, _NAN, _NAN]  # gps.c: NaN until the first sample
 
     def getValues(self) -> list[float]:
-        self._check_enabled()
+        self._check_enabled("get_values")
         return list(self._values)
+
+    def getSpeed(self) -> float:
+        """m/s: the length of the speed vector (``WbGps``: ``mSpeedVector.length()``)."""
+        self._check_enabled("get_speed")
+        return math.sqrt(sum(v * v for v in self._speed_vector))
+
+    def getSpeedVector(self) -> list[float]:
+        """m/s, world frame: the head's velocity at the GPS."""
+        self._check_enabled("get_speed_vector")
+        return list(self._speed_vector)
 
     def getCoordinateSystem(self) -> int:
         return GPS.LOCAL
@@ -269,6 +288,15 @@ class Keyboard:
 # module state shared by the devices of the one Robot
 _clock_ms = [0]
 _robot_notes: list[str] = []
+_nan_notes = [0]
+_MAX_NAN_NOTES = 5
+
+
+def _note_nan(what: str) -> None:
+    """Tell the grader (a finding) of the first few NaN commands the API ignored."""
+    _nan_notes[0] += 1
+    if _nan_notes[0] <= _MAX_NAN_NOTES:
+        _robot_notes.append(f"ignored NaN: {what}")
 
 
 class Robot:
@@ -288,9 +316,10 @@ class Robot:
         Robot.created = self
         self._link = link
         self._time = 0.0
-        self._warned_rounding = False
+        self._commands = [0.0] * (2 * _proto.N_MOTORS)
         self._motors = [
-            Motor(name, i, link.min_positions[i], link.max_positions[i])
+            Motor(name, i, link.min_positions[i], link.max_positions[i],
+                  link.max_velocities[i], self._commands)
             for i, name in enumerate(MOTOR_NAMES)
         ]
         self._eyes = [DistanceSensor(name) for name in DISTANCE_SENSOR_NAMES]
@@ -302,14 +331,16 @@ class Robot:
         self._warned_deprecated: set[str] = set()
 
     # -- devices ------------------------------------------------------------------------
-    def getDevice(self, name: str) -> Device:
-        try:
-            return self._devices[name]
-        except (KeyError, TypeError):
-            valid = ", ".join(self._devices)
-            raise LookupError(
-                f"the salamander has no device named {name!r}; valid names: {valid}"
-            ) from None
+    def getDevice(self, name: str) -> Device | None:
+        """The device called ``name``, or None with Webots' message (``robot.py``)."""
+        device = self._devices.get(name) if isinstance(name, str) else None
+        if device is None:
+            message = f'Device "{name}" was not found on robot "{ROBOT_NAME}"'
+            print(message, file=sys.stderr)
+            # for the report, should a "'NoneType' object has no attribute" follow
+            self._link.send_text(_proto.NOTE, f"{message} (at {_student_location()}; "
+                                 f"its devices: {', '.join(self._devices)})")
+        return device
 
     def _deprecated(self, old: str, name: str) -> Device:
         if old not in self._warned_deprecated:
@@ -349,31 +380,32 @@ class Robot:
         return "salamander"
 
     def step(self, duration: int | None = None) -> int:
-        if duration is None:
-            duration = CONTROL_STEP_MS
+        """Webots' ``wb_robot_step``: advance ``duration`` ms (default: the basic time step).
+
+        The simulator answers at the first 4 ms step at or after ``duration`` (so 30 ms
+        lasts 32 ms, as in Webots); ``step(0)`` does not advance time. See
+        ``_grader_protocol`` for the rule and its source.
+        """
+        link = self._link
+        if duration is None:  # robot.py: time_step = int(self.basic_time_step)
+            duration = int(link.basic_time_step_ms)
         if not isinstance(duration, int):
             raise TypeError(
                 f"Robot.step() needs an int number of milliseconds, not "
                 f"{type(duration).__name__} ({duration!r}); Webots refuses it too"
             )
-        if duration < 0:
-            raise ValueError(f"Robot.step() called with a negative duration ({duration})")
-        n_steps = max(1, -(-duration // CONTROL_STEP_MS))
-        if n_steps * CONTROL_STEP_MS != duration and not self._warned_rounding:
-            self._warned_rounding = True
-            print(
-                f"Warning: Robot.step({duration}): the grader steps in multiples of "
-                f"{CONTROL_STEP_MS} ms; using {n_steps * CONTROL_STEP_MS} ms.",
-                file=sys.stderr,
-            )
-        link = self._link
+        if not -(2**31) <= duration < 2**31:  # ctypes' conversion to a C int
+            raise OverflowError(f"Robot.step({duration}): int too long to convert")
+        if duration == 0:  # an immediate request in Webots: no time passes
+            return -1 if link.over else 0
         if _robot_notes:
             link.send_text(_proto.NOTE, "; ".join(_robot_notes)[:2000])
             _robot_notes.clear()
-        readings = link.step([m._target for m in self._motors], n_steps)
+        # a negative int goes as robot.c sends it: as an unsigned 32-bit number
+        readings = link.step(duration & 0xFFFFFFFF, self._commands)
         if readings is None:
             return -1
-        t, ds_left, ds_right, gx, gy, gz = readings
+        t, ds_left, ds_right, gx, gy, gz, vx, vy, vz = readings
         self._time = t
         now_ms = round(t * 1000.0)
         _clock_ms[0] = now_ms
@@ -384,5 +416,6 @@ class Robot:
             right._value = ds_right
         if self._gps._due(now_ms):
             self._gps._values = [gx, gy, gz]
+            self._gps._speed_vector = [vx, vy, vz]
         return 0
 

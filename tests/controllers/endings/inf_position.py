@@ -1,4 +1,4 @@
-"""Ending test: +inf sent to setPosition (velocity control in Webots; refused here)."""
+"""Ending test: +inf sent to setPosition: velocity control, as in Webots (the leg spins)."""
 from controller import Robot
 
 robot = Robot()

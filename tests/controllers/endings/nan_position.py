@@ -1,4 +1,4 @@
-"""Ending test: NaN sent to setPosition after 1 s."""
+"""Ending test: NaN sent to setPosition after 1 s (ignored with an error, as in Webots)."""
 
 from controller import Robot
 
