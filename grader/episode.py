@@ -71,6 +71,8 @@ class Episode:
     limits: Limits = field(default_factory=Limits)
     #: path of the GIF written when ``replay`` was given, else None
     replay_path: str | None = None
+    #: what the controller's API noticed and told (ignored NaN commands, missing devices)
+    controller_notes: list[str] = field(default_factory=list)
 
     @property
     def ok(self) -> bool:
@@ -174,4 +176,5 @@ def run_in_simulation(
         limits=limits,
         replay_path=(str(getattr(sim, "replay_path", None))
                      if getattr(sim, "replay_path", None) else None),
+        controller_notes=controller.notes,
     )

@@ -92,9 +92,10 @@ def final_position(rec: Recording) -> list[float] | None:
 
 def mode_time_s(rec: Recording) -> dict[str, float]:
     """Simulated time spent in each mode by the sample's GPS rule (as the world recorded)."""
+    step = rec.step_s
     return {
-        "walk": float(np.count_nonzero(rec.mode == WALK) * rec.control_step_s),
-        "swim": float(np.count_nonzero(rec.mode == SWIM) * rec.control_step_s),
+        "walk": float(np.sum(step[rec.mode[: rec.n] == WALK])),
+        "swim": float(np.sum(step[rec.mode[: rec.n] == SWIM])),
     }
 
 
@@ -136,5 +137,9 @@ def run_summary(episode: Episode, world_name: str) -> dict[str, Any]:
         "wall_contacts": wall_contacts(rec),
         "controller_status": episode.status,
         "controller_message": episode.message,
+        #: the control steps the controller took (ms): [32] for the template
+        "control_steps_ms": rec.control_steps_ms(),
+        #: what the controller's API noticed (ignored NaN commands, missing devices)
+        "controller_notes": list(episode.controller_notes),
     }
     return _rounded(summary)

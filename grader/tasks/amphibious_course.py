@@ -48,9 +48,10 @@ DESCRIPTION = (
     "controllers pass or fail by chance would be unfair."
 )
 
-#: rows after the switch to swimming over which the legs must stay parked
+#: rows (of the template's 32 ms; the same time at any control step) after the switch to
+#: swimming over which the legs must stay parked
 PARKED_ROWS = 4
-#: shortest run (rows) of one mode that counts as a switch in the commands
+#: shortest run (rows of 32 ms, as above) of one mode that counts as a switch in the commands
 MIN_MODE_ROWS = 4
 
 def grade(ctx: TaskContext) -> TaskResult:
@@ -93,7 +94,7 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     modes, feature = command_modes(cmd, expected_rows, c.WALK_BODY_PROFILE,
                                    tol["mode_feature_rad"])
     wanted = switches(expected_rows, rec.t, z, min_rows=1)
-    found = switches(modes, rec.t, z, min_rows=MIN_MODE_ROWS)
+    found = switches(modes, rec.t, z, min_rows=rec.rows_spanning(MIN_MODE_ROWS * 0.032))
     card.metrics["switch_feature"] = feature
     card.metrics["expected_switches"] = [
         {"to": MODE_NAMES[s.to_mode], "t_s": round(s.t, 3), "elevation_m": round(s.elevation, 4)}
@@ -147,7 +148,7 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
                         "No switch to swimming at the right elevation to look at the legs.")
     else:
         k = into_swim.row
-        rows = slice(k, min(k + PARKED_ROWS, rec.n))
+        rows = slice(k, min(k + rec.rows_spanning(PARKED_ROWS * 0.032), rec.n))
         legs = cmd[rows, 6:]
         held = bool(np.all(parked_rows(cmd[:, 6:], tol["mode_feature_rad"])[rows]))
         away = float(np.max(circular_distance(legs, 0.0))) if len(legs) else math.pi
@@ -253,7 +254,7 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     swimming = ("swim_body_wave",)
 
     # switched: commands after the switch form a travelling wave
-    after = slice(min(k + int(1.0 / rec.control_step_s), rec.n - 1), rec.n)
+    after = slice(min(k + rec.rows_spanning(0.992), rec.n - 1), rec.n)  # 31 rows at 32 ms
     t_after = rec.t[after]
     ok_switch = False
     lag_deg = 0.0
@@ -270,7 +271,7 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
             f"(neighbour lag {lag_deg:.0f} deg): check the mode switch.",
             measured={"lag_deg": round(lag_deg, 1)}))
 
-    swim_time = float(np.sum(swim)) * rec.control_step_s
+    swim_time = float(np.sum(rec.step_s[swim]))
     swim_dist = float(np.linalg.norm(rec.base_pos[-1, :2] - rec.base_pos[k, :2]))
     card.metrics["swim_time_s"] = round(swim_time, 3)
     card.metrics["swim_distance_m"] = round(swim_dist, 3)

@@ -14,6 +14,7 @@ from grader.tasks import (
     walk_legs,
 )
 from grader.tasks.context import TaskContext
+from grader.tasks.controller_notes import controller_notes
 from grader.tasks.result import TaskResult
 from grader.tasks.scoring import ending_result
 
@@ -29,10 +30,13 @@ _MODULES = {
 
 def _graded(module: ModuleType) -> Callable[[TaskContext], TaskResult]:
     """The module's ``grade``, after the check every task shares: a run it needs that
-    did not end normally makes the task an error, with the ending's code."""
+    did not end normally makes the task an error, with the ending's code; then the
+    notes on how the controller used the API (:mod:`grader.tasks.controller_notes`)."""
     def grade(ctx: TaskContext) -> TaskResult:
         ended = ending_result(ctx, module.DESCRIPTION)
-        return ended if ended is not None else module.grade(ctx)
+        result = ended if ended is not None else module.grade(ctx)
+        result.diagnostics.extend(controller_notes(ctx))  # notes only: no score changes
+        return result
 
     return grade
 

@@ -1,14 +1,18 @@
-"""What a run leaves behind: one row per 32 ms control step, in preallocated arrays.
+"""What a run leaves behind: one row per control step the controller took, in arrays.
 
 The recording is the only thing that crosses from the physics to the grading side.
 It is plain numpy (picklable, savable with :meth:`Recording.save`), so analysis and
 tasks never touch PyBullet.
 
 Timing convention, matching Webots: at control step ``k`` the controller's targets
-``commanded[k]`` are applied for 32 ms; at the end of that step the world is
-measured (``measured``, ``base_*``, ``spine``, ...) and the sensors are read
-(``eyes``, ``gps``), and those readings are what the controller sees when it
-computes ``commanded[k + 1]``. ``t[k]`` is the simulated time at the end of step ``k``.
+``commanded[k]`` are applied for as long as its ``robot.step`` lasted (32 ms for the
+template; any multiple of Webots' 4 ms basic time step); at the end of that step the
+world is measured (``measured``, ``base_*``, ``spine``, ...) and the sensors are read
+(``eyes``, ``gps``), and those readings are what the controller sees when it computes
+``commanded[k + 1]``. ``t[k]`` is the simulated time at the end of step ``k``: every
+analysis works from these time stamps (:attr:`Recording.step_s` is each row's length),
+never from a row count times 32 ms, so a controller stepping 16 ms, or mixing 32 and 64,
+is measured on what it did.
 """
 
 from __future__ import annotations
@@ -38,6 +42,7 @@ class Recording:
     """Per-control-step record of one run. Arrays hold ``capacity`` rows; ``n`` are filled."""
 
     capacity: int
+    #: the template's control step (nominal; the real ones are in ``t``, see ``step_s``)
     control_step_s: float = 0.032
     world: str = ""
     seed: int = 0
@@ -134,6 +139,27 @@ class Recording:
     @property
     def duration_s(self) -> float:
         return float(self.t[self.n - 1]) if self.n else 0.0
+
+    @property
+    def step_s(self) -> np.ndarray:
+        """How long each of the ``n`` rows' control step lasted (s): the time stamps'
+        differences, the first from 0."""
+        t = self.t[: self.n]
+        return np.diff(t, prepend=0.0)
+
+    @property
+    def typical_step_s(self) -> float:
+        """The median control step (s); the template's 32 ms for an empty recording."""
+        return float(np.median(self.step_s)) if self.n else 0.032
+
+    def rows_spanning(self, seconds: float) -> int:
+        """How many rows of :attr:`typical_step_s` make ``seconds`` (at least 1): for a
+        rule written in rows of the template's 32 ms, the same time at any step."""
+        return max(1, round(seconds / self.typical_step_s))
+
+    def control_steps_ms(self) -> list[int]:
+        """The distinct control steps the controller took, in whole ms, shortest first."""
+        return sorted({round(float(v) * 1000.0) for v in self.step_s})
 
     def save(self, path: str | Path) -> None:
         """Write to a compressed ``.npz`` (used for replays and debugging)."""

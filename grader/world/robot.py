@@ -31,7 +31,9 @@ from grader.world import robot_model as m
 from grader.world.bullet import pb
 from grader.world.robot_urdf import urdf_path
 
-POSITION_GAIN = 10.0 * 0.004
+#: Webots' default controlPID P of a motor (1/s)
+WEBOTS_P = 10.0
+POSITION_GAIN = WEBOTS_P * 0.004
 VELOCITY_GAIN = 1.0
 #: The motors' limits as Webots reports them (0, 0 = unlimited), in target order.
 MOTOR_LIMITS: tuple[tuple[float, float], ...] = tuple(
@@ -106,6 +108,10 @@ class SalamanderBody:
         self._velocities: tuple[float, ...] = tuple(self._max_velocity)
         self._signed_velocities = list(self._max_velocity)
         self._caps = list(self._max_velocity)
+        #: True once a motor's set velocity is below its maximum (drive() then caps it)
+        self._capped = False
+        #: (index, joint, target) of the motors servoed by servo_step()
+        self._servoed: list[tuple[int, int, float]] = []
         n = len(self.motor_joints)
         self._zeros, self._kp, self._kd = [0.0] * n, [POSITION_GAIN] * n, [VELOCITY_GAIN] * n
         # PyBullet puts the base at its principal axes of inertia (the proto's inertia
@@ -125,55 +131,72 @@ class SalamanderBody:
         """Command the 10 motors toward ``targets`` (already clamped) for the next step.
 
         ``velocities`` (rad/s; None: each motor's maximum) is what the controller set with
-        ``setVelocity``. As in Webots' ``WbMotor``: in position control the servo's speed
-        is capped at ``|v|`` (at most maxVelocity); an infinite target is velocity control
-        at ``v`` (signed, whatever the sign of the infinity).
+        ``setVelocity``. As in Webots' ``WbMotor::computeCurrentDynamicVelocity``: in
+        position control the servo's speed is capped at ``|v|`` (at most maxVelocity); an
+        infinite target is velocity control at ``v`` (signed, whatever the infinity's
+        sign). A motor whose velocity was never lowered is driven exactly as before.
         """
         if velocities is not None and velocities != self._velocities:
             self._set_velocities(tuple(velocities))
         values = targets.tolist()
-        if max(values) <= FAR_TARGET and min(values) >= -FAR_TARGET:  # position control
+        if (not self._capped and max(values) <= FAR_TARGET
+                and min(values) >= -FAR_TARGET):  # the common case: one call
             pb.setJointMotorControlArray(
                 self.id, self.motor_joints, pb.POSITION_CONTROL,
                 targetPositions=values, targetVelocities=self._zeros,
                 forces=self._max_force, positionGains=self._kp, velocityGains=self._kd,
                 physicsClientId=self.client,
             )
+            self._servoed = []
             return
-        # some motors in velocity control (inf), or saturated toward a far target, which
-        # turns them at |v| toward it until 14 hours later
-        hold = [i for i, x in enumerate(values) if abs(x) <= FAR_TARGET]
-        turn = [i for i, x in enumerate(values) if abs(x) > FAR_TARGET]
-        signed = self._signed_velocities
-        speeds = [signed[i] if math.isinf(values[i]) else math.copysign(self._caps[i], values[i])
-                  for i in turn]
-        if hold:
-            pb.setJointMotorControlArray(
-                self.id, [self.motor_joints[i] for i in hold], pb.POSITION_CONTROL,
-                targetPositions=[values[i] for i in hold],
-                targetVelocities=[0.0] * len(hold), forces=[m.MAX_TORQUE] * len(hold),
-                positionGains=[POSITION_GAIN] * len(hold),
-                velocityGains=[VELOCITY_GAIN] * len(hold), physicsClientId=self.client,
-            )
-        pb.setJointMotorControlArray(
-            self.id, [self.motor_joints[i] for i in turn], pb.VELOCITY_CONTROL,
-            targetVelocities=speeds, forces=[m.MAX_TORQUE] * len(turn),
-            physicsClientId=self.client,
-        )
+        c = self.client
+        self._servoed = []
+        for i, (joint, x) in enumerate(zip(self.motor_joints, values, strict=True)):
+            if abs(x) > FAR_TARGET:
+                # velocity control (inf), or saturated toward a far target, which turns
+                # the motor at |v| toward it for the next 14 hours
+                v = (self._signed_velocities[i] if math.isinf(x)
+                     else math.copysign(self._caps[i], x))
+                pb.setJointMotorControl2(self.id, joint, pb.VELOCITY_CONTROL,
+                                         targetVelocity=v, force=m.MAX_TORQUE,
+                                         physicsClientId=c)
+            elif self._caps[i] < self._max_velocity[i]:
+                self._servoed.append((i, joint, x))  # see servo_step()
+            else:
+                pb.setJointMotorControl2(self.id, joint, pb.POSITION_CONTROL,
+                                         targetPosition=x, targetVelocity=0.0,
+                                         force=m.MAX_TORQUE, positionGain=POSITION_GAIN,
+                                         velocityGain=VELOCITY_GAIN, physicsClientId=c)
+
+    @property
+    def needs_servo_steps(self) -> bool:
+        """True when :meth:`servo_step` must run before each physics step."""
+        return bool(self._servoed)
+
+    def servo_step(self) -> None:
+        """Webots' capped P servo for the motors whose velocity was lowered, once per
+        physics step as ``WbMotor::computeCurrentDynamicVelocity`` runs it: velocity
+        ``P * error`` (P = 10/s) clamped to ``|v|``, driven at maxTorque. (PyBullet's own
+        ``maxVelocity`` clamp is not that: its solver lets the joint reach about 0.6 of
+        the cap.)"""
+        c = self.client
+        joints = [joint for _, joint, _ in self._servoed]
+        states = pb.getJointStates(self.id, joints, physicsClientId=c)
+        for (i, joint, x), state in zip(self._servoed, states, strict=True):
+            cap = self._caps[i]
+            v = min(max(WEBOTS_P * (x - state[0]), -cap), cap)
+            pb.setJointMotorControl2(self.id, joint, pb.VELOCITY_CONTROL, targetVelocity=v,
+                                     force=m.MAX_TORQUE, physicsClientId=c)
 
     def _set_velocities(self, velocities: tuple[float, ...]) -> None:
         """The velocities set with ``setVelocity``, capped at maxVelocity as WbMotor caps
-        them; the cap of each servo is PyBullet's ``maxJointVelocity`` of its joint."""
+        them. (Not PyBullet's ``maxJointVelocity``: that is one value per body.)"""
         self._velocities = velocities
         vmax = self._max_velocity
-        self._signed_velocities = [min(max(v, -c), c) for v, c in zip(velocities, vmax,
-                                                                        strict=True)]
-        caps = [abs(v) for v in self._signed_velocities]
-        for j, cap, old in zip(self.motor_joints, caps, self._caps, strict=True):
-            if cap != old:
-                pb.changeDynamics(self.id, j, maxJointVelocity=max(cap, 1e-9),
-                                  physicsClientId=self.client)
-        self._caps = caps
+        self._signed_velocities = [min(max(v, -c), c)
+                                   for v, c in zip(velocities, vmax, strict=True)]
+        self._caps = [abs(v) for v in self._signed_velocities]
+        self._capped = self._caps != list(vmax)
 
     def joint_angles(self) -> np.ndarray:
         states = pb.getJointStates(self.id, self.motor_joints, physicsClientId=self.client)

@@ -101,4 +101,15 @@ class Eyes:
         dist = [EYE_RANGE * (h[2] if h[0] >= 0 else 1.0) for h in hits]
         left = sum(wi * d for wi, d in zip(w, dist[:k], strict=True))
         right = sum(wi * d for wi, d in zip(w, dist[k:], strict=True))
-        return left, right
+        return through_lookup_table(left), through_lookup_table(right)
+
+
+def through_lookup_table(distance: float) -> float:
+    """The eye's value for a distance: the proto's lookupTable ``[0 0 0, 0.7 0.7 0]``,
+    clamped to its ends as Webots' ``WbLookUpTable::lookup`` does, so open space reads
+    exactly 0.7 (the weighted mean of six 0.7s can come out as 0.7000000000000001)."""
+    if distance >= EYE_RANGE:
+        return EYE_RANGE
+    if distance <= 0.0:
+        return 0.0
+    return distance  # between the two rows, the identity

@@ -186,9 +186,13 @@ class Simulation:
         if self.hold_body == "always" or (self.hold_body == "walking"
                                           and self.mode_rule.mode == WALK):
             applied[:6] = 0.0
-        self.robot.drive(applied, velocities)
+        robot = self.robot
+        robot.drive(applied, velocities)
+        servo = robot.needs_servo_steps  # only after setVelocity below a maximum
         c = self.client
         for _ in range(n):
+            if servo:
+                robot.servo_step()
             if self.water is not None:
                 self.water.apply()
             pb.stepSimulation(c)

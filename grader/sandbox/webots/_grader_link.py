@@ -64,13 +64,25 @@ class Link:
         """Ask for a step of ``duration_ms`` (1 .. 2**32-1) with these motor commands
         (10 targets, then 10 velocities). Returns the readings at the end of the step,
         or None when the run is over."""
-        if self.over:
+        if not self.send_step(duration_ms, commands):
             return None
+        return self.read_readings()
+
+    def send_step(self, duration_ms: int, commands: list[float]) -> bool:
+        """The STEP frame alone (``stepBegin``); False when the run is over."""
+        if self.over:
+            return False
         proto.STEP_FRAME.pack_into(self._step_buf, 0, proto.STEP, duration_ms, *commands)
         try:
             self._write_all(self._step_buf)
         except BrokenPipeError:
             self.over = True
+            return False
+        return True
+
+    def read_readings(self) -> tuple[float, ...] | None:
+        """The answer to the STEP sent (``stepEnd``), or None when the run is over."""
+        if self.over:
             return None
         data = self._read_exact(proto.TO_CHILD.size)
         if data is None:

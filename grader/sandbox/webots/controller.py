@@ -1,24 +1,24 @@
-"""A stand-in for Webots' Python ``controller`` module, for the salamander's devices only.
+"""A stand-in for Webots' Python ``controller`` module, for the salamander's devices.
 
 A student's file does ``from controller import Robot`` exactly as in Webots; inside the
-grader's child process this module is found first on ``sys.path``. It follows Webots'
-documented behaviour where the sample can notice it:
+grader's child process this module is found first on ``sys.path``. Each call does what
+Webots' own API does (``lib/controller/python/controller/*.py`` over the C library
+``src/controller/c/*.c``, with the simulator's side in ``src/webots``), with the values of
+``Salamander.proto`` and ``salamander.wbt``; the docstrings cite the file. In short:
 
-- ``Robot.step(ms)`` sends the motor targets set since the last step, returns once the
-  simulator has advanced ``ms`` (rounded up to whole 32 ms control steps), and returns
-  -1, without advancing, once the run is over. ``ms`` must be an ``int``, as in Webots.
-- A sensor read before ``enable()`` or before the first ``step`` gives NaN (GPS: three
-  NaNs), as Webots does; reading a disabled sensor also prints Webots' error on stderr.
-  An enabled sensor refreshes every ``samplingPeriod`` ms.
-- ``Motor.setPosition`` with something that is not a real number raises ``TypeError``
-  (Webots' ctypes layer does the same). A NaN, an infinity or an absurd value (beyond
-  1e6 rad) is passed on; the grader ends the run with ``invalid_command`` naming the
-  motor and the value. Values beyond a body joint's limits are clamped by the simulator,
-  as Webots clamps them. ``setVelocity`` is accepted and remembered but has no effect:
-  the simulated motors always use their maximum velocity.
-- ``Robot.getDevice`` with an unknown name raises ``LookupError`` listing the valid names
-  (Webots prints a warning and returns None, which fails later with a less clear error).
-- ``Keyboard.getKey()`` always returns -1 (no key pressed): grading is unattended.
+- Time: ``getBasicTimeStep()`` is 4.0 (``basicTimeStep 4``); ``step(ms)`` lasts the first
+  multiple of 4 ms at or after ``ms`` (see ``_grader_protocol``), ``step()`` one basic
+  step, ``step(0)`` no time at all; -1 once the run is over.
+- Motors: position control (clamped to the limits by the simulator), velocity control
+  with ``setPosition(float('inf'))`` and ``setVelocity(v)``, the servo's speed capped at
+  the set velocity. NaN is ignored with Webots' error and the motor keeps its target (the
+  grader lists it as a finding). Torque control and PID changes are not simulated: they
+  raise :class:`NotAvailableInGrader`.
+- ``getDevice`` of an unknown name prints Webots' message and returns None.
+- Sensors: NaN before their first sample; a read of a disabled sensor prints Webots'
+  error on every call, as Webots does.
+- Whatever the grader does not simulate (``Supervisor``, cameras, ...) raises
+  :class:`NotAvailableInGrader` saying so, never an ImportError or AttributeError.
 
 This is our own implementation of the public API; it shares no code with Webots.
 """
@@ -28,18 +28,44 @@ from __future__ import annotations
 import math
 import os
 import sys
+from typing import NoReturn
 
 import _grader_link
 import _grader_protocol as _proto
 
-__all__ = ["GPS", "Device", "DistanceSensor", "Keyboard", "Motor", "Robot"]
+__all__ = ["GPS", "Device", "DistanceSensor", "Keyboard", "Motor", "Node",
+           "NotAvailableInGrader", "Robot"]
 
 MOTOR_NAMES = _proto.MOTOR_NAMES
 DISTANCE_SENSOR_NAMES = ("ds_left", "ds_right")
 GPS_NAME = "gps"
 #: the Robot node's name in salamander.wbt (the proto's default ``name``)
 ROBOT_NAME = "Salamander"
+#: the devices in the order Webots lists them: Salamander.proto's node tree, depth first
+#: (the GPS, the eyes, then each joint's motor before its end point's children)
+PROTO_DEVICE_ORDER = (
+    "gps", "ds_left", "ds_right", "motor_leg_1", "motor_leg_2", "motor_1", "motor_2",
+    "motor_3", "motor_leg_3", "motor_leg_4", "motor_4", "motor_5", "motor_6",
+)
+#: Salamander.proto: ``maxTorque 100`` on every motor
+MAX_TORQUE = 100.0
+#: Salamander.proto: each eye's ``lookupTable [0 0 0, 0.7 0.7 0]`` and ``aperture 0.8``
+EYE_LOOKUP_TABLE = (0.0, 0.0, 0.0, 0.7, 0.7, 0.0)
+EYE_APERTURE = 0.8
 _NAN = float("nan")
+_N = _proto.N_MOTORS
+
+
+class NotAvailableInGrader(RuntimeError):
+    """A Webots call the grader cannot simulate (the salamander has no such device, or
+    the grader's world does not model it)."""
+
+
+def _not_available(what: str, why: str) -> NoReturn:
+    raise NotAvailableInGrader(
+        f"{what} is not available in salamander-grader: {why}. The grader simulates the "
+        f"salamander of salamander.wbt: its 10 motors (position or velocity control), "
+        f"the eyes ds_left and ds_right, the gps, and a keyboard nobody types on.")
 
 
 def _student_location() -> str:
@@ -66,8 +92,42 @@ def _real_number(value: object, what: str) -> float:
         ) from None
 
 
+# WbNodeType of include/controller/c/webots/nodes.h, in its order (its value is the index)
+_NODE_TYPES = (
+    "NO_NODE", "APPEARANCE", "BACKGROUND", "BILLBOARD", "BOX", "CAD_SHAPE", "CAPSULE",
+    "COLOR", "CONE", "COORDINATE", "CYLINDER", "DIRECTIONAL_LIGHT", "ELEVATION_GRID", "FOG",
+    "GROUP", "IMAGE_TEXTURE", "INDEXED_FACE_SET", "INDEXED_LINE_SET", "MATERIAL", "MESH",
+    "MUSCLE", "NORMAL", "PBR_APPEARANCE", "PLANE", "POINT_LIGHT", "POINT_SET", "SHAPE",
+    "SPHERE", "SPOT_LIGHT", "TEXTURE_COORDINATE", "TEXTURE_TRANSFORM", "TRANSFORM",
+    "VIEWPOINT", "ROBOT", "ACCELEROMETER", "ALTIMETER", "BRAKE", "CAMERA", "COMPASS",
+    "CONNECTOR", "DISPLAY", "DISTANCE_SENSOR", "EMITTER", "GPS", "GYRO", "INERTIAL_UNIT",
+    "LED", "LIDAR", "LIGHT_SENSOR", "LINEAR_MOTOR", "PEN", "POSITION_SENSOR", "PROPELLER",
+    "RADAR", "RANGE_FINDER", "RECEIVER", "ROTATIONAL_MOTOR", "SKIN", "SPEAKER",
+    "TOUCH_SENSOR", "BALL_JOINT", "BALL_JOINT_PARAMETERS", "CHARGER", "CONTACT_PROPERTIES",
+    "DAMPING", "FLUID", "FOCUS", "HINGE_JOINT", "HINGE_JOINT_PARAMETERS", "HINGE_2_JOINT",
+    "IMMERSION_PROPERTIES", "JOINT_PARAMETERS", "LENS", "LENS_FLARE", "PHYSICS",
+    "RECOGNITION", "SLIDER_JOINT", "SLOT", "SOLID", "SOLID_REFERENCE", "TRACK",
+    "TRACK_WHEEL", "WORLD_INFO", "ZOOM", "MICROPHONE", "RADIO",
+)
+
+
+class Node:
+    """Webots' ``Node``: here only its type constants (``Node.DISTANCE_SENSOR``, ...);
+    nodes themselves belong to a Supervisor, which the grader does not provide."""
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        _not_available("Node", "scene-tree nodes are a Supervisor's, and the grader "
+                       "runs an ordinary Robot controller")
+
+
+for _value, _type_name in enumerate(_NODE_TYPES):
+    setattr(Node, _type_name, _value)
+
+
 class Device:
-    """Base class of every device: it has a name (and, in Webots, a model)."""
+    """Base class of every device: a name, a model and a node type (``device.py``)."""
+
+    _node_type = 0
 
     def __init__(self, name: str) -> None:
         self._name = name
@@ -76,17 +136,25 @@ class Device:
         return self._name
 
     def getModel(self) -> str:
-        return ""
+        return ""  # none of the salamander's devices has a model
+
+    def getNodeType(self) -> int:
+        return self._node_type
 
     def __repr__(self) -> str:
         return f"<{type(self).__name__} {self._name!r}>"
 
 
 class Motor(Device):
-    """A position-controlled rotational motor (``motor_1``..``motor_6``, ``motor_leg_1``..4)."""
+    """A RotationalMotor (``motor_1``..``motor_6``, ``motor_leg_1``..``motor_leg_4``).
+
+    Values and messages as ``motor.c`` and ``WbMotor.cpp`` have them, limits and maximum
+    velocities from ``Salamander.proto`` (told by the grader).
+    """
 
     ROTATIONAL = 0
     LINEAR = 1
+    _node_type = Node.ROTATIONAL_MOTOR  # type: ignore[attr-defined]
 
     def __init__(self, name: str, index: int, min_position: float, max_position: float,
                  max_velocity: float, commands: list[float]) -> None:
@@ -101,15 +169,18 @@ class Motor(Device):
         self._commands = commands
         commands[index] = 0.0
         # motor.c: velocity = max_velocity when the motor is configured
-        commands[_proto.N_MOTORS + index] = max_velocity
+        commands[_N + index] = max_velocity
 
     def setPosition(self, position: float) -> None:
+        """``wb_motor_set_position``: a NaN is ignored with an error (the target stays);
+        an infinity is velocity control at the set velocity; a finite value beyond the
+        limits is clamped by the simulator (``WbMotor::setTargetPosition``)."""
         # the common case first: a plain float that is not NaN
         if type(position) is float and position == position:
             self._commands[self._index] = position
             return
         value = _real_number(position, f"Motor.setPosition() of {self._name!r}")
-        if value != value:  # NaN: ignored, as motor.c ignores it; the target stays
+        if value != value:
             print("Error: wb_motor_set_position() called with an invalid 'position' "
                   "argument (NaN).", file=sys.stderr)
             _note_nan(f"{self._name}.setPosition(nan) at {_student_location()}")
@@ -126,6 +197,9 @@ class Motor(Device):
         return self._max
 
     def setVelocity(self, velocity: float) -> None:
+        """``wb_motor_set_velocity``: NaN ignored, a negative velocity refused in position
+        control, both with motor.c's error; above maxVelocity the simulator warns and caps
+        it (``WbMotor::setVelocity``), while ``getVelocity`` keeps what was set."""
         value = _real_number(velocity, f"Motor.setVelocity() of {self._name!r}")
         if value != value:  # motor.c's message, word for word
             print("Error: wb_motor_set_velocity() called with an invalid 'velocity' "
@@ -137,19 +211,59 @@ class Motor(Device):
             print("Error: wb_motor_set_velocity() called with negative 'velocity' argument "
                   f"in position control mode ({target:g}).", file=sys.stderr)
             return
-        if abs(value) > self._max_velocity:  # WbMotor::setVelocity warns and caps it
+        if abs(value) > self._max_velocity:
             print(f"Warning: {self._name}: The requested velocity {value:g} exceeds "
                   f"'maxVelocity' = {self._max_velocity:g}.", file=sys.stderr)
-        self._commands[_proto.N_MOTORS + self._index] = value
+        self._commands[_N + self._index] = value
 
     def getVelocity(self) -> float:
-        return self._commands[_proto.N_MOTORS + self._index]
+        return self._commands[_N + self._index]
 
     def getMaxVelocity(self) -> float:
         return self._max_velocity
 
+    def getAcceleration(self) -> float:
+        return -1.0  # the RotationalMotor's default 'acceleration': unlimited
+
+    def getAvailableTorque(self) -> float:
+        return MAX_TORQUE  # motor.c: available = max until set
+
+    def getMaxTorque(self) -> float:
+        return MAX_TORQUE
+
+    def getAvailableForce(self) -> float:
+        return MAX_TORQUE
+
+    def getMaxForce(self) -> float:
+        return MAX_TORQUE
+
+    def getMultiplier(self) -> float:
+        return 1.0  # no coupled motors
+
+    def getPositionSensor(self) -> None:
+        return None  # Salamander.proto gives its joints no PositionSensor
+
+    def getBrake(self) -> None:
+        return None  # ... and no Brake
+
     def getType(self) -> int:
         return Motor.ROTATIONAL
+
+    def __getattr__(self, name: str) -> object:
+        if name not in _MOTOR_NOT_SIMULATED:
+            raise AttributeError(f"'{type(self).__name__}' object has no attribute '{name}'")
+        _not_available(f"Motor.{name}() ({self._name})",
+                       "the grader's motors are Webots' default P servo at maxTorque, "
+                       "in position or velocity control only")
+
+
+#: motor.py calls the grader does not simulate (torque/force control, PID, feedback)
+_MOTOR_NOT_SIMULATED = frozenset((
+    "setAcceleration", "setAvailableTorque", "setAvailableForce", "setControlPID",
+    "setTorque", "setForce", "enableTorqueFeedback", "enableForceFeedback",
+    "disableTorqueFeedback", "disableForceFeedback", "getTorqueFeedback",
+    "getForceFeedback", "getTorqueFeedbackSamplingPeriod", "getForceFeedbackSamplingPeriod",
+))
 
 
 class _Sensor(Device):
@@ -198,9 +312,15 @@ class _Sensor(Device):
 
 
 class DistanceSensor(_Sensor):
-    """An eye (``ds_left``, ``ds_right``): distance in metres, 0..0.7, 0.7 when nothing seen."""
+    """An eye (``ds_left``, ``ds_right``): distance in metres through the proto's lookup
+    table, 0..0.7, 0.7 when nothing is seen (``distance_sensor.py``/``.c``)."""
 
     _c_name = "distance_sensor"
+    _node_type = Node.DISTANCE_SENSOR  # type: ignore[attr-defined]
+    GENERIC = 0
+    INFRA_RED = 1
+    SONAR = 2
+    LASER = 3
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
@@ -211,16 +331,26 @@ class DistanceSensor(_Sensor):
         return self._value
 
     def getMinValue(self) -> float:
-        return 0.0
+        return min(EYE_LOOKUP_TABLE[1::3])
 
     def getMaxValue(self) -> float:
-        return 0.7
+        return max(EYE_LOOKUP_TABLE[1::3])
+
+    def getLookupTable(self) -> list[float]:
+        return list(EYE_LOOKUP_TABLE)
+
+    def getAperture(self) -> float:
+        return EYE_APERTURE
+
+    def getType(self) -> int:
+        return DistanceSensor.GENERIC  # the proto's DistanceSensors keep type "generic"
 
 
 class GPS(_Sensor):
-    """World position of the head, metres; index 2 is the elevation."""
+    """World position of the head, metres; index 2 is the elevation (``gps.py``/``.c``)."""
 
     _c_name = "gps"
+    _node_type = Node.GPS  # type: ignore[attr-defined]
     LOCAL = 0
     WGS84 = 1
 
@@ -244,11 +374,11 @@ class GPS(_Sensor):
         return list(self._speed_vector)
 
     def getCoordinateSystem(self) -> int:
-        return GPS.LOCAL
+        return GPS.LOCAL  # salamander.wbt's WorldInfo keeps gpsCoordinateSystem "local"
 
 
 class Keyboard:
-    """The computer keyboard; nobody types during grading, so ``getKey()`` is always -1."""
+    """The computer keyboard; nobody types during grading, so no key is ever pressed."""
 
     END = 312
     HOME = 313
@@ -284,12 +414,20 @@ class Keyboard:
     def getKey(self) -> int:
         return -1
 
+    def getKeyCode(self) -> int:
+        return -1  # keyboard.py: the same wb_keyboard_get_key()
+
 
 # module state shared by the devices of the one Robot
 _clock_ms = [0]
 _robot_notes: list[str] = []
 _nan_notes = [0]
 _MAX_NAN_NOTES = 5
+
+
+def _send_notes(link: _grader_link.Link) -> None:
+    link.send_text(_proto.NOTE, "; ".join(_robot_notes)[:2000])
+    _robot_notes.clear()
 
 
 def _note_nan(what: str) -> None:
@@ -299,9 +437,43 @@ def _note_nan(what: str) -> None:
         _robot_notes.append(f"ignored NaN: {what}")
 
 
-class Robot:
-    """The salamander. Only one may be created per controller process, as in Webots."""
+#: Robot methods of Webots' robot.py that the grader has no use for or cannot simulate
+_ROBOT_NOT_SIMULATED = {
+    "getMouse": "nobody moves a mouse during grading",
+    "getJoystick": "nobody holds a joystick during grading",
+    "waitForUserInputEvent": "grading is unattended",
+    "batterySensorEnable": "the salamander has no battery",
+    "batterySensorDisable": "the salamander has no battery",
+    "batterySensorGetValue": "the salamander has no battery",
+    "batterySensorGetSamplingPeriod": "the salamander has no battery",
+    "getProjectPath": "the controller does not run inside a Webots project",
+    "getWorldPath": "the controller does not run inside a Webots project",
+    "getUrdf": "the grader's robot is not exported from Webots",
+    "wwiSendText": "there is no robot window",
+    "wwiReceiveText": "there is no robot window",
+    "setMode": "there is no real robot to control remotely",
+    **{f"get{d}": "the salamander has no such device" for d in (
+        "Accelerometer", "Altimeter", "Brake", "Camera", "Compass", "Connector", "Display",
+        "Emitter", "Gyro", "InertialUnit", "LED", "Lidar", "LightSensor", "Pen",
+        "PositionSensor", "Radar", "RangeFinder", "Receiver", "Skin", "Speaker",
+        "TouchSensor")},
+}
 
+
+class Robot:
+    """The salamander (``robot.py``). Only one may be created per controller process."""
+
+    EVENT_QUIT = -1
+    EVENT_NO_EVENT = 0
+    EVENT_MOUSE_CLICK = 1
+    EVENT_MOUSE_MOVE = 2
+    EVENT_KEYBOARD = 4
+    EVENT_JOYSTICK_BUTTON = 8
+    EVENT_JOYSTICK_AXIS = 16
+    EVENT_JOYSTICK_POV = 32
+    MODE_SIMULATION = 0
+    MODE_CROSS_COMPILATION = 1
+    MODE_REMOTE_CONTROL = 2
     created: Robot | None = None
 
     def __init__(self) -> None:
@@ -316,7 +488,7 @@ class Robot:
         Robot.created = self
         self._link = link
         self._time = 0.0
-        self._commands = [0.0] * (2 * _proto.N_MOTORS)
+        self._commands = [0.0] * (2 * _N)
         self._motors = [
             Motor(name, i, link.min_positions[i], link.max_positions[i],
                   link.max_velocities[i], self._commands)
@@ -324,11 +496,16 @@ class Robot:
         ]
         self._eyes = [DistanceSensor(name) for name in DISTANCE_SENSOR_NAMES]
         self._gps = GPS(GPS_NAME)
-        self._devices: dict[str, Device] = {m.getName(): m for m in self._motors}
-        self._devices.update({d.getName(): d for d in self._eyes})
-        self._devices[GPS_NAME] = self._gps
+        by_name: dict[str, Device] = {m.getName(): m for m in self._motors}
+        by_name.update({d.getName(): d for d in self._eyes})
+        by_name[GPS_NAME] = self._gps
+        self._devices = {name: by_name[name] for name in PROTO_DEVICE_ORDER}
         self._keyboard = Keyboard()
         self._warned_deprecated: set[str] = set()
+        self._custom_data = ""
+        #: ms the last step really lasted, and whether a stepBegin awaits its stepEnd
+        self._last_step_ms = 0
+        self._pending_ms = 0
 
     # -- devices ------------------------------------------------------------------------
     def getDevice(self, name: str) -> Device | None:
@@ -342,13 +519,10 @@ class Robot:
                                  f"its devices: {', '.join(self._devices)})")
         return device
 
-    def _deprecated(self, old: str, name: str) -> Device:
-        if old not in self._warned_deprecated:
-            self._warned_deprecated.add(old)
-            print(
-                f"DEPRECATION: Robot.{old} is deprecated, please use Robot.getDevice instead.",
-                file=sys.stderr,
-            )
+    def _deprecated(self, old: str, name: str) -> Device | None:
+        # robot.py prints this on every call
+        print(f"DEPRECATION: Robot.{old} is deprecated, please use Robot.getDevice instead.",
+              file=sys.stderr)
         return self.getDevice(name)
 
     def getMotor(self, name: str) -> Motor:
@@ -363,11 +537,44 @@ class Robot:
     def getNumberOfDevices(self) -> int:
         return len(self._devices)
 
-    def getDeviceByIndex(self, index: int) -> Device:
-        return list(self._devices.values())[index]
+    def getDeviceByIndex(self, index: int) -> Device | None:
+        """In the proto's order (:data:`PROTO_DEVICE_ORDER`), as Webots numbers them."""
+        if isinstance(index, int) and 0 <= index < len(self._devices):
+            return self._devices[PROTO_DEVICE_ORDER[index]]
+        print("Error: The index of wb_robot_get_device_by_index() is out of the bounds.",
+              file=sys.stderr)
+        return None
 
     def getKeyboard(self) -> Keyboard:
         return self._keyboard
+
+    # -- the robot ----------------------------------------------------------------------
+    def getName(self) -> str:
+        return ROBOT_NAME
+
+    def getModel(self) -> str:
+        return ""  # the Robot node's 'model' field, which the proto leaves empty
+
+    def getCustomData(self) -> str:
+        return self._custom_data
+
+    def setCustomData(self, data: str) -> None:
+        self._custom_data = str(data)
+
+    def getSupervisor(self) -> bool:
+        return False
+
+    def getSynchronization(self) -> bool:
+        return True
+
+    def getMode(self) -> int:
+        return Robot.MODE_SIMULATION
+
+    def __getattr__(self, name: str) -> object:
+        why = _ROBOT_NOT_SIMULATED.get(name)
+        if why is None:
+            raise AttributeError(f"'{type(self).__name__}' object has no attribute '{name}'")
+        _not_available(f"Robot.{name}()", why)
 
     # -- time ---------------------------------------------------------------------------
     def getBasicTimeStep(self) -> float:
@@ -376,19 +583,9 @@ class Robot:
     def getTime(self) -> float:
         return self._time
 
-    def getName(self) -> str:
-        return "salamander"
-
-    def step(self, duration: int | None = None) -> int:
-        """Webots' ``wb_robot_step``: advance ``duration`` ms (default: the basic time step).
-
-        The simulator answers at the first 4 ms step at or after ``duration`` (so 30 ms
-        lasts 32 ms, as in Webots); ``step(0)`` does not advance time. See
-        ``_grader_protocol`` for the rule and its source.
-        """
-        link = self._link
+    def _duration(self, duration: int | None) -> int:
         if duration is None:  # robot.py: time_step = int(self.basic_time_step)
-            duration = int(link.basic_time_step_ms)
+            return int(self._link.basic_time_step_ms)
         if not isinstance(duration, int):
             raise TypeError(
                 f"Robot.step() needs an int number of milliseconds, not "
@@ -396,18 +593,54 @@ class Robot:
             )
         if not -(2**31) <= duration < 2**31:  # ctypes' conversion to a C int
             raise OverflowError(f"Robot.step({duration}): int too long to convert")
+        return duration
+
+    def step(self, duration: int | None = None) -> int:
+        """``wb_robot_step``: advance ``duration`` ms (default: the basic time step).
+
+        The simulator answers at the first 4 ms step at or after ``duration`` (so 30 ms
+        lasts 32 ms, as in Webots); ``step(0)`` does not advance time. Returns -1 once the
+        run is over, else what Webots returns: by how much the previous step outlasted
+        the duration asked now, at least 0 (``WbController::writeAnswer``).
+        """
+        link = self._link
+        duration = self._duration(duration)
         if duration == 0:  # an immediate request in Webots: no time passes
             return -1 if link.over else 0
         if _robot_notes:
-            link.send_text(_proto.NOTE, "; ".join(_robot_notes)[:2000])
-            _robot_notes.clear()
+            _send_notes(link)
         # a negative int goes as robot.c sends it: as an unsigned 32-bit number
         readings = link.step(duration & 0xFFFFFFFF, self._commands)
+        return self._arrived(readings, duration)
+
+    def stepBegin(self, duration: int | None = None) -> int:
+        """``wb_robot_step_begin``: send this step's commands and return at once; the
+        step ends with :meth:`stepEnd`. (The controller computes meanwhile in Webots;
+        here the simulator also waits for ``stepEnd``, which changes nothing simulated.)"""
+        link = self._link
+        duration = self._duration(duration)
+        if duration == 0:
+            return -1 if link.over else 0
+        if _robot_notes:
+            _send_notes(link)
+        self._pending_ms = duration
+        return 0 if link.send_step(duration & 0xFFFFFFFF, self._commands) else -1
+
+    def stepEnd(self) -> int:
+        """``wb_robot_step_end``: wait for the step begun by :meth:`stepBegin`."""
+        if not self._pending_ms:
+            return -1 if self._link.over else 0
+        duration, self._pending_ms = self._pending_ms, 0
+        return self._arrived(self._link.read_readings(), duration)
+
+    def _arrived(self, readings: tuple[float, ...] | None, duration: int) -> int:
         if readings is None:
             return -1
         t, ds_left, ds_right, gx, gy, gz, vx, vy, vz = readings
-        self._time = t
+        delay = max(0, self._last_step_ms - duration)
         now_ms = round(t * 1000.0)
+        self._last_step_ms = now_ms - _clock_ms[0]
+        self._time = t
         _clock_ms[0] = now_ms
         left, right = self._eyes
         if left._due(now_ms):
@@ -417,5 +650,46 @@ class Robot:
         if self._gps._due(now_ms):
             self._gps._values = [gx, gy, gz]
             self._gps._speed_vector = [vx, vy, vz]
-        return 0
+        return delay
 
+
+def _unavailable_class(name: str, why: str) -> type:
+    """A stand-in for a Webots class the grader does not provide: importing it works (so
+    a file that imports it but never uses it runs), creating one says why it cannot."""
+
+    def __init__(self: object, *args: object, **kwargs: object) -> None:
+        _not_available(name, why)
+
+    bases = (Robot,) if name == "Supervisor" else ()
+    return type(name, bases, {"__init__": __init__, "__doc__": f"Not in the grader: {why}."})
+
+
+#: Webots' controller classes the salamander has no use for, and why
+_NOT_PROVIDED = {
+    "Supervisor": "grading runs the controller as an ordinary Robot (salamander.wbt: "
+                  "supervisor FALSE); a supervisor could move the robot",
+    **{d: "the salamander has no such device" for d in (
+        "Accelerometer", "Altimeter", "Brake", "Camera", "Compass", "Connector", "Display",
+        "Emitter", "Gyro", "InertialUnit", "LED", "Lidar", "LightSensor", "Pen",
+        "PositionSensor", "Radar", "RangeFinder", "Receiver", "Skin", "Speaker",
+        "TouchSensor", "VacuumGripper", "Propeller", "Microphone", "Radio")},
+    "Mouse": "nobody moves a mouse during grading",
+    "Joystick": "nobody holds a joystick during grading",
+    "Motion": "motion files are not played by the grader",
+    "Field": "scene-tree fields are a Supervisor's",
+    "Proto": "scene-tree nodes are a Supervisor's",
+    "ContactPoint": "contact points are a Supervisor's",
+    "CameraRecognitionObject": "the salamander has no camera",
+    "LidarPoint": "the salamander has no lidar",
+    "RadarTarget": "the salamander has no radar",
+}
+
+
+def __getattr__(name: str) -> type:
+    """``from controller import Camera`` and the like (PEP 562)."""
+    why = _NOT_PROVIDED.get(name)
+    if why is None:
+        raise AttributeError(f"module 'controller' has no attribute '{name}'")
+    cls = _unavailable_class(name, why)
+    globals()[name] = cls
+    return cls

@@ -1,0 +1,51 @@
+"""Findings about how the controller used Webots' API, added to every task it feeds.
+
+They change no score: a control step other than the template's 32 ms is graded on what
+it did (every analysis works from the recording's time stamps) and is only pointed out,
+since the handout's formulas tie the phase increment to ``CONTROL_STEP``; a NaN command,
+which Webots ignores with an error message (the motor keeps its previous target), is a
+mistake worth knowing about even when the grade does not show it.
+"""
+
+from __future__ import annotations
+
+from grader.tasks.context import TaskContext
+from grader.tasks.result import Diagnostic
+
+TEMPLATE_STEP_MS = 32
+
+
+def controller_notes(ctx: TaskContext) -> list[Diagnostic]:
+    """The notes for the runs this task feeds on (at most one of each kind)."""
+    notes: list[Diagnostic] = []
+    steps: dict[str, list[int]] = {}
+    nans: dict[str, list[str]] = {}
+    for name, run in sorted(ctx.runs.items()):
+        taken = run.summary.get("control_steps_ms") or []
+        if taken and taken != [TEMPLATE_STEP_MS]:
+            steps[name] = list(taken)
+        ignored = [n for n in run.summary.get("controller_notes") or []
+                   if n.startswith("ignored NaN")]
+        if ignored:
+            nans[name] = ignored
+    if steps:
+        name, taken = next(iter(steps.items()))
+        shown = " and ".join(f"{ms} ms" for ms in taken[:4])
+        notes.append(Diagnostic(
+            "control_step",
+            f"In {name} your controller stepped {shown} per robot.step(), not the "
+            f"template's {TEMPLATE_STEP_MS} ms. That is allowed (Webots' basic time step "
+            f"is 4 ms) and it is graded on what it did; check that the phase increment "
+            f"uses the same CONTROL_STEP as robot.step(CONTROL_STEP).",
+            severity="info",
+            measured={"control_steps_ms": steps}, expected={"control_steps_ms": [32]}))
+    if nans:
+        name, ignored = next(iter(nans.items()))
+        notes.append(Diagnostic(
+            "ignored_nan",
+            f"In {name} your controller sent NaN to a motor ({ignored[0].split(': ', 1)[-1]}). "
+            f"Webots ignores a NaN with an error message and the motor keeps its previous "
+            f"target, as the grader did; a NaN usually comes from a division by zero or "
+            f"from a sensor read before its first sample.",
+            severity="warning", measured={"ignored": nans}))
+    return notes
