@@ -50,8 +50,12 @@ class Recording:
     body_length_m: float = 0.0
     n: int = 0
     t: np.ndarray = field(init=False)
-    #: targets the controller sent for this step, as received (after validation)
+    #: targets the controller sent for this step, as received (after validation); for a
+    #: motor in velocity control (``setPosition(inf)``), which has no target, the angle
+    #: it reached at the end of the step (see ``velocity_control``)
     commanded: np.ndarray = field(init=False)
+    #: True where a motor was in velocity control during the step
+    velocity_control: np.ndarray = field(init=False)
     #: targets after clamping to the motor limits (what the motors were driven to)
     applied: np.ndarray = field(init=False)
     #: joint angles measured at the end of the step
@@ -80,6 +84,7 @@ class Recording:
         c = self.capacity
         self.t = np.zeros(c)
         self.commanded = np.zeros((c, N_MOTORS))
+        self.velocity_control = np.zeros((c, N_MOTORS), dtype=bool)
         self.applied = np.zeros((c, N_MOTORS))
         self.measured = np.zeros((c, N_MOTORS))
         self.base_pos = np.zeros((c, 3))
@@ -98,6 +103,7 @@ class Recording:
     _ARRAYS = (
         "t",
         "commanded",
+        "velocity_control",
         "applied",
         "measured",
         "base_pos",
@@ -177,6 +183,7 @@ class Recording:
                 value = data[f"meta_{f.name}"].item()
                 setattr(rec, f.name, value)
         for name in cls._ARRAYS:
-            getattr(rec, name)[:n] = data[name]
+            if name in data:  # (a file from before an array existed keeps its zeros)
+                getattr(rec, name)[:n] = data[name]
         rec.capacity = n
         return rec

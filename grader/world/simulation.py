@@ -265,6 +265,13 @@ class Simulation:
         rec.commanded[k] = commanded
         rec.applied[k] = applied
         rec.measured[k] = self.robot.joint_angles()
+        spinning = np.isinf(commanded)
+        if spinning.any():
+            # velocity control has no target: record the angle the motor was driven to,
+            # so that the analysis sees the motion it made (and the mode, to tell)
+            rec.velocity_control[k] = spinning
+            rec.commanded[k, spinning] = rec.measured[k, spinning]
+            rec.applied[k, spinning] = rec.measured[k, spinning]
         rec.base_pos[k] = head
         rec.base_quat[k] = quat
         rec.base_lin_vel[k] = lin

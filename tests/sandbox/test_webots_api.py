@@ -121,7 +121,7 @@ def test_nan_is_ignored_with_webots_error_and_reported():
     assert "The requested velocity 25 exceeds 'maxVelocity' = 10." in episode.log
     assert any(n.startswith("ignored NaN: motor_2.setPosition(nan) at nan_and_inf.py line 10")
                for n in episode.controller_notes)
-    rec = episode.recording
+    rec = episode.recording  # (the fake world records what it was sent)
     assert rec.commanded[0, 1] == 0.3 and rec.commanded[0, 6] == math.inf
 
 
@@ -151,6 +151,9 @@ def test_the_set_velocity_caps_the_servo_and_inf_is_velocity_control():
     legs = rec.measured[:, 6:]
     rate = (legs[-1] - legs[5]) / (rec.t[-1] - rec.t[5])
     assert rate == pytest.approx([3.0] * 4, rel=0.05)
+    # no target to record in velocity control: the angle reached, flagged as such
+    assert rec.velocity_control[:, 6:].all() and not rec.velocity_control[:, :6].any()
+    assert np.array_equal(rec.commanded[:, 6:], rec.measured[:, 6:])
 
 
 # -- devices: robot.py, distance_sensor.py/.c, gps.c, keyboard.py, nodes.h, Salamander.proto --
