@@ -79,6 +79,23 @@ def test_the_wizard_idiom_beats_as_fast_as_in_webots():
     assert f == pytest.approx(11.2, rel=0.02)
 
 
+def test_the_reference_at_16_ms_gets_full_marks_with_a_note(tmp_path):
+    """The handout's controller with CONTROL_STEP = 16 is as right in Webots as at 32
+    (phase and step agree): graded on its time stamps, it keeps full marks, and the
+    report notes the step. (The grader used to run it at 32 ms a step: a 0.7 Hz wave.)"""
+    from grader.grading import grade
+
+    root = Path(__file__).resolve().parents[2]
+    source = (root / "reference" / "salamander_reference.py").read_text()
+    assert "\nCONTROL_STEP = 32" in source
+    path = tmp_path / "salamander.py"
+    path.write_text(source.replace("\nCONTROL_STEP = 32", "\nCONTROL_STEP = 16"))
+    report = grade(path, task_ids=["swim_body_wave"], jobs=1)
+    (task,) = report.tasks
+    assert task.score == task.max_score, [d.message for d in task.diagnostics]
+    assert [d.code for d in task.diagnostics] == ["control_step"]
+
+
 def test_a_16_ms_controller_is_noted_and_graded_on_its_time_stamps():
     """The template's 32 ms stays the default; a 16 ms step is a note, not a penalty."""
     from grader.config import load_config
