@@ -152,7 +152,9 @@ class SalamanderBody:
         c = self.client
         self._servoed = []
         for i, (joint, x) in enumerate(zip(self.motor_joints, values, strict=True)):
-            if abs(x) > FAR_TARGET:
+            if math.isinf(x) and MOTOR_LIMITS[i][0] != MOTOR_LIMITS[i][1]:
+                self._servoed.append((i, joint, x))  # turns up to its limit: servo_step()
+            elif abs(x) > FAR_TARGET:
                 # velocity control (inf), or saturated toward a far target, which turns
                 # the motor at |v| toward it for the next 14 hours
                 v = (self._signed_velocities[i] if math.isinf(x)
@@ -178,13 +180,24 @@ class SalamanderBody:
         physics step as ``WbMotor::computeCurrentDynamicVelocity`` runs it: velocity
         ``P * error`` (P = 10/s) clamped to ``|v|``, driven at maxTorque. (PyBullet's own
         ``maxVelocity`` clamp is not that: its solver lets the joint reach about 0.6 of
-        the cap.)"""
+        the cap.) A body joint in velocity control turns at ``v`` until it reaches its
+        limit and is held there, as the joint's stops hold it in Webots (PyBullet does
+        not enforce the URDF's limits)."""
         c = self.client
         joints = [joint for _, joint, _ in self._servoed]
         states = pb.getJointStates(self.id, joints, physicsClientId=c)
         for (i, joint, x), state in zip(self._servoed, states, strict=True):
-            cap = self._caps[i]
-            v = min(max(WEBOTS_P * (x - state[0]), -cap), cap)
+            position = state[0]
+            if math.isinf(x):
+                v = self._signed_velocities[i]
+                lo, hi = MOTOR_LIMITS[i]
+                if v > 0.0 and position >= hi:
+                    v = WEBOTS_P * (hi - position)
+                elif v < 0.0 and position <= lo:
+                    v = WEBOTS_P * (lo - position)
+            else:
+                cap = self._caps[i]
+                v = min(max(WEBOTS_P * (x - position), -cap), cap)
             pb.setJointMotorControl2(self.id, joint, pb.VELOCITY_CONTROL, targetVelocity=v,
                                      force=m.MAX_TORQUE, physicsClientId=c)
 

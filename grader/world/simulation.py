@@ -183,6 +183,9 @@ class Simulation:
             return self._last_readings
         commanded = np.asarray(targets, dtype=float)
         applied = clamp_to_limits(commanded)
+        spinning = np.isinf(commanded)
+        if spinning.any():  # velocity control is not clamped (WbMotor::setTargetPosition)
+            applied[spinning] = commanded[spinning]
         if self.hold_body == "always" or (self.hold_body == "walking"
                                           and self.mode_rule.mode == WALK):
             applied[:6] = 0.0

@@ -168,8 +168,12 @@ def test_the_set_velocity_caps_the_servo_and_inf_is_velocity_control():
     legs = rec.measured[:, 6:]
     rate = (legs[-1] - legs[5]) / (rec.t[-1] - rec.t[5])
     assert rate == pytest.approx([3.0] * 4, rel=0.05)
+    # a body joint in velocity control turns at its velocity, then its stop holds it
+    # (WbMotor: no clamp of an infinite target; the joint's limits are the motor's)
+    assert rec.measured[4, 5] == pytest.approx(0.32, abs=0.05)
+    assert rec.measured[-1, 5] == pytest.approx(1.13446, abs=0.005)
     # no target to record in velocity control: the angle reached, flagged as such
-    assert rec.velocity_control[:, 6:].all() and not rec.velocity_control[:, :6].any()
+    assert rec.velocity_control[:, 5:].all() and not rec.velocity_control[:, :5].any()
     assert np.array_equal(rec.commanded[:, 6:], rec.measured[:, 6:])
 
 
