@@ -157,19 +157,19 @@ class Motor(Device):
     _node_type = Node.ROTATIONAL_MOTOR  # type: ignore[attr-defined]
 
     def __init__(self, name: str, index: int, min_position: float, max_position: float,
-                 max_velocity: float, commands: list[float]) -> None:
-        """``commands``: the robot's 20 numbers of the next STEP frame (10 targets, then
-        10 velocities); this motor writes its own two, so that a step sends them as
-        they are, without gathering them."""
+                 max_velocity: float, velocities: list[float]) -> None:
+        """``velocities``: the robot's 10 velocities of the next STEP frame, of which this
+        motor writes its own (they seldom change: a step sends the list as it is). The
+        target is an attribute, the cheapest thing to set on every step."""
         super().__init__(name)
         self._index = index
         self._min = min_position
         self._max = max_position
         self._max_velocity = max_velocity
-        self._commands = commands
-        commands[index] = 0.0
+        self._target = 0.0
+        self._velocities = velocities
         # motor.c: velocity = max_velocity when the motor is configured
-        commands[_N + index] = max_velocity
+        velocities[index] = max_velocity
 
     def setPosition(self, position: float) -> None:
         """``wb_motor_set_position``: a NaN is ignored with an error (the target stays);
@@ -177,7 +177,7 @@ class Motor(Device):
         limits is clamped by the simulator (``WbMotor::setTargetPosition``)."""
         # the common case first: a plain float that is not NaN
         if type(position) is float and position == position:
-            self._commands[self._index] = position
+            self._target = position
             return
         value = _real_number(position, f"Motor.setPosition() of {self._name!r}")
         if value != value:
@@ -185,10 +185,10 @@ class Motor(Device):
                   "argument (NaN).", file=sys.stderr)
             _note_nan(f"{self._name}.setPosition(nan) at {_student_location()}")
             return
-        self._commands[self._index] = value
+        self._target = value
 
     def getTargetPosition(self) -> float:
-        return self._commands[self._index]
+        return self._target
 
     def getMinPosition(self) -> float:
         return self._min
@@ -206,7 +206,7 @@ class Motor(Device):
                   "argument.(NaN)", file=sys.stderr)
             _note_nan(f"{self._name}.setVelocity(nan) at {_student_location()}")
             return
-        target = self._commands[self._index]
+        target = self._target
         if value < 0.0 and not math.isinf(target):
             print("Error: wb_motor_set_velocity() called with negative 'velocity' argument "
                   f"in position control mode ({target:g}).", file=sys.stderr)
@@ -214,10 +214,10 @@ class Motor(Device):
         if abs(value) > self._max_velocity:
             print(f"Warning: {self._name}: The requested velocity {value:g} exceeds "
                   f"'maxVelocity' = {self._max_velocity:g}.", file=sys.stderr)
-        self._commands[_N + self._index] = value
+        self._velocities[self._index] = value
 
     def getVelocity(self) -> float:
-        return self._commands[_N + self._index]
+        return self._velocities[self._index]
 
     def getMaxVelocity(self) -> float:
         return self._max_velocity
@@ -488,10 +488,10 @@ class Robot:
         Robot.created = self
         self._link = link
         self._time = 0.0
-        self._commands = [0.0] * (2 * _N)
+        self._velocities = [0.0] * _N
         self._motors = [
             Motor(name, i, link.min_positions[i], link.max_positions[i],
-                  link.max_velocities[i], self._commands)
+                  link.max_velocities[i], self._velocities)
             for i, name in enumerate(MOTOR_NAMES)
         ]
         self._eyes = [DistanceSensor(name) for name in DISTANCE_SENSOR_NAMES]
@@ -604,13 +604,15 @@ class Robot:
         the duration asked now, at least 0 (``WbController::writeAnswer``).
         """
         link = self._link
-        duration = self._duration(duration)
-        if duration == 0:  # an immediate request in Webots: no time passes
-            return -1 if link.over else 0
+        if type(duration) is not int or not 0 < duration < 2**31:  # not the usual case
+            duration = self._duration(duration)
+            if duration == 0:  # an immediate request in Webots: no time passes
+                return -1 if link.over else 0
         if _robot_notes:
             _send_notes(link)
         # a negative int goes as robot.c sends it: as an unsigned 32-bit number
-        readings = link.step(duration & 0xFFFFFFFF, self._commands)
+        readings = link.step(duration & 0xFFFFFFFF, [m._target for m in self._motors],
+                             self._velocities)
         return self._arrived(readings, duration)
 
     def stepBegin(self, duration: int | None = None) -> int:
@@ -624,7 +626,9 @@ class Robot:
         if _robot_notes:
             _send_notes(link)
         self._pending_ms = duration
-        return 0 if link.send_step(duration & 0xFFFFFFFF, self._commands) else -1
+        sent = link.send_step(duration & 0xFFFFFFFF, [m._target for m in self._motors],
+                              self._velocities)
+        return 0 if sent else -1
 
     def stepEnd(self) -> int:
         """``wb_robot_step_end``: wait for the step begun by :meth:`stepBegin`."""
@@ -637,7 +641,9 @@ class Robot:
         if readings is None:
             return -1
         t, ds_left, ds_right, gx, gy, gz, vx, vy, vz = readings
-        delay = max(0, self._last_step_ms - duration)
+        delay = self._last_step_ms - duration
+        if delay < 0:
+            delay = 0
         now_ms = round(t * 1000.0)
         self._last_step_ms = now_ms - _clock_ms[0]
         self._time = t
