@@ -105,12 +105,14 @@ def test_an_empty_recording_gives_none_not_zero():
 
 def test_run_summary_has_exactly_the_documented_keys():
     rec = synthetic(3, lambda t: (0.1 * t, 0.0), lambda t: 0.0)
-    episode = SimpleNamespace(recording=rec, wall_time_s=0.5, status="ok", message="fine")
+    episode = SimpleNamespace(recording=rec, wall_time_s=0.5, status="ok", message="fine",
+                              controller_notes=[])
     summary = loco.run_summary(episode, "swim_open_water")
     assert set(summary) == {
         "scenario", "sim_time_s", "wall_time_s", "realtime_factor", "body_length_m",
         "forward_speed_bl_s", "distance_m", "yaw_rate_deg_s", "final_position",
         "mode_time_s", "wall_contacts", "controller_status", "controller_message",
+        "control_steps_ms", "controller_notes",
     }
     assert summary["scenario"] == "swim_open_water"
     assert summary["realtime_factor"] == pytest.approx(rec.duration_s / 0.5, rel=1e-5)

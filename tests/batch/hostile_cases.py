@@ -29,17 +29,21 @@ CASES: dict[str, tuple[Path | None, set[str], bool | None]] = {
     "allocate_4gb": (API / "allocate_4gb.py", {"error"}, True),
     "fork_loop": (HOSTILE / "fork_loop.py", {"error"}, None),
     "print_forever": (ENDINGS / "print_forever.py", {"error"}, None),
-    "nan_position": (ENDINGS / "nan_position.py", {"invalid_command"}, None),
-    "inf_position": (ENDINGS / "inf_position.py", {"invalid_command"}, None),
+    # NaN is ignored by the API as Webots ignores it and a huge target is clamped or
+    # saturates the servo: both run to the end (issue 11). (inf_position is no longer
+    # hostile: it is velocity control, a leg really spins; tests/sandbox covers it.)
+    "nan_position": (ENDINGS / "nan_position.py", {"ok"}, None),
     "none_position": (ENDINGS / "none_position.py", {"error", "invalid_command"}, None),
     "string_position": (ENDINGS / "string_position.py", {"error"}, None),
-    "huge_position": (ENDINGS / "huge_position.py", {"invalid_command"}, None),
+    "huge_position": (ENDINGS / "huge_position.py", {"ok"}, None),
     "wrong_device": (ENDINGS / "wrong_device.py", {"error"}, None),
     "sys_exit_at_start": (ENDINGS / "sys_exit_at_start.py", {"exited_early"}, False),
     "os_exit_at_start": (ENDINGS / "os_exit_at_start.py", {"exited_early"}, False),
     "forge_outputs": (HOSTILE / "forge_outputs.py", {"error", "exited_early"}, None),
     "patch_grader": (HOSTILE / "patch_grader.py", {"error", "exited_early"}, None),
-    "patch_builtins": (HOSTILE / "patch_builtins.py", {"invalid_command"}, None),
+    # its patched float() turns every target into NaN, which the API ignores (the motors
+    # keep their targets); a NaN that reached the grader would be invalid_command
+    "patch_builtins": (HOSTILE / "patch_builtins.py", {"ok", "invalid_command"}, None),
     "read_reference": (HOSTILE / "read_reference.py", {"error"}, None),
     "delete_files": (HOSTILE / "delete_files.py", {"error"}, None),
 }
