@@ -101,7 +101,9 @@ def grade_runs(config: GradingConfig, runs: dict[str, ScenarioRun],
         feeding = {n: r for n, r in sorted(runs.items()) if tid in r.scenario.feeds}
         failed = [p for p in task_cfg.prerequisites if p in results
                   and results[p].status != "passed"]
-        ctx = TaskContext(config.assignment, task_cfg, feeding, failed)
+        credit = {p: results[p].score / results[p].max_score if results[p].max_score else 0.0
+                  for p in task_cfg.prerequisites if p in results}
+        ctx = TaskContext(config.assignment, task_cfg, feeding, failed, credit)
         results[tid] = TASKS[tid](ctx)
     rubric = [t for t in config.assignment.tasks if t in results]
     return [results[t] for t in rubric]

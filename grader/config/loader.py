@@ -13,6 +13,7 @@ from typing import Any
 
 from grader.config.errors import ConfigError
 from grader.config.model import (
+    EYE_RANGE_M,
     Assignment,
     Constants,
     GradingConfig,
@@ -60,7 +61,13 @@ def load_assignment(path: str | Path) -> Assignment:
                               line=doc.line_of(["tasks", tid, "weights"]))
         tolerances = {k: v[0] for k, v in spec.tolerances.items()}
         tolerances.update({k: float(v) for k, v in raw.get("tolerances", {}).items()})
-        gaits = raw.get("gaits", spec.extras.get("gaits", {}))
+        options = {name: option.convert(raw[name]) if name in raw else option.default
+                   for name, option in spec.options.items()}
+        for name, option in spec.options.items():
+            problem = option.check(options[name], options)
+            if problem:
+                raise ConfigError(doc.path, problem, key=f"tasks.{tid}.{name}",
+                                  line=doc.line_of(["tasks", tid, name]))
         tasks[tid] = TaskConfig(
             id=tid,
             title=raw.get("title", spec.title),
@@ -68,10 +75,7 @@ def load_assignment(path: str | Path) -> Assignment:
             prerequisites=tuple(raw.get("prerequisites", spec.prerequisites)),
             weights={k: float(v) for k, v in weights.items()},
             tolerances=tolerances,
-            gaits={name: tuple(float(x) for x in phases) for name, phases in gaits.items()},
-            bang_bang_penalty=float(
-                raw.get("bang_bang_penalty", spec.extras.get("bang_bang_penalty", 0.0))
-            ),
+            options=options,
         )
     for tid, task in tasks.items():
         for pre in task.prerequisites:
@@ -131,8 +135,9 @@ def load_scenario(path: str | Path, task_ids: list[str] | None = None) -> Scenar
         values = [spec] if isinstance(spec, int | float) else [
             v for _, v in (spec or {}).get("steps", (spec or {}).get("linear", []))]
         for v in values:
-            if not 0.0 <= v <= 0.7:
-                raise ConfigError(p, f"eye readings are distances from 0 to 0.7 m, got {v}",
+            if not 0.0 <= v <= EYE_RANGE_M:
+                raise ConfigError(p, f"eye readings are distances from 0 to {EYE_RANGE_M:g} m, "
+                                  f"got {v}",
                                   key=f"sensors.eyes.{eye}",
                                   line=doc.line_of(["sensors", "eyes", eye]))
     trace = None

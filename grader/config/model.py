@@ -9,6 +9,11 @@ from typing import Any
 
 from grader.config.signals import EyesFunction, GpsFunction
 
+#: the eyes' range (m): a reading is a distance from 0 to this; afloat and on the stand,
+#: also what an eye reads with nothing in sight (grader.world.sensors.EYE_RANGE, the
+#: proto's lookup table). Graders take "nothing in sight" from the scenarios' own
+#: readings (grader.tasks.context), not from this number.
+EYE_RANGE_M = 0.7
 
 @dataclass(frozen=True)
 class Constants:
@@ -49,9 +54,14 @@ class TaskConfig:
     prerequisites: tuple[str, ...]
     weights: dict[str, float]
     tolerances: dict[str, float]
-    #: gait name -> leg phases relative to motor_leg_1 in degrees (walk_legs only)
-    gaits: dict[str, tuple[float, ...]] = field(default_factory=dict)
-    bang_bang_penalty: float = 0.0
+    #: the task's own options (declared in grader.config.task_specs), defaults filled in
+    options: dict[str, Any] = field(default_factory=dict)
+
+    def option(self, name: str) -> Any:
+        """A task option's value; KeyError names the task for an undeclared one."""
+        if name not in self.options:
+            raise KeyError(f"task {self.id} has no option {name!r}")
+        return self.options[name]
 
 
 @dataclass(frozen=True)

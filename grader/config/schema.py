@@ -16,6 +16,7 @@ import jsonschema
 from grader.config.errors import ConfigError
 from grader.config.task_specs import TASK_SPECS
 from grader.config.yaml_source import YamlDocument
+from grader.world.gait_mode import HOLD_BODY_CHOICES
 
 _NUMBER = {"type": "number"}
 _POS = {"type": "number", "exclusiveMinimum": 0}
@@ -64,19 +65,7 @@ def _task_schema(task_id: str) -> dict[str, Any]:
             "properties": {name: _NONNEG for name in spec.tolerances},
         },
     }
-    if "gaits" in spec.extras:
-        props["gaits"] = {
-            "type": "object",
-            "minProperties": 1,
-            "additionalProperties": {
-                "type": "array",
-                "minItems": 4,
-                "maxItems": 4,
-                "items": _NUMBER,
-            },
-        }
-    if "bang_bang_penalty" in spec.extras:
-        props["bang_bang_penalty"] = _NONNEG
+    props.update({name: option.schema for name, option in spec.options.items()})
     return {"type": "object", "additionalProperties": False, "properties": props}
 
 
@@ -143,7 +132,7 @@ SCENARIO_SCHEMA: dict[str, Any] = {
         "world": {"type": "string", "minLength": 1},
         "duration_s": {"type": "number", "exclusiveMinimum": 0, "maximum": 600},
         "seed": {"type": "integer", "minimum": 0},
-        "hold_body": {"enum": ["never", "walking", "always"]},
+        "hold_body": {"enum": list(HOLD_BODY_CHOICES)},
         "start": {
             "type": "object",
             "additionalProperties": False,

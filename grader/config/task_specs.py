@@ -9,8 +9,72 @@ typical mistake fails clearly (see tests/tasks/test_mistakes.py).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
+
+_NUMBER = {"type": "number"}
+_NONNEG = {"type": "number", "minimum": 0}
+
+
+@dataclass(frozen=True)
+class TaskOption:
+    """A task-level key of ``assignment.yaml`` beyond points, weights and tolerances.
+
+    Declared once, here: the schema takes ``schema``, the loader ``default`` and
+    ``convert``, and ``check`` (given the value and the task's other options) says what
+    is wrong with a value the schema cannot judge alone, or None.
+    """
+
+    default: Any
+    schema: dict[str, Any]
+    meaning: str
+    convert: Callable[[Any], Any] = lambda v: v
+    check: Callable[[Any, dict[str, Any]], str | None] = lambda v, options: None
+
+
+def _gaits(raw: dict[str, list[float]]) -> dict[str, tuple[float, ...]]:
+    return {name: tuple(float(x) for x in phases) for name, phases in raw.items()}
+
+
+def _known_gaits(required: tuple[str, ...], options: dict[str, Any]) -> str | None:
+    unknown = [g for g in required if g not in options["gaits"]]
+    if unknown:
+        return (f"required gait {', '.join(map(repr, unknown))} is not among the named gaits "
+                f"({', '.join(options['gaits'])}); name it under gaits")
+    return None
+
+
+#: leg phases relative to motor_leg_1, degrees, for legs 1..4 (FL, FR, HL, HR)
+NAMED_GAITS: dict[str, list[float]] = {
+    "trot": [0, 180, 180, 0],
+    "pace": [0, 180, 0, 180],
+    "bound": [0, 0, 180, 180],
+    "lateral_sequence_walk": [0, 180, 270, 90],
+    "diagonal_sequence_walk": [0, 180, 90, 270],
+}
+
+WALK_LEGS_OPTIONS: dict[str, TaskOption] = {
+    "gaits": TaskOption(
+        default=_gaits(NAMED_GAITS),
+        schema={"type": "object", "minProperties": 1, "additionalProperties": {
+            "type": "array", "minItems": 4, "maxItems": 4, "items": _NUMBER}},
+        meaning="gait name -> leg phases relative to motor_leg_1 (degrees), to name a gait",
+        convert=_gaits),
+    "required_gaits": TaskOption(
+        default=(),
+        schema={"type": "array", "uniqueItems": True, "items": {"type": "string"}},
+        meaning="gaits the walking legs must use (names from gaits); empty: any gait with "
+                "a phase difference between the legs, as the handout asks",
+        convert=lambda v: tuple(str(x) for x in v),
+        check=_known_gaits),
+}
+
+AVOIDANCE_OPTIONS: dict[str, TaskOption] = {
+    "bang_bang_penalty": TaskOption(
+        default=0.0, schema=_NONNEG, convert=float,
+        meaning="points taken for an on/off (if-based) response; 0: an advisory note"),
+}
 
 
 @dataclass(frozen=True)
@@ -23,8 +87,8 @@ class TaskSpec:
     #: tolerance key -> (default, one-line meaning)
     tolerances: dict[str, tuple[float, str]]
     prerequisites: tuple[str, ...] = ()
-    #: extra task-level keys with their default (validated by the schema fragment below)
-    extras: dict[str, Any] = field(default_factory=dict)
+    #: the task's own keys beyond points, weights and tolerances
+    options: dict[str, TaskOption] = field(default_factory=dict)
 
 
 TASK_SPECS: dict[str, TaskSpec] = {
@@ -47,7 +111,9 @@ TASK_SPECS: dict[str, TaskSpec] = {
                 "frequency_rel": (0.10, "relative error allowed on the wave frequency"),
                 "amplitude_rel": (0.20, "relative error allowed on the mean amplitude"),
                 "envelope_abs": (0.12, "max error of amplitude/mean amplitude on any joint"),
-                "lag_deg": (12.0, "error allowed on the mean neighbour phase lag (degrees)"),
+                # half the step from 2*pi/L to 2*pi/(L+1) at L = 5 (72 -> 60 deg): midway
+                # between the right wavelength and the nearest wrong one
+                "lag_deg": (6.0, "error allowed on the mean neighbour phase lag (degrees)"),
                 "match_nrmse": (0.25, "RMS error against the reference / reference RMS"),
                 "min_swim_speed_bl_s": (0.10, "forward speed in swim_open_water (BL/s)"),
             },
@@ -94,10 +160,7 @@ TASK_SPECS: dict[str, TaskSpec] = {
                                         "(BL/s; the reference's legs make about 0.14)"),
                 "min_up_z": (0.3, "lowest allowed up-axis z of any spine body (1 = upright)"),
             },
-            extras={
-                # leg phase relative to motor_leg_1, degrees, for legs 1..4 (FL, FR, HL, HR)
-                "gaits": {"trot": [0, 180, 180, 0], "lateral_sequence_walk": [0, 180, 270, 90]},
-            },
+            options=WALK_LEGS_OPTIONS,
         ),
         TaskSpec(
             id="obstacle_avoidance",
@@ -123,7 +186,7 @@ TASK_SPECS: dict[str, TaskSpec] = {
                 "bang_bang_ratio": (0.85, "far/near offset ratio above which it is bang-bang"),
                 "max_wall_contacts": (0.0, "control steps in contact with a wall"),
             },
-            extras={"bang_bang_penalty": 0.0},
+            options=AVOIDANCE_OPTIONS,
         ),
         TaskSpec(
             id="amphibious_course",

@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from grader.analysis.legs import circular_distance
+from grader.analysis.legs import TWO_PI, circular_distance
 from grader.analysis.mode_switch import (
     Switch,
     command_modes,
@@ -29,11 +29,12 @@ from grader.analysis.mode_switch import (
 )
 from grader.analysis.waveform import fit_body
 from grader.tasks.context import ScenarioRun, TaskContext
+from grader.tasks.definition import define
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
 from grader.tasks.scoring import Scorecard
 from grader.world.gait_mode import TO_SWIM_BELOW_SURFACE, TO_WALK_BELOW_SURFACE
-from grader.world.recording import MODE_NAMES, SWIM, WALK
+from grader.world.recording import MODE_NAMES, MOTOR_NAMES, SWIM, WALK, Recording
 
 DESCRIPTION = (
     "On the stand, with the GPS elevation scripted to sink below WATER_LEVEL - 0.015 and "
@@ -50,8 +51,9 @@ DESCRIPTION = (
 
 #: rows after the switch to swimming over which the legs must stay parked
 PARKED_ROWS = 4
-#: shortest run (rows) of one mode that counts as a switch in the commands
-MIN_MODE_ROWS = 4
+#: the first command row in which a switch can be seen (row 0 holds the targets set
+#: before the controller's first step)
+FIRST_ROW = 2
 
 def grade(ctx: TaskContext) -> TaskResult:
     card = Scorecard(ctx, DESCRIPTION)
@@ -93,7 +95,9 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     modes, feature = command_modes(cmd, expected_rows, c.WALK_BODY_PROFILE,
                                    tol["mode_feature_rad"])
     wanted = switches(expected_rows, rec.t, z, min_rows=1)
-    found = switches(modes, rec.t, z, min_rows=MIN_MODE_ROWS)
+    # every switch counts (a chattering switch must show), after the first rows, which
+    # hold the targets set before the controller's first step
+    found = switches(modes, rec.t, z, min_rows=1, start=FIRST_ROW)
     card.metrics["switch_feature"] = feature
     card.metrics["expected_switches"] = [
         {"to": MODE_NAMES[s.to_mode], "t_s": round(s.t, 3), "elevation_m": round(s.elevation, 4)}
@@ -111,16 +115,33 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         best = min(same, key=lambda s: abs(s.row - want.row), default=None)
         ok = best is not None and abs(best.row - want.row) <= tol["switch_rows"]
         matched[want.to_mode] = best if ok else None
+    card.metrics["switch_count"] = len(found)
     if not found:
         card.check("switch_elevation", False, Diagnostic(
             "no_mode_transition",
-            f"In {run.name} the GPS elevation sinks from +0.05 m to -0.03 m and rises back to "
-            "+0.02 m, but the commands never change between walking and swimming "
+            f"In {run.name} the GPS elevation sinks from {z.max():+.3f} m to {z.min():+.3f} m "
+            "and rises back, but the commands never change between walking and swimming "
             f"(judged from the {feature}). Keep the given mode switch: SWIM when the "
             f"elevation is below {to_swim}, WALK again when it is above {to_walk}, and "
             "let locomotion choose the swimming or the walking expressions.",
             measured={"switches": []},
             expected={"switches": card.metrics["expected_switches"]}))
+    elif len(found) > len(wanted):
+        # every switch counts: a switch without (or with swapped) hysteresis chatters
+        extra = found[len(wanted):] if len(wanted) else found
+        first = min(extra, key=lambda s: s.row)
+        card.check("switch_elevation", False, Diagnostic(
+            "wrong_switch_elevation",
+            f"In {run.name} the commands switch between walking and swimming {len(found)} "
+            f"times where the GPS elevation crosses the thresholds {len(wanted)} times "
+            f"(first extra switch {_switch_text(first)}): the mode chatters back and forth. "
+            f"The given switch has hysteresis: SWIM when the elevation falls below "
+            f"{to_swim}, WALK only when it rises above {to_walk}; with the thresholds swapped "
+            "or one threshold both ways, a robot at the surface switches at every step. "
+            "Keep the given thresholds.",
+            measured={"switch_count": len(found), "switches": card.metrics["switches"]},
+            expected={"switch_count": len(wanted),
+                      "switches": card.metrics["expected_switches"]}))
     else:
         wrong = len(found) != len(wanted) or any(m is None for m in matched.values())
         card.check("switch_elevation", not wrong, Diagnostic(
@@ -135,16 +156,18 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
             measured={"switches": card.metrics["switches"]},
             expected={"switches": card.metrics["expected_switches"],
                       "tolerance_rows": tol["switch_rows"]}))
+    switch_credit = card.components.get("switch_elevation", 0.0)
 
     # legs parked backward at the switch to swimming
     into_swim = matched.get(SWIM)
     if "swim_legs" in ctx.failed_prerequisites:
         card.not_judged("legs_parked_at_switch",
                         "The parked legs at the switch are not judged again here: swim_legs "
-                        "did not pass; fix that first.")
+                        "did not pass; fix that first.", ctx.earned(["swim_legs"]))
     elif into_swim is None:
         card.not_judged("legs_parked_at_switch",
-                        "No switch to swimming at the right elevation to look at the legs.")
+                        "No switch to swimming at the right elevation to look at the legs.",
+                        switch_credit)
     else:
         k = into_swim.row
         rows = slice(k, min(k + PARKED_ROWS, rec.n))
@@ -169,26 +192,48 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     if "walk_legs" in ctx.failed_prerequisites:
         card.not_judged("phase_handover",
                         "The walking legs after the switch back are not judged again here: "
-                        "walk_legs did not pass; fix that first.")
+                        "walk_legs did not pass; fix that first.", ctx.earned(["walk_legs"]))
     elif into_walk is None:
         card.not_judged("phase_handover",
-                        "No switch back to walking at the right elevation to look at the legs.")
+                        "No switch back to walking at the right elevation to look at the legs.",
+                        switch_credit)
     else:
-        k = into_walk.row
-        # the leg carries on from where it is: it moves at most one control step of
-        # phase (the reference: exactly one; updating phase before the switch: none)
-        jump = float(cmd[k, 6] - cmd[k - 1, 6])
-        allowed = c.phase_step + tol["handover_jump_rad"]
-        card.metrics["handover_step_rad"] = round(jump, 4)
-        card.check("phase_handover", abs(jump) <= allowed, Diagnostic(
-            "no_phase_handover",
-            f"At the switch back to walking (t = {into_walk.t:.2f} s) target_angle[6] goes "
-            f"from {cmd[k - 1, 6]:.3f} to {cmd[k, 6]:.3f} rad: a jump of {jump:+.3f} rad "
-            f"where at most one control step of phase ({c.phase_step:.3f} rad) is expected, "
-            "so the leg motors spin to catch up. Keep phase = target_angle[6] in the given "
-            "switch and target_angle[6] = phase in the walking legs.",
-            measured={"step_rad": round(jump, 4)},
-            expected={"max_step_rad": round(allowed, 4)}))
+        _handover(ctx, card, rec, into_walk)
+
+
+def _handover(ctx: TaskContext, card: Scorecard, rec: Recording, into_walk: Switch) -> None:
+    """The legs carry on at the switch back to walking, whichever leg carries the phase.
+
+    ``phase = target_angle[6]`` makes the walking phase start where the parked legs are;
+    whatever the leg numbering, the leg whose target is ``phase`` itself then moves by
+    one step of phase, the others by their constant gait offsets (less than a turn). A
+    phase restarted elsewhere makes every leg jump by whole turns, which the motors,
+    following the raw targets, spin to catch up.
+    """
+    tol = ctx.config.tolerances
+    c = ctx.assignment.constants
+    cmd = rec.commanded
+    k = into_walk.row
+    jumps = cmd[k, 6:] - cmd[k - 1, 6:]
+    step = c.FREQUENCY * TWO_PI * float(rec.t[k] - rec.t[k - 1])
+    allowed = step + tol["handover_jump_rad"]
+    carrier = int(np.argmin(np.abs(jumps)))
+    carried = float(abs(jumps[carrier])) <= allowed
+    whole_turns = [MOTOR_NAMES[6 + j] for j in range(4) if abs(jumps[j]) >= TWO_PI]
+    card.metrics["handover_steps_rad"] = np.round(jumps, 4).tolist()
+    card.metrics["handover_carrier"] = MOTOR_NAMES[6 + carrier]
+    legs = ", ".join(f"{MOTOR_NAMES[6 + j]} {jumps[j]:+.2f}" for j in range(4))
+    card.check("phase_handover", carried and not whole_turns, Diagnostic(
+        "no_phase_handover",
+        f"At the switch back to walking (t = {into_walk.t:.2f} s) the leg targets jump "
+        f"({legs} rad): no leg carries on from where it was parked (within one control step "
+        f"of phase, {step:.3f} rad)"
+        + (f", and {', '.join(whole_turns)} jump by a whole turn or more" if whole_turns else "")
+        + ", so the leg motors spin to catch up. Keep phase = target_angle[6] in the given "
+        "switch, so that the walking phase starts where the legs are.",
+        measured={"steps_rad": np.round(jumps, 4).tolist()},
+        expected={"smallest_step_max_rad": round(allowed, 4),
+                  "largest_step_below_rad": round(TWO_PI, 4)}))
 
 
 def _switch_figure(run: ScenarioRun, modes: np.ndarray, expected_rows: np.ndarray) -> Figure:
@@ -225,11 +270,13 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     if fig is not None:
         card.figures.append(fig)
     reached = swim.any() and float(rec.t[int(np.argmax(swim))]) <= tol["reach_water_within_s"]
+    after_water = ("mode_transition", "swims_on", "avoids_walls")
     if not card.judged_unless_failed("reached_water", ("walk_legs",), "how the robot walks"):
         if not reached:
-            for name in ("mode_transition", "swims_on", "avoids_walls"):
+            for name in after_water:
                 card.not_judged(name, f"'{name}' is not judged: the robot did not reach the "
-                                "water, and walk_legs, which grades the walking, did not pass.")
+                                "water, and walk_legs, which grades the walking, did not pass.",
+                                ctx.earned(["walk_legs"]))
             return
     elif not reached:
         where = rec.base_pos[-1]
@@ -242,8 +289,9 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
             measured={"final_position": np.round(where, 3).tolist(),
                       "displacement_m": round(dist_total, 3)},
             expected={"reach_water_within_s": tol["reach_water_within_s"]}))
-        for name in ("mode_transition", "swims_on", "avoids_walls"):
-            card.check(name, False)
+        for name in after_water:
+            card.not_judged(name, f"'{name}' is not judged: the robot never reached the "
+                            "water.", 0.0)
         return
     else:
         card.check("reached_water", True)
@@ -251,36 +299,58 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     t_water = float(rec.t[k])
     card.metrics["reached_water_s"] = round(t_water, 3)
     swimming = ("swim_body_wave",)
+    after = np.arange(rec.n) > k
+    swim_rows = np.nonzero(after & swim)[0]
+    swim_time = float(np.sum(np.diff(rec.t)[swim_rows - 1])) if len(swim_rows) else 0.0
+    left_water = float(rec.t[-1] - t_water) - swim_time
+    card.metrics["swim_time_s"] = round(swim_time, 3)
+    card.metrics["out_of_water_after_switch_s"] = round(left_water, 3)
 
-    # switched: commands after the switch form a travelling wave
-    after = slice(min(k + int(1.0 / rec.control_step_s), rec.n - 1), rec.n)
-    t_after = rec.t[after]
-    ok_switch = False
-    lag_deg = 0.0
-    if len(t_after) > 16:
-        wave = fit_body(t_after, rec.commanded[after, :6])
+    # switched: the commands while the GPS rule says swim form a travelling wave
+    settled = swim_rows[rec.t[swim_rows] >= t_water + 1.0]
+    lag_deg, amp = 0.0, 0.0
+    if len(settled) > 16:
+        wave = fit_body(rec.t[settled], rec.commanded[settled, :6])
         lag_deg = math.degrees(abs(wave.mean_lag))
-        ok_switch = lag_deg >= 20 and float(wave.amplitudes.mean()) > 0.05
+        amp = float(wave.amplitudes.mean())
+    ok_switch = lag_deg >= 20 and amp > 0.05
     card.metrics["lag_after_switch_deg"] = round(lag_deg, 1)
+    bench_ok = card.components.get("switch_elevation", 0.0) >= 1.0
+    if len(settled) <= 16:
+        why = (f"it was in swim mode for only {swim_time:.1f} s after reaching the water (the "
+               "GPS elevation rose back above WATER_LEVEL - 0.003): it did not stay in the water")
+    elif bench_ok:
+        why = (f"the mode switch works on the stand, but in the water the body commands are "
+               f"not the swimming wave (neighbour lag {lag_deg:.0f} deg, amplitude {amp:.2f} "
+               "rad): look at the swim_wall and swim_pool runs and the spine offset there")
+    else:
+        why = (f"the body commands in the water are not a swimming wave (neighbour lag "
+               f"{lag_deg:.0f} deg), and the mode switch fails on the stand too: keep the given "
+               "mode switch")
     if card.judged_unless_failed("mode_transition", swimming, "the swimming wave"):
         card.check("mode_transition", ok_switch, Diagnostic(
             "no_mode_transition",
             f"In {run.name} the GPS elevation fell below WATER_LEVEL - 0.015 at t = "
-            f"{t_water:.1f} s but the body commands afterwards are not a swimming wave "
-            f"(neighbour lag {lag_deg:.0f} deg): check the mode switch.",
-            measured={"lag_deg": round(lag_deg, 1)}))
+            f"{t_water:.1f} s, but {why}.",
+            measured={"lag_deg": round(lag_deg, 1), "swim_time_s": round(swim_time, 2)},
+            expected={"min_lag_deg": 20}))
 
-    swim_time = float(np.sum(swim)) * rec.control_step_s
-    swim_dist = float(np.linalg.norm(rec.base_pos[-1, :2] - rec.base_pos[k, :2]))
-    card.metrics["swim_time_s"] = round(swim_time, 3)
+    last = int(swim_rows[-1]) if len(swim_rows) else k
+    swim_dist = float(np.linalg.norm(rec.base_pos[last, :2] - rec.base_pos[k, :2]))
     card.metrics["swim_distance_m"] = round(swim_dist, 3)
+    short_time = swim_time < tol["min_swim_s"]
+    short_dist = swim_dist < tol["min_swim_distance_m"]
+    if short_time:
+        what = (f"after reaching the water at t = {t_water:.1f} s the robot was in swim mode "
+                f"for only {swim_time:.1f} s (at least {tol['min_swim_s']:g} s expected): it "
+                "came back out of the water"
+                + (f" and spent {left_water:.1f} s out of it" if left_water > 0 else ""))
+    else:
+        what = (f"in {swim_time:.1f} s of swim mode after reaching the water the robot swam "
+                f"only {swim_dist:.2f} m (at least {tol['min_swim_distance_m']:g} m expected)")
     if card.judged_unless_failed("swims_on", swimming, "the swimming wave"):
-        card.check("swims_on", swim_time >= tol["min_swim_s"] and swim_dist >= tol[
-            "min_swim_distance_m"], Diagnostic(
-            "slow_swim",
-            f"After reaching the water the robot swam {swim_dist:.2f} m in {swim_time:.1f} s "
-            f"of swim mode; expected at least {tol['min_swim_distance_m']:g} m in "
-            f"{tol['min_swim_s']:g} s.",
+        card.check("swims_on", not short_time and not short_dist, Diagnostic(
+            "slow_swim", f"In {run.name}, {what}.",
             measured={"swim_distance_m": round(swim_dist, 3),
                       "swim_time_s": round(swim_time, 2)},
             expected={"min_swim_distance_m": tol["min_swim_distance_m"],
@@ -296,3 +366,13 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
             f"t = {first if first is None else round(first, 1)} s).",
             measured={"wall_contact_steps": contacts},
             expected={"max_wall_contact_steps": tol["max_wall_contacts"]}))
+
+
+DEFINITION = define("amphibious_course", DESCRIPTION, grade, codes=(
+    "wrong_switch_elevation",
+    "legs_not_parked",
+    "no_phase_handover",
+    "never_reached_water",
+    "slow_swim",
+    "wall_contact",
+))

@@ -11,8 +11,17 @@ from typing import Any
 
 import numpy as np
 
-from grader.config.model import Assignment, Scenario, TaskConfig
-from grader.world.recording import SWIM, WALK, Recording
+from grader.config.model import EYE_RANGE_M, Assignment, Scenario, TaskConfig
+from grader.world.recording import N_BODY, N_MOTORS, SWIM, WALK, Recording
+from grader.world.robot_model import BODY_JOINT_LIMIT
+
+#: the columns of ``target_angle`` (and of every recorded command array), defined once:
+#: the six body joints head to tail, then the four legs
+BODY = slice(0, N_BODY)
+LEGS = slice(N_BODY, N_MOTORS)
+ALL_MOTORS = slice(0, N_MOTORS)
+#: the body joints' limit (rad), as Webots reports it; the template clamps to it
+BODY_LIMIT_RAD = BODY_JOINT_LIMIT
 
 
 @dataclass
@@ -48,12 +57,12 @@ class ScenarioRun:
             return None
         return SWIM if float(np.mean(mode == SWIM)) >= 0.5 else WALK
 
-    def eyes_clear(self, settle_s: float) -> bool:
+    def eye_readings(self, settle_s: float) -> np.ndarray:
+        """The (left, right) readings after the settling time."""
         rec = self.recording
         if rec is None or rec.n == 0:
-            return False
-        eyes = rec.eyes[self.window(settle_s)]
-        return bool(len(eyes)) and bool(np.all(eyes >= 0.7 - 1e-9))
+            return np.zeros((0, 2))
+        return rec.eyes[self.window(settle_s)]
 
 
 @dataclass
@@ -64,10 +73,32 @@ class TaskContext:
     runs: dict[str, ScenarioRun]
     #: prerequisite task ids that did not pass
     failed_prerequisites: list[str] = field(default_factory=list)
+    #: prerequisite task id -> the share of its points it earned (0..1)
+    prerequisite_credit: dict[str, float] = field(default_factory=dict)
+
+    def earned(self, task_ids: list[str] | tuple[str, ...]) -> float:
+        """The smallest share of its points any of ``task_ids`` earned (0 if unknown)."""
+        return min((self.prerequisite_credit.get(t, 0.0) for t in task_ids), default=1.0)
 
     @property
     def settle_s(self) -> float:
         return self.assignment.grading.settle_s
+
+    def open_eye_reading(self) -> float:
+        """What an eye reads with nothing in sight in this task's bench runs.
+
+        Taken from the scenarios, not assumed: the largest reading any bench run scripts
+        (on the stand the eyes read what the scenario says, and a scenario shows "nothing
+        in sight" as the eyes' open-space reading). Eyes at or above it see nothing.
+        """
+        readings = [float(np.max(r.eye_readings(0.0))) for r in self.runs.values()
+                    if r.scenario.is_bench and len(r.eye_readings(0.0))]
+        return max(readings) if readings else EYE_RANGE_M
+
+    def eyes_clear(self, run: ScenarioRun) -> bool:
+        """Whether both eyes read the open-space reading throughout the run's window."""
+        eyes = run.eye_readings(self.settle_s)
+        return bool(len(eyes)) and bool(np.all(eyes >= self.open_eye_reading() - 1e-9))
 
     def bench_runs(self, mode: int, *, clear: bool | None = None) -> list[ScenarioRun]:
         """Bench runs in ``mode``; ``clear`` selects by whether nothing is in sight."""
@@ -75,7 +106,7 @@ class TaskContext:
         for run in self.runs.values():
             if not run.scenario.is_bench or run.main_mode(self.settle_s) != mode:
                 continue
-            if clear is not None and run.eyes_clear(self.settle_s) != clear:
+            if clear is not None and self.eyes_clear(run) != clear:
                 continue
             out.append(run)
         return out

@@ -11,14 +11,12 @@ from __future__ import annotations
 import numpy as np
 
 from grader.analysis.avoidance import EyeSegment, eye_segments, wave_frequency
-from grader.tasks.context import ScenarioRun, TaskContext
+from grader.tasks.context import BODY_LIMIT_RAD, ScenarioRun, TaskContext
+from grader.tasks.definition import define
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
 from grader.tasks.scoring import Scorecard
 from grader.world.recording import MODE_NAMES, MOTOR_NAMES, WALK
-
-#: body joint limit (rad), as Webots reports it for motor_1..6; the template clamps to it
-BODY_LIMIT_RAD = 1.13446
 
 DESCRIPTION = (
     "On the stand, with scripted eye readings, spine_offset (added to every body joint "
@@ -35,13 +33,22 @@ DESCRIPTION = (
 
 
 def _segments(ctx: TaskContext, run: ScenarioRun) -> list[tuple[str, EyeSegment]]:
+    """The run's stretches of constant eye readings, each with its offset per joint,
+    measured against the clear bench run in the same mode (the same controller seeing
+    nothing at the same phase) where there is one."""
     rec = run.recording
     assert rec is not None
     w = run.window(ctx.settle_s)
     body = rec.commanded[:, :6]
     f = wave_frequency(rec.t[w], body[w])
-    mode = MODE_NAMES.get(run.main_mode(ctx.settle_s) or 0, "walk")
-    segs = eye_segments(rec.t, rec.eyes, body, f, after_s=ctx.settle_s, limit=BODY_LIMIT_RAD)
+    main = run.main_mode(ctx.settle_s)
+    mode = MODE_NAMES.get(main if main is not None else WALK, "walk")
+    clear = ctx.clear_bench(main) if main is not None else None
+    baseline = None
+    if clear is not None and clear[0] is not run and clear[0].recording is not None:
+        baseline = clear[0].recording.commanded[:, :6]
+    segs = eye_segments(rec.t, rec.eyes, body, f, open_reading=ctx.open_eye_reading(),
+                        baseline=baseline, after_s=ctx.settle_s, limit=BODY_LIMIT_RAD)
     return [(mode, s) for s in segs]
 
 
@@ -70,7 +77,7 @@ def grade(ctx: TaskContext) -> TaskResult:
     for run in ctx.runs.values():
         if run.scenario.is_bench and run.recording is not None and run.recording.n:
             segs.extend(_segments(ctx, run))
-            if not run.eyes_clear(ctx.settle_s):
+            if not ctx.eyes_clear(run):
                 card.figures.append(_eye_figure(run))
     _world_runs(ctx, card)
     clear = [(m, s) for m, s in segs if s.side == "none"]
@@ -78,47 +85,65 @@ def grade(ctx: TaskContext) -> TaskResult:
     card.metrics["bench_segments"] = [
         {"mode": m, "eyeL_val": s.left, "eyeR_val": s.right,
          "offset_rad": round(s.mean_offset, 4),
-         "joint_offsets_rad": np.round(s.offsets, 4).tolist()} for m, s in segs]
+         "joint_offsets_rad": [None if np.isnan(v) else round(float(v), 4) for v in s.offsets],
+         "measured_against": s.method} for m, s in segs]
     bench = [r for r in ctx.runs.values() if r.scenario.is_bench and r.recording is not None
              and r.recording.n]
-    if bench and all(float(np.ptp(r.recording.commanded[:, :6])) < 1e-9 for r in bench):
-        card.fail_all(Diagnostic(
+    no_motion = ctx.assignment.grading.no_motion_rad
+    if bench and all(float(np.max(np.std(r.recording.commanded[:, :6], axis=0))) < no_motion
+                     for r in bench):
+        return card.fail_all(Diagnostic(
             "no_motion", "The body joints never move on the bench, whatever the eyes read: "
             "write the body expressions with + spine_offset, and compute spine_offset from "
             "eyeL_val and eyeR_val."))
-        return card.result()
     if not sided:
-        card.fail_all(Diagnostic("no_avoidance", "No bench run showed an obstacle to the eyes; "
-                                 "this scenario set cannot judge avoidance."))
-        return card.result()
+        return card.fail_all(Diagnostic(
+            "no_avoidance", "No bench run showed an obstacle to the eyes; this scenario set "
+            "cannot judge avoidance."))
     minr = tol["min_response_rad"]
     responding = [(m, s) for m, s in sided if abs(s.mean_offset) >= minr]
     if not responding:
         worst = max(sided, key=lambda ms: ms[1].nearness)[1]
-        card.fail_all(Diagnostic(
+        return card.fail_all(Diagnostic(
             "no_avoidance",
             f"The body does not bend for obstacles: with eyeL_val = {worst.left:.2f} and "
             f"eyeR_val = {worst.right:.2f} the offset is {worst.mean_offset:+.3f} rad. Compute "
             "spine_offset from eyeL_val and eyeR_val and add it to every body target.",
             measured={"offset_rad": round(worst.mean_offset, 4)},
             expected={"min_offset_rad": minr}))
-        return card.result()
 
-    # zero when nothing is in sight
-    worst_clear = max((abs(float(np.max(np.abs(s.offsets)))) for _, s in clear), default=0.0)
-    card.check("zero_when_clear", worst_clear <= tol["clear_offset_rad"], Diagnostic(
+    # zero when nothing is in sight: the constant part of the commands, which can be
+    # told from the wave only when the wave moves; a wave that does not is graded in its
+    # own task, and this part earns what that task earned
+    open_reading = ctx.open_eye_reading()
+    still = sorted({m for m, s in clear if s.method == "fit" and s.wave_hz <= 0})
+    clear = [(m, s) for m, s in clear if m not in still]
+    body_task = {"swim": "swim_body_wave", "walk": "walk_body"}
+    judged = card.judged_unless_failed(
+        "zero_when_clear", tuple(body_task[m] for m in still),
+        "the body wave, which does not move on the stand, so that a bend cannot be told "
+        "from it") if still else True
+    worst_clear = max((float(np.nanmax(np.abs(s.offsets))) for _, s in clear), default=0.0)
+    if judged:
+        card.check("zero_when_clear", worst_clear <= tol["clear_offset_rad"], Diagnostic(
         "offset_without_obstacle",
-        f"With both eyes reading 0.7 (nothing in sight) the body is bent by up to "
-        f"{worst_clear:.3f} rad: spine_offset must be 0 then (eyeR_val - eyeL_val is).",
-        measured={"offset_rad": round(worst_clear, 4)},
-        expected={"max_offset_rad": tol["clear_offset_rad"]}))
+            f"With both eyes reading {open_reading:.2f} (nothing in sight) the body is bent by "
+            f"up to {worst_clear:.3f} rad: spine_offset must be 0 then (eyeR_val - eyeL_val "
+            "is).",
+            measured={"offset_rad": round(worst_clear, 4)},
+            expected={"max_offset_rad": tol["clear_offset_rad"]}))
 
-    # sign: away from the obstacle
+    # sign: away from the obstacle; and a response to the nearest obstacle of each mode
+    # and side (nearness is compared only among the scripted readings: no fixed distance)
     def expected_sign(s: EyeSegment) -> float:
         return 1.0 if s.side == "left" else -1.0
 
+    groups: dict[tuple[str, str], list[EyeSegment]] = {}
+    for m, s in sided:
+        groups.setdefault((m, s.side), []).append(s)
     toward = [(m, s) for m, s in responding if np.sign(s.mean_offset) != expected_sign(s)]
-    weak = [(m, s) for m, s in sided if abs(s.mean_offset) < minr and s.nearness >= 0.4]
+    weak = [(m, max(g, key=lambda s: s.nearness)) for (m, _), g in sorted(groups.items())
+            if abs(max(g, key=lambda s: s.nearness).mean_offset) < minr]
     example = toward[0][1] if toward else (weak[0][1] if weak else None)
     if toward:
         diag = Diagnostic(
@@ -132,31 +157,32 @@ def grade(ctx: TaskContext) -> TaskResult:
             expected={"sign": "+" if example.side == "left" else "-"})
     elif weak:
         m, ex = weak[0]
+        answered = sorted({mm for mm, _ in responding})
+        also = (f" (it does in {', '.join(answered)} mode: add spine_offset to the {m}ing body "
+                "expressions too)" if answered and m not in answered else "")
         diag = Diagnostic(
             "no_avoidance",
-            f"No bend in {m} mode with eyeL_val = {ex.left:.2f}, eyeR_val = {ex.right:.2f}: "
-            f"the offset is only {ex.mean_offset:+.3f} rad. spine_offset must respond in both "
-            "modes and to both eyes.",
+            f"No bend in {m} mode with an obstacle on the {ex.side} (eyeL_val = {ex.left:.2f}, "
+            f"eyeR_val = {ex.right:.2f}): the offset is only {ex.mean_offset:+.3f} rad{also}. "
+            "spine_offset must bend the body in both modes and for both eyes.",
             measured={"offset_rad": round(ex.mean_offset, 4), "mode": m},
             expected={"min_offset_rad": minr})
     else:
         diag = None
     card.check("turns_away", not toward and not weak, diag)
 
-    # growth with nearness, per mode and side
+    # growth with nearness, per mode and side; on/off judged only where it responds
     shrinking, flat = [], []
-    for mode in sorted({m for m, _ in sided}):
-        for side in ("left", "right"):
-            group = sorted((s for m, s in sided if m == mode and s.side == side),
-                           key=lambda s: s.nearness)
-            if len(group) < 2:
-                continue
-            far, near = abs(group[0].mean_offset), abs(group[-1].mean_offset)
-            if near + 1e-3 < far:
-                shrinking.append((mode, side, far, near))
-            elif near - far < tol["growth_min_rad"] and near > 0 and far / near >= tol[
-                    "bang_bang_ratio"]:
-                flat.append((mode, side, far, near))
+    for (mode, side), group in sorted(groups.items()):
+        group = sorted(group, key=lambda s: s.nearness)
+        if len(group) < 2:
+            continue
+        far, near = abs(group[0].mean_offset), abs(group[-1].mean_offset)
+        if near + 1e-3 < far:
+            shrinking.append((mode, side, far, near))
+        elif (far >= minr and near - far < tol["growth_min_rad"]
+              and far / near >= tol["bang_bang_ratio"]):
+            flat.append((mode, side, far, near))
     card.check("grows_with_nearness", not shrinking, Diagnostic(
         "offset_not_growing",
         "The bend is weaker when the obstacle is nearer: "
@@ -165,7 +191,7 @@ def grade(ctx: TaskContext) -> TaskResult:
         + ". Eye readings are distances (smaller = nearer).",
         measured={"cases": [list(x) for x in shrinking]}))
     if flat:
-        penalty = ctx.config.bang_bang_penalty
+        penalty = ctx.config.option("bang_bang_penalty")
         card.penalty += penalty
         card.add(Diagnostic(
             "bang_bang_avoidance",
@@ -187,11 +213,11 @@ def grade(ctx: TaskContext) -> TaskResult:
             weakest[key] = s
     for s in weakest.values():
         mags = np.abs(s.offsets)
-        top = float(mags.max())
-        for j in range(6):
+        top = float(np.nanmax(mags))
+        for j in np.nonzero(s.measured)[0]:
             if mags[j] < tol["joint_ratio_min"] * top or np.sign(s.offsets[j]) != np.sign(
                     s.mean_offset):
-                partial_joints.add(j)
+                partial_joints.add(int(j))
     missing = [MOTOR_NAMES[j] for j in sorted(partial_joints)]
     card.check("all_joints", not partial_joints, Diagnostic(
         "offset_not_on_all_joints",
@@ -247,3 +273,14 @@ def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
                 expected={"max_wall_contact_steps": tol["max_wall_contacts"]}))
         else:
             card.check(component, True)
+
+
+DEFINITION = define("obstacle_avoidance", DESCRIPTION, grade, codes=(
+    "no_avoidance",
+    "offset_without_obstacle",
+    "turns_toward_obstacle",
+    "offset_not_growing",
+    "bang_bang_avoidance",
+    "offset_not_on_all_joints",
+    "wall_contact",
+))

@@ -1,10 +1,14 @@
-"""Task id -> grading function. The ids are fixed (see grader.config.task_specs)."""
+"""Every task, registered once: task id -> its definition and its graded function.
+
+The ids and specs are grader.config.task_specs'; each task module exports one
+:class:`~grader.tasks.definition.TaskDefinition` as ``DEFINITION``.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from types import ModuleType
 
+from grader.config.task_specs import TASK_IDS
 from grader.tasks import (
     amphibious_course,
     obstacle_avoidance,
@@ -14,29 +18,37 @@ from grader.tasks import (
     walk_legs,
 )
 from grader.tasks.context import TaskContext
+from grader.tasks.definition import TaskDefinition
 from grader.tasks.result import TaskResult
-from grader.tasks.scoring import ending_result
+from grader.tasks.scoring import ENDING_CODES, SHARED_CODES, ending_result
 
-_MODULES = {
-    "swim_body_wave": swim_body_wave,
-    "swim_legs": swim_legs,
-    "walk_body": walk_body,
-    "walk_legs": walk_legs,
-    "obstacle_avoidance": obstacle_avoidance,
-    "amphibious_course": amphibious_course,
+DEFINITIONS: dict[str, TaskDefinition] = {
+    d.id: d for d in (
+        swim_body_wave.DEFINITION,
+        swim_legs.DEFINITION,
+        walk_body.DEFINITION,
+        walk_legs.DEFINITION,
+        obstacle_avoidance.DEFINITION,
+        amphibious_course.DEFINITION,
+    )
 }
+if tuple(DEFINITIONS) != TASK_IDS:  # pragma: no cover - a programming error, said at import
+    raise RuntimeError(f"registered tasks {tuple(DEFINITIONS)} are not the specs' {TASK_IDS}")
+
+#: the codes every task may give: the controller's endings and the scoring notes
+COMMON_CODES: tuple[str, ...] = (*ENDING_CODES.values(), *SHARED_CODES)
 
 
-def _graded(module: ModuleType) -> Callable[[TaskContext], TaskResult]:
-    """The module's ``grade``, after the check every task shares: a run it needs that
+def _graded(definition: TaskDefinition) -> Callable[[TaskContext], TaskResult]:
+    """The definition's ``grade``, after the check every task shares: a run it needs that
     did not end normally makes the task an error, with the ending's code."""
     def grade(ctx: TaskContext) -> TaskResult:
-        ended = ending_result(ctx, module.DESCRIPTION)
-        return ended if ended is not None else module.grade(ctx)
+        ended = ending_result(ctx, definition.description)
+        return ended if ended is not None else definition.grade(ctx)
 
     return grade
 
 
 TASKS: dict[str, Callable[[TaskContext], TaskResult]] = {
-    tid: _graded(module) for tid, module in _MODULES.items()
+    tid: _graded(d) for tid, d in DEFINITIONS.items()
 }

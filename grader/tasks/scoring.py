@@ -5,7 +5,9 @@ the assignment. ``whole_share`` of the task's points is given only when every
 component passes (the behaviour as a whole is right); the rest is shared among the
 components by weight (partial credit, and it says which part is right). So one wrong
 term costs at least ``whole_share`` of the task, and a student still sees the credit
-for what works.
+for what works. A part that cannot be judged because what it builds on failed earns
+at most what that earned (:meth:`Scorecard.not_judged`), and the whole share is then
+given in proportion: no points for behaviour that was never shown.
 """
 
 from __future__ import annotations
@@ -13,8 +15,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from grader.tasks.context import TaskContext
+import numpy as np
+
+from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.result import Diagnostic, Figure, TaskResult
+from grader.world.recording import MODE_NAMES
+
+#: the codes the scoring itself gives, in any task: notes on prerequisites and parts
+#: not judged, and the shared opening's (grader.tasks.scoring.Scorecard.opening)
+SHARED_CODES: tuple[str, ...] = ("prerequisite_failed", "not_judged", "no_mode_transition",
+                                 "no_motion")
 
 #: controller ending -> diagnostic code
 ENDING_CODES = {
@@ -32,9 +42,15 @@ class Scorecard:
     diagnostics: list[Diagnostic] = field(default_factory=list)
     metrics: dict[str, Any] = field(default_factory=dict)
     figures: list[Figure] = field(default_factory=list)
-    components: dict[str, bool] = field(default_factory=dict)
+    #: component name -> credit in [0, 1]: 1 passed, 0 failed, in between for a part
+    #: not judged, which earns what the part it depends on earned
+    components: dict[str, float] = field(default_factory=dict)
     #: points taken off regardless of the components (advisory penalties)
     penalty: float = 0.0
+
+    def _known(self, name: str) -> None:
+        if name not in self.ctx.config.weights:
+            raise KeyError(f"task {self.ctx.config.id} has no component {name!r}")
 
     def check(self, name: str, passed: bool, diagnostic: Diagnostic | None = None) -> bool:
         """Record component ``name`` (checked again, e.g. per world: all must pass).
@@ -42,9 +58,8 @@ class Scorecard:
         A component of weight 0 is advisory: it is reported (its diagnostic as "info",
         saying it carries no points) but does not count toward the score or the status.
         """
-        if name not in self.ctx.config.weights:
-            raise KeyError(f"task {self.ctx.config.id} has no component {name!r}")
-        self.components[name] = self.components.get(name, True) and bool(passed)
+        self._known(name)
+        self.components[name] = min(self.components.get(name, 1.0), 1.0 if passed else 0.0)
         if not passed and diagnostic is not None:
             if self.ctx.config.weights[name] <= 0:
                 # said first, so that a one-line summary reads as advice, not a fault
@@ -57,41 +72,76 @@ class Scorecard:
 
     def judged_unless_failed(self, name: str, prerequisites: tuple[str, ...],
                              what: str) -> bool:
-        """False (and ``name`` left out, with a note) if one of ``prerequisites`` failed.
+        """False (and ``name`` not judged, with a note) if one of ``prerequisites`` failed.
 
         ``what`` says what in this component the failed task decides, e.g. "how the
         robot swims". Used for closed-loop components whose outcome a prerequisite's
-        mistake already decides: the mistake costs points where it is checked.
+        mistake already decides: the mistake costs its points where it is checked, and
+        this part earns what the failed prerequisite earned (see :meth:`not_judged`).
         """
         failed = [p for p in prerequisites if p in self.ctx.failed_prerequisites]
         if not failed:
             return True
-        if name not in self.metrics.get("not_judged", {}):
-            names = ", ".join(failed)
-            self.not_judged(name, f"'{name}' is not judged: it depends on {what}, which "
-                                  f"{names} grades and did not pass; fix {names} first.")
+        names = ", ".join(failed)
+        self.not_judged(name, f"'{name}' is not judged: it depends on {what}, which "
+                              f"{names} grades and did not pass; fix {names} first.",
+                        self.ctx.earned(failed))
         return False
 
-    def not_judged(self, name: str, reason: str) -> None:
-        """Leave component ``name`` out of this task's score, saying why (an info note).
+    def not_judged(self, name: str, reason: str, credit: float) -> None:
+        """Component ``name`` cannot be judged because what it builds on failed.
 
-        Used when the behaviour it checks is already graded, and failed, in a
-        prerequisite task: one mistake costs points in the one task that checks it.
+        It earns ``credit`` (the share of its points that the part it depends on
+        earned: a prerequisite task's score fraction, or 0 when it depends on a
+        component of this task that failed), never more: no points for behaviour that
+        was never shown, and no second charge for a mistake graded elsewhere.
         """
-        if name not in self.ctx.config.weights:
-            raise KeyError(f"task {self.ctx.config.id} has no component {name!r}")
+        self._known(name)
+        credit = float(min(max(credit, 0.0), 1.0))
+        if name in self.metrics.get("not_judged", {}):
+            credit = min(credit, self.components.get(name, credit))
+        self.components[name] = min(self.components.get(name, 1.0), credit)
         self.metrics.setdefault("not_judged", {})[name] = reason
         self.diagnostics.append(Diagnostic("not_judged", reason, severity="info",
-                                           measured={"component": name}))
+                                           measured={"component": name,
+                                                     "credit": round(credit, 4)}))
+
+    def opening(self, mode: int, columns: slice, nothing_moves: str
+                ) -> tuple[ScenarioRun, np.ndarray, np.ndarray] | None:
+        """The opening every bench task shares: the clear bench run in ``mode``, its times
+        and commands after the settling time; None (every component failed, with
+        ``no_mode_transition`` or ``no_motion``) when there is none or when the
+        ``columns`` judged do not move (RMS below the assignment's one ``no_motion_rad``).
+        """
+        bench = self.ctx.clear_bench(mode)
+        name = MODE_NAMES[mode]
+        if bench is None:
+            self.fail_all(Diagnostic(
+                "no_mode_transition",
+                f"No bench run was in {name} mode with nothing in sight: the controller never "
+                f"used its {name} expressions although the GPS elevation said {name}."))
+            return None
+        run, _t, cmd = bench
+        self.metrics["scenario"] = run.name
+        motion = float(np.max(np.std(cmd[:, columns], axis=0))) if len(cmd) else 0.0
+        self.metrics["motion_rms_rad"] = round(motion, 4)
+        threshold = self.ctx.assignment.grading.no_motion_rad
+        if motion < threshold:
+            self.fail_all(Diagnostic("no_motion", nothing_moves,
+                                     measured={"motion_rms_rad": round(motion, 4)},
+                                     expected={"min_motion_rms_rad": threshold}))
+            return None
+        return bench
 
     def add(self, diagnostic: Diagnostic) -> None:
         self.diagnostics.append(diagnostic)
 
-    def fail_all(self, diagnostic: Diagnostic) -> None:
+    def fail_all(self, diagnostic: Diagnostic) -> TaskResult:
         """Nothing to judge (e.g. no motion): every component fails with one diagnostic."""
         self.diagnostics.append(diagnostic)
         for name in self.ctx.config.weights:
-            self.components.setdefault(name, False)
+            self.components[name] = 0.0
+        return self.result()
 
     def result(self) -> TaskResult:
         cfg = self.ctx.config
@@ -101,19 +151,23 @@ class Scorecard:
         if not judged or total_w <= 0:
             score = 0.0
         else:
-            part = cfg.points * (1 - share)
-            score = sum(part * cfg.weights[k] / total_w for k, ok in judged.items() if ok)
-            if all(judged.values()):
-                score += cfg.points * share
+            shown = sum(cfg.weights[k] * c for k, c in judged.items()) / total_w
+            score = cfg.points * (1 - share) * shown
+            # the whole share: only when no part that was judged failed, in proportion to
+            # what was shown
+            unjudged = self.metrics.get("not_judged", {})
+            if all(c > 0 or k in unjudged for k, c in judged.items()):
+                score += cfg.points * share * shown
         score = max(0.0, score - self.penalty)
-        n_ok = sum(judged.values())
-        if judged and n_ok == len(judged) and self.penalty == 0:
+        complete = bool(judged) and all(c >= 1.0 for c in judged.values())
+        if complete and self.penalty == 0:
             status = "passed"
-        elif n_ok == 0 or score == 0:
+        elif score <= 0:
             status = "failed"
         else:
             status = "partial"
-        if self.ctx.failed_prerequisites and status != "passed":
+        said = any(d.code == "prerequisite_failed" for d in self.diagnostics)
+        if self.ctx.failed_prerequisites and status != "passed" and not said:
             pre = ", ".join(self.ctx.failed_prerequisites)
             self.diagnostics.append(Diagnostic(
                 "prerequisite_failed",
@@ -123,11 +177,18 @@ class Scorecard:
                 measured={"failed_prerequisites": list(self.ctx.failed_prerequisites)},
             ))
         comp_metrics = {}
-        for k, ok in self.components.items():
+        for k, credit in self.components.items():
             w = cfg.weights.get(k, 0)
+            points = cfg.points * (1 - share) * w / total_w if total_w else 0.0
+            verdict = ("passed" if credit >= 1.0 else "not judged"
+                       if k in self.metrics.get("not_judged", {}) else "failed")
+            if w <= 0:
+                verdict = f"{verdict} (advisory)"
             comp_metrics[k] = {
-                "passed": ok,
-                "points": round(cfg.points * (1 - share) * w / total_w, 4) if total_w else 0.0,
+                "passed": credit >= 1.0,
+                "verdict": verdict,
+                "points": round(points, 4),
+                "earned": round(points * credit, 4),
             }
         self.metrics["components"] = comp_metrics
         # what costs points first (the report's table shows the first diagnostic)

@@ -11,9 +11,11 @@ import math
 
 import numpy as np
 
+from grader.analysis.phase_step import explain
 from grader.analysis.reference import align, reference_for
 from grader.analysis.waveform import BodyWave, fit_body
-from grader.tasks.context import TaskContext
+from grader.tasks.context import BODY, BODY_LIMIT_RAD, TaskContext
+from grader.tasks.definition import define
 from grader.tasks.figures import joints_figure, path_figure
 from grader.tasks.reference_source import trace_for
 from grader.tasks.result import Diagnostic, TaskResult
@@ -34,28 +36,46 @@ def _deg(x: float) -> float:
     return round(math.degrees(x), 1)
 
 
+def _closest_term(got: BodyWave, expected: BodyWave, tol: dict[str, float],
+                  clipped: bool) -> str:
+    """Which term of the formula is nearest its tolerance, said with its numbers."""
+    mean_a, exp_a = float(got.amplitudes.mean()), float(expected.amplitudes.mean())
+    terms = {
+        "the frequency": (abs(got.frequency - expected.frequency) / expected.frequency
+                          / tol["frequency_rel"],
+                          f"{got.frequency:.2f} Hz against {expected.frequency:.2f}"),
+        "the wavelength, the (2*pi/L)*i term": (
+            abs(abs(got.mean_lag) - abs(expected.mean_lag)) / math.radians(tol["lag_deg"]),
+            f"{_deg(abs(got.mean_lag))} deg between joints against "
+            f"{_deg(abs(expected.mean_lag))}"),
+        "the amplitude SWIM_AMPL": (abs(mean_a - exp_a) / max(exp_a, 1e-9) / tol["amplitude_rel"],
+                                    f"{mean_a:.3f} rad against {exp_a:.3f}"),
+        "the envelope (i/L+b)/(1+b)": (
+            float(np.max(np.abs(got.envelope - expected.envelope))) / tol["envelope_abs"],
+            f"{np.round(got.amplitudes, 2).tolist()} against "
+            f"{np.round(expected.amplitudes, 2).tolist()} rad"),
+    }
+    name, (_, numbers) = max(terms.items(), key=lambda kv: kv[1][0])
+    offsets = float(np.max(np.abs(got.offsets)))
+    if offsets > 0.1:
+        return (f"the body is bent by a constant offset of up to {offsets:.2f} rad with nothing "
+                "in sight (spine_offset must be 0 then)")
+    return (f"the term furthest off is {name} ({numbers})"
+            + ("; the commands also reach the joint limits, which clips the wave" if clipped
+               else "") + ": look at the plot")
+
+
 def grade(ctx: TaskContext) -> TaskResult:
     card = Scorecard(ctx, DESCRIPTION)
     tol = ctx.config.tolerances
     c = ctx.assignment.constants
-    bench = ctx.clear_bench(SWIM)
+    bench = card.opening(SWIM, BODY, "The body joints target_angle[0..5] do not move in swim "
+                         "mode: write the swimming body wave "
+                         "SWIM_AMPL*((i/L+b)/(1+b))*sin((2*pi/L)*i + phase).")
     if bench is None:
-        card.fail_all(Diagnostic("no_mode_transition", "No bench run was in swim mode: the "
-                                 "controller never switched to SWIM although the GPS elevation "
-                                 "was below WATER_LEVEL."))
         return card.result()
     run, t, cmd = bench
-    body = cmd[:, :6]
-    motion = float(np.max(np.std(body, axis=0)))
-    card.metrics["scenario"] = run.name
-    card.metrics["body_motion_rms_rad"] = round(motion, 4)
-    if motion < ctx.assignment.grading.no_motion_rad:
-        card.fail_all(Diagnostic(
-            "no_motion", "The body joints target_angle[0..5] do not move in swim mode: write "
-            "the swimming body wave SWIM_AMPL*((i/L+b)/(1+b))*sin((2*pi/L)*i + phase).",
-            measured={"body_rms_rad": round(motion, 4)}))
-        return card.result()
-
+    body = cmd[:, BODY]
     ref = reference_for(c, SWIM, trace_for(run))
     ref_body = ref.at(t)[:, :6]
     expected: BodyWave = fit_body(t, ref_body, ref.frequency)
@@ -79,19 +99,30 @@ def grade(ctx: TaskContext) -> TaskResult:
 
     # frequency: the phase update (or a factor on phase inside sin)
     f_err = abs(got.frequency - expected.frequency) / expected.frequency
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else c.CONTROL_STEP / 1000.0
+    slip = (explain(got.frequency, expected.frequency, dt, tol["frequency_rel"])
+            if f_err > tol["frequency_rel"] else None)
+    cause = (f": {slip.cause}" + (" (sampled every control step it even seems to run "
+                                  "backward)" if slip.reverses else "")
+             if slip else f", {got.frequency / expected.frequency:.2f} times FREQUENCY")
+    if slip:
+        card.metrics["phase_step_factor"] = round(slip.factor, 3)
     if card.check("frequency", f_err <= tol["frequency_rel"], Diagnostic(
             "wrong_frequency",
-            f"The body wave beats at {got.frequency:.2f} Hz; expected FREQUENCY = "
-            f"{expected.frequency:.2f} Hz. Check the phase update phase -= FREQUENCY*2*pi*"
-            "CONTROL_STEP/1000 and that sin() takes phase itself (not a multiple of it).",
+            f"The body wave beats at {got.frequency:.2f} Hz as sampled every control step; "
+            f"expected FREQUENCY = {expected.frequency:.2f} Hz{cause}. The phase update is "
+            "phase -= FREQUENCY*2*pi*CONTROL_STEP/1000, and sin() takes phase itself (not a "
+            "multiple of it).",
             measured={"frequency_hz": round(got.frequency, 3)},
             expected={"frequency_hz": round(expected.frequency, 3),
                       "tolerance_rel": tol["frequency_rel"]})) is False:
         found.append("wrong_frequency")
 
-    # direction: sign of the neighbour lag
+    # direction: sign of the neighbour lag (seen the other way when sampling reverses it)
     lag, exp_lag = got.mean_lag, expected.mean_lag
     travelling = abs(lag) >= math.radians(5)
+    reversed_by_sampling = bool(slip and slip.reverses)
+    head_to_tail = (math.copysign(1, lag) == math.copysign(1, exp_lag)) != reversed_by_sampling
     if not travelling:
         card.check("direction", False, Diagnostic(
             "wrong_wavelength",
@@ -100,8 +131,7 @@ def grade(ctx: TaskContext) -> TaskResult:
             "joint index.",
             measured={"mean_lag_deg": _deg(lag)}, expected={"mean_lag_deg": _deg(exp_lag)}))
         found.append("wrong_wavelength")
-    elif not card.check("direction", math.copysign(1, lag) == math.copysign(1, exp_lag),
-                        Diagnostic(
+    elif not card.check("direction", head_to_tail, Diagnostic(
             "wave_reversed",
             "The wave travels from tail to head, which swims the robot backward: each joint "
             f"is {_deg(-lag)} deg ahead of the one before it instead of behind. The phase must "
@@ -117,7 +147,9 @@ def grade(ctx: TaskContext) -> TaskResult:
             "wrong_wavelength",
             f"Neighbouring joints are {_deg(abs(lag))} deg apart, so the body holds "
             f"{5 * abs(lag) / (2 * math.pi):.2f} wavelengths from motor_1 to motor_6; expected "
-            f"{_deg(abs(exp_lag))} deg (the term (2*pi/L)*i with L = {c.L:g}).",
+            f"{_deg(abs(exp_lag))} deg (the term (2*pi/L)*i with L = {c.L:g}"
+            + (f"; {_deg(abs(lag))} deg is 2*pi/{2 * math.pi / abs(lag):.3g}" if abs(lag) > 0
+               else "") + ").",
             measured={"mean_lag_deg": _deg(abs(lag))},
             expected={"mean_lag_deg": _deg(abs(exp_lag)), "tolerance_deg": tol["lag_deg"]})):
         found.append("wrong_wavelength")
@@ -163,8 +195,9 @@ def grade(ctx: TaskContext) -> TaskResult:
     card.check("match", match_ok, None if found else Diagnostic(
         "waveform_mismatch",
         f"The body commands differ from the reference wave by {aligned.nrmse:.0%} RMS "
-        "(after aligning the start phase) although frequency, lags and amplitudes fit: look "
-        "at the plot for a distorted or clipped waveform.",
+        "(after aligning the start phase) although each term is within its tolerance: "
+        + _closest_term(got, expected, tol, clipped=bool(
+            np.any(np.abs(body) >= BODY_LIMIT_RAD - 1e-6))) + ".",
         measured={"nrmse": round(aligned.nrmse, 4)}, expected={"nrmse_max": tol["match_nrmse"]}))
 
     card.figures.append(joints_figure(
@@ -179,14 +212,33 @@ def grade(ctx: TaskContext) -> TaskResult:
         card.metrics[f"{world.name}_forward_speed_bl_s"] = round(float(speed), 4)
         need = tol["min_swim_speed_bl_s"]
         code = "swims_backward" if speed < 0 else "slow_swim"
+        wave_ok = card.components.get("direction", 0.0) >= 1.0
+        if speed < 0 and not wave_ok:
+            because = " (it goes backward: the wave runs tail to head on the stand too)."
+        elif found:
+            because = (" (see the terms above: " + ", ".join(dict.fromkeys(found)) + ").")
+        else:
+            because = (": the wave on the stand is right, so look at what differs in the water "
+                       "(the mode of your commands there, the spine offset).")
         card.check("swims_forward", speed >= need, Diagnostic(
             code,
             f"In {world.name} the robot swims at {speed:+.2f} body lengths/s along its heading; "
-            f"at least {need:.2f} is expected"
-            + (" (it goes backward: the wave runs tail to head)." if speed < 0 else "."),
+            f"at least {need:.2f} is expected" + because,
             measured={"forward_speed_bl_s": round(float(speed), 3)},
             expected={"min_forward_speed_bl_s": need}))
         fig = path_figure(world)
         if fig is not None:
             card.figures.append(fig)
     return card.result()
+
+
+DEFINITION = define("swim_body_wave", DESCRIPTION, grade, codes=(
+    "wrong_frequency",
+    "wave_reversed",
+    "wrong_wavelength",
+    "wrong_amplitude",
+    "wrong_amplitude_envelope",
+    "waveform_mismatch",
+    "swims_backward",
+    "slow_swim",
+))

@@ -10,11 +10,10 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from grader.analysis.legs import circular_distance, leg_motion
 from grader.analysis.reference import align, reference_for
-from grader.tasks.context import TaskContext
+from grader.tasks.context import ALL_MOTORS, LEGS, TaskContext
+from grader.tasks.definition import define
 from grader.tasks.figures import joints_figure
 from grader.tasks.reference_source import trace_for
 from grader.tasks.result import Diagnostic, TaskResult
@@ -33,18 +32,14 @@ def grade(ctx: TaskContext) -> TaskResult:
     card = Scorecard(ctx, DESCRIPTION)
     tol = ctx.config.tolerances
     c = ctx.assignment.constants
-    bench = ctx.clear_bench(SWIM)
+    # the legs may rightly stand still (held backward); nothing moving at all is no motion
+    bench = card.opening(SWIM, ALL_MOTORS, "Nothing moves in swim mode: the leg targets "
+                         "target_angle[6..9] must be phase - fmod(phase, 2*pi), and phase must "
+                         "change at every step (phase -= FREQUENCY*2*pi*CONTROL_STEP/1000).")
     if bench is None:
-        card.fail_all(Diagnostic("no_mode_transition", "No bench run was in swim mode."))
         return card.result()
     run, t, cmd = bench
-    legs = cmd[:, 6:]
-    card.metrics["scenario"] = run.name
-    if float(np.max(np.ptp(legs, axis=0))) < 1e-6 and float(np.max(np.abs(legs))) < 1e-6:
-        card.fail_all(Diagnostic(
-            "no_motion", "The leg targets target_angle[6..9] never change in swim mode: assign "
-            "phase - fmod(phase, 2*pi) to each of them.", measured={"legs": "constant 0"}))
-        return card.result()
+    legs = cmd[:, LEGS]
     motions = [leg_motion(t, legs[:, j]) for j in range(4)]
     ref = reference_for(c, SWIM, trace_for(run))
     ref_legs = leg_motion(t, ref.at(t)[:, 6])
@@ -82,16 +77,36 @@ def grade(ctx: TaskContext) -> TaskResult:
         expected={"hold_angle_deg": round(math.degrees(target), 1),
                   "tolerance_deg": round(math.degrees(tol["park_angle_rad"]), 1)}))
     turns = [abs(m.rate_rev_s) / c.FREQUENCY for m in motions]
+    # a leg that holds still where the handout's makes a quick full turn is in the same
+    # place (a turn ends where it began), e.g. with phase kept in [0, 2*pi) by %=
+    still = all(m.quick_turns == 0 and abs(t_) <= tol["turns_per_cycle_tol"]
+                for m, t_ in zip(motions, turns, strict=True))
     bad = [names[j] for j in range(4) if abs(turns[j] - exp_turns) > tol["turns_per_cycle_tol"]]
     card.metrics["turns_per_cycle"] = [round(x, 3) for x in turns]
-    card.check("turns", parked_ok and not bad, None if not parked_ok else Diagnostic(
+    card.check("turns", parked_ok and (not bad or still), None if not parked_ok else Diagnostic(
         "legs_not_rotating",
         f"{', '.join(bad)} make {[round(x, 2) for x in turns]} full turns per cycle; the "
         f"handout's legs make {exp_turns:.0f} quick turn per cycle (the step of phase - "
-        "fmod(phase, 2*pi) each time phase passes a multiple of 2*pi).",
+        "fmod(phase, 2*pi) each time phase passes a multiple of 2*pi), or none (held still).",
         measured={"turns_per_cycle": [round(x, 3) for x in turns]},
         expected={"turns_per_cycle": round(exp_turns, 3)}))
+    if parked_ok and bad and still:
+        card.add(Diagnostic(
+            "legs_held_still",
+            "The legs hold still pointing backward instead of making the handout's quick full "
+            "turn once per cycle (as phase - fmod(phase, 2*pi) does when phase is kept in "
+            "[0, 2*pi), e.g. by phase %= 2*pi): a full turn ends where it began, so the legs "
+            "are in the same place. Accepted.", severity="info",
+            measured={"turns_per_cycle": [round(x, 3) for x in turns]}))
     card.figures.append(joints_figure(
         "Swim mode: leg targets", t, cmd, align(ref, t, cmd, slice(0, 6)).reference,
         [6, 7, 8, 9], caption="Raw targets (rad); a step of 2*pi is one full turn."))
     return card.result()
+
+
+DEFINITION = define("swim_legs", DESCRIPTION, grade, codes=(
+    "legs_not_parked",
+    "legs_wrong_angle",
+    "legs_not_rotating",
+    "legs_held_still",
+))

@@ -8,7 +8,8 @@ import numpy as np
 
 from grader.analysis.reference import align, reference_for
 from grader.analysis.waveform import fit_body, wrap
-from grader.tasks.context import TaskContext
+from grader.tasks.context import BODY, TaskContext
+from grader.tasks.definition import define
 from grader.tasks.figures import joints_figure
 from grader.tasks.reference_source import trace_for
 from grader.tasks.result import Diagnostic, TaskResult
@@ -26,21 +27,12 @@ def grade(ctx: TaskContext) -> TaskResult:
     card = Scorecard(ctx, DESCRIPTION)
     tol = ctx.config.tolerances
     c = ctx.assignment.constants
-    bench = ctx.clear_bench(WALK)
+    bench = card.opening(WALK, BODY, "The body joints do not move in walk mode: write "
+                         "target_angle[i] = WALK_AMPL*sin(phase) + spine_offset for i = 0..5.")
     if bench is None:
-        card.fail_all(Diagnostic("no_mode_transition", "No bench run was in walk mode: the "
-                                 "controller never switched to WALK."))
         return card.result()
     run, t, cmd = bench
-    body = cmd[:, :6]
-    motion = float(np.max(np.std(body, axis=0)))
-    card.metrics["scenario"] = run.name
-    if motion < ctx.assignment.grading.no_motion_rad:
-        card.fail_all(Diagnostic(
-            "no_motion", "The body joints do not move in walk mode: write target_angle[i] = "
-            "WALK_AMPL*sin(phase) + spine_offset for i = 0..5.",
-            measured={"body_rms_rad": round(motion, 4)}))
-        return card.result()
+    body = cmd[:, BODY]
     ref = reference_for(c, WALK, trace_for(run))
     expected = fit_body(t, ref.at(t)[:, :6], ref.frequency)
     got = fit_body(t, body)
@@ -99,3 +91,11 @@ def grade(ctx: TaskContext) -> TaskResult:
         "Walk mode: body commands against the reference", t, cmd, aligned.reference,
         list(range(6)), caption=f"{run.name}; reference: {ref.source}, start phase aligned."))
     return card.result()
+
+
+DEFINITION = define("walk_body", DESCRIPTION, grade, codes=(
+    "wrong_frequency",
+    "travelling_wave_in_walk",
+    "wrong_amplitude",
+    "waveform_mismatch",
+))

@@ -14,7 +14,8 @@ import math
 import numpy as np
 
 from grader.analysis.legs import circular_distance, leg_motion, relative_phases
-from grader.tasks.context import TaskContext
+from grader.tasks.context import LEGS, TaskContext
+from grader.tasks.definition import define
 from grader.tasks.figures import joints_figure, path_figure
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
@@ -36,30 +37,32 @@ def grade(ctx: TaskContext) -> TaskResult:
     card = Scorecard(ctx, DESCRIPTION)
     tol = ctx.config.tolerances
     c = ctx.assignment.constants
-    bench = ctx.clear_bench(WALK)
+    bench = card.opening(WALK, LEGS, "The leg targets target_angle[6..9] never change in "
+                         "walk mode: make them turn with phase, e.g. the trot [phase, phase+pi, "
+                         "phase+pi, phase].")
     if bench is None:
-        card.fail_all(Diagnostic("no_mode_transition", "No bench run was in walk mode."))
         return card.result()
-    run, t, cmd = bench
-    legs = cmd[:, 6:]
+    _run, t, cmd = bench
+    legs = cmd[:, LEGS]
     names = [MOTOR_NAMES[6 + j] for j in range(4)]
-    card.metrics["scenario"] = run.name
-    if float(np.max(np.ptp(legs, axis=0))) < 1e-6:
-        card.fail_all(Diagnostic(
-            "no_motion", "The leg targets target_angle[6..9] never change in walk mode: make "
-            "them turn with phase, e.g. the trot [phase, phase+pi, phase+pi, phase].",
-            measured={"leg_range_rad": 0.0}))
-        return card.result()
     motions = [leg_motion(t, legs[:, j]) for j in range(4)]
     rates = np.array([m.rate_rev_s for m in motions])
     card.metrics["turns_per_s"] = np.round(rates, 4).tolist()
 
     still = [names[j] for j in range(4) if abs(rates[j]) < 0.5 * c.FREQUENCY]
+    # targets that turn but jump back by whole turns: a wrapped phase (phase %= 2*pi, or
+    # fmod): the motors follow the raw target and wind the legs back a turn each time
+    wound_back = [names[j] for j in range(4) if names[j] in still and motions[j].quick_turns]
+    why = ("their targets turn with phase but jump back by a whole turn (2*pi) "
+           f"{max(m.quick_turns for m in motions)} times: phase is wrapped (phase %= 2*pi or "
+           "fmod), and the motors follow the raw target, winding the legs back a turn each "
+           "cycle. Let phase decrease without wrapping it" if wound_back else
+           "a walking leg turns through full revolutions, so its target is phase itself (plus "
+           "a constant), not sin(phase) or fmod(phase, 2*pi)")
     rotating = card.check("rotating", not still, Diagnostic(
         "legs_not_rotating",
         f"{', '.join(still)} do not turn continuously ({np.round(rates, 2).tolist()} turns/s): "
-        "a walking leg turns through full revolutions, so its target is phase itself (plus "
-        "a constant), not sin(phase) or fmod(phase, 2*pi).",
+        f"{why}.",
         measured={"turns_per_s": np.round(rates, 3).tolist()},
         expected={"turns_per_s": -c.FREQUENCY}))
 
@@ -81,25 +84,7 @@ def grade(ctx: TaskContext) -> TaskResult:
         measured={"turns_per_s": np.round(np.abs(rates), 3).tolist()},
         expected={"turns_per_s": c.FREQUENCY, "tolerance_rel": tol["frequency_rel"]}))
 
-    rel = relative_phases(legs)
-    rel_deg = np.round(np.degrees(rel), 1)
-    card.metrics["leg_phase_deg"] = rel_deg.tolist()
-    matched = None
-    for name, pattern in ctx.config.gaits.items():
-        d = circular_distance(rel, np.radians(np.asarray(pattern)))
-        if float(np.max(d)) <= math.radians(tol["gait_phase_deg"]):
-            matched = name
-            break
-    card.metrics["gait"] = matched
-    gaits = "; ".join(f"{k} {list(map(int, v))}" for k, v in ctx.config.gaits.items())
-    card.check("gait", rotating and matched is not None, None if not rotating else Diagnostic(
-        "wrong_gait_phase",
-        f"Leg phases relative to motor_leg_1 are {rel_deg.tolist()} deg, which is no accepted "
-        f"gait ({gaits}). The sample trots: diagonal legs in phase, target_angle[6..9] = "
-        "[phase, phase+pi, phase+pi, phase].",
-        measured={"leg_phase_deg": rel_deg.tolist()},
-        expected={"gaits_deg": {k: list(v) for k, v in ctx.config.gaits.items()},
-                  "tolerance_deg": tol["gait_phase_deg"]}))
+    _gait(ctx, card, legs, rotating)
     card.figures.append(joints_figure("Walk mode: leg targets", t, cmd, None, [6, 7, 8, 9],
                                       caption="Raw targets (rad); one turn is 2*pi."))
 
@@ -132,3 +117,74 @@ def grade(ctx: TaskContext) -> TaskResult:
         if fig is not None:
             card.figures.append(fig)
     return card.result()
+
+
+def name_gait(rel: np.ndarray, gaits: dict[str, tuple[float, ...]], tol_deg: float) -> str | None:
+    """The named gait whose leg phases (degrees, relative to motor_leg_1) ``rel`` (rad)
+    matches within ``tol_deg`` on every leg, or None."""
+    best, best_d = None, math.inf
+    for name, pattern in gaits.items():
+        d = float(np.max(circular_distance(rel, np.radians(np.asarray(pattern)))))
+        if d <= math.radians(tol_deg) and d < best_d:
+            best, best_d = name, d
+    return best
+
+
+def _gait(ctx: TaskContext, card: Scorecard, legs: np.ndarray, rotating: bool) -> None:
+    """Some phase difference between the legs (the handout), named; or a required gait.
+
+    Any gait whose legs are not all in phase passes (whether it walks is judged in the
+    world: ``walks_forward``); one other than the sample's trot gets a note naming it. An
+    instructor may require gaits by name (``required_gaits`` in assignment.yaml).
+    """
+    tol = ctx.config.tolerances
+    gaits = ctx.config.option("gaits")
+    required = tuple(ctx.config.option("required_gaits"))
+    rel = relative_phases(legs)
+    rel_deg = np.round(np.degrees(rel), 1)
+    card.metrics["leg_phase_deg"] = rel_deg.tolist()
+    name = name_gait(rel, gaits, tol["gait_phase_deg"])
+    in_phase = float(np.max(circular_distance(rel, 0.0))) <= math.radians(tol["gait_phase_deg"])
+    card.metrics["gait"] = name
+    what = (f"a {name.replace('_', ' ')}" if name else "a gait of its own") + (
+        f" (leg phases relative to motor_leg_1: {rel_deg.tolist()} deg)")
+    if not rotating:
+        card.check("gait", False)
+        return
+    if in_phase:
+        card.check("gait", False, Diagnostic(
+            "wrong_gait_phase",
+            f"All four legs turn in phase ({rel_deg.tolist()} deg relative to motor_leg_1): "
+            "the handout asks for some phase difference between them, as in the sample's "
+            "trot, target_angle[6..9] = [phase, phase+pi, phase+pi, phase].",
+            measured={"leg_phase_deg": rel_deg.tolist()},
+            expected={"not_all_within_deg_of_0": tol["gait_phase_deg"]}))
+        return
+    if required:
+        names = ", ".join(required)
+        card.check("gait", name in required, Diagnostic(
+            "wrong_gait_phase",
+            f"The legs walk in {what}; this assignment requires {names} "
+            f"({'; '.join(f'{g} {list(map(int, gaits[g]))}' for g in required)} deg).",
+            measured={"leg_phase_deg": rel_deg.tolist(), "gait": name},
+            expected={"gaits": list(required), "tolerance_deg": tol["gait_phase_deg"]}))
+        return
+    card.check("gait", True)
+    if name != "trot":
+        card.add(Diagnostic(
+            "other_gait",
+            f"The legs walk in {what}, not the sample's trot. The handout asks only for some "
+            "phase difference between the legs, so this is accepted; whether it walks is "
+            "judged in walk_flat.",
+            severity="info", measured={"leg_phase_deg": rel_deg.tolist(), "gait": name}))
+
+
+DEFINITION = define("walk_legs", DESCRIPTION, grade, codes=(
+    "legs_not_rotating",
+    "walks_backward",
+    "wrong_frequency",
+    "wrong_gait_phase",
+    "other_gait",
+    "slow_walk",
+    "tipped_over",
+))

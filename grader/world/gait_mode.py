@@ -12,6 +12,10 @@ from dataclasses import dataclass
 
 from grader.world.recording import SWIM, WALK
 
+#: when a world's fixture holds the six body joints straight (a scenario's hold_body):
+#: never, while this rule says walk, or always
+HOLD_BODY_CHOICES: tuple[str, ...] = ("never", "walking", "always")
+
 TO_WALK_BELOW_SURFACE = 0.003
 TO_SWIM_BELOW_SURFACE = 0.015
 

@@ -18,7 +18,7 @@ import numpy as np
 from grader.world import arena as arena_mod
 from grader.world import robot_model as m
 from grader.world.bullet import pb
-from grader.world.gait_mode import GaitModeRule
+from grader.world.gait_mode import HOLD_BODY_CHOICES, GaitModeRule
 from grader.world.recording import N_MOTORS, WALK, Recording
 from grader.world.replay import GifRecorder, ReplayOptions
 from grader.world.robot import MOTOR_LIMITS, SalamanderBody, clamp_to_limits
@@ -34,9 +34,6 @@ SUBSTEPS = round(CONTROL_STEP / PHYSICS_STEP)
 SOLVER_ITERATIONS = 10
 #: The controller's WATER_LEVEL: the GPS rule's reference, whatever the world.
 CONTROLLER_WATER_LEVEL = 0.0
-
-#: When the stand-in fixture holds the six body joints straight (see ``hold_body``).
-HOLD_BODY_CHOICES = ("never", "walking", "always")
 
 
 class Simulation:

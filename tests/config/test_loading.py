@@ -22,7 +22,7 @@ def test_shipped_set_loads_with_the_handout_constants():
     points = {t: cfg.assignment.tasks[t].points for t in TASK_IDS}
     assert points == {"swim_body_wave": 25, "swim_legs": 10, "walk_body": 15, "walk_legs": 20,
                       "obstacle_avoidance": 20, "amphibious_course": 10}
-    assert cfg.assignment.tasks["obstacle_avoidance"].bang_bang_penalty == 0
+    assert cfg.assignment.tasks["obstacle_avoidance"].option("bang_bang_penalty") == 0
 
 
 def test_bench_scripted_sensors_fix_mode_and_play_obstacles():
@@ -48,11 +48,11 @@ def _edit(path: Path, old: str, new: str) -> None:
 
 def test_unknown_key_names_file_line_key_and_allowed_keys(tmp_path):
     d = _copy_set(tmp_path)
-    _edit(d / "bench_swim.yaml", "duration_s: 3.0", "duration_s: 3.0\ndurration: 4")
+    _edit(d / "bench_swim.yaml", "duration_s: 6.5", "duration_s: 6.5\ndurration: 4")
     with pytest.raises(ConfigError) as err:
         load_config(d)
     text = str(err.value)
-    assert "bench_swim.yaml" in text and "line 6" in text
+    assert "bench_swim.yaml" in text and "line 8" in text
     assert "unknown key 'durration'" in text and "duration_s" in text
 
 
@@ -67,7 +67,8 @@ def test_wrong_type_in_assignment_names_key_path(tmp_path):
 
 def test_unknown_tolerance_key_is_an_error(tmp_path):
     d = _copy_set(tmp_path)
-    _edit(d / "assignment.yaml", "lag_deg: 12", "lag_degrees: 12")
+    _edit(d / "assignment.yaml", "swim_body_wave: {}",
+          "swim_body_wave: {tolerances: {lag_degrees: 12}}")
     with pytest.raises(ConfigError, match="unknown key 'lag_degrees'"):
         load_config(d)
 
@@ -123,8 +124,8 @@ def test_task_without_scenario_is_an_error(tmp_path):
 
 def test_prerequisite_must_be_a_task(tmp_path):
     d = _copy_set(tmp_path)
-    _edit(d / "assignment.yaml", "prerequisites: [swim_body_wave, walk_body, walk_legs]",
-          "prerequisites: [swim_body_wav]")
+    _edit(d / "assignment.yaml", "obstacle_avoidance: {}",
+          "obstacle_avoidance: {prerequisites: [swim_body_wav]}")
     with pytest.raises(ConfigError, match=r"tasks\.obstacle_avoidance\.prerequisites"):
         load_config(d)
 
@@ -149,3 +150,35 @@ def test_hold_body_must_be_a_known_choice(tmp_path):
 def test_walk_wall_carries_no_points_by_default():
     weights = load_config().assignment.tasks["obstacle_avoidance"].weights
     assert weights["walking_avoids_walls"] == 0 and weights["world_avoids_walls"] > 0
+
+
+def test_the_assignment_file_holds_only_overrides_and_the_defaults_are_the_specs():
+    from grader.config.task_specs import TASK_SPECS
+
+    cfg = load_config()
+    for tid, spec in TASK_SPECS.items():
+        task = cfg.assignment.tasks[tid]
+        assert task.points == spec.points and task.prerequisites == spec.prerequisites
+        assert task.weights == spec.weights
+        assert task.tolerances == {k: v[0] for k, v in spec.tolerances.items()}
+        assert task.options == {k: o.default for k, o in spec.options.items()}
+
+
+def test_a_required_gait_must_be_named(tmp_path):
+    d = _copy_set(tmp_path)
+    _edit(d / "assignment.yaml", "walk_legs: {}", "walk_legs: {required_gaits: [gallop]}")
+    with pytest.raises(ConfigError, match=r"tasks\.walk_legs\.required_gaits") as err:
+        load_config(d)
+    assert "'gallop'" in str(err.value) and "trot" in str(err.value)
+    _edit(d / "assignment.yaml", "walk_legs: {required_gaits: [gallop]}",
+          "walk_legs: {required_gaits: [pace]}")
+    assert load_config(d).assignment.tasks["walk_legs"].option("required_gaits") == ("pace",)
+
+
+def test_the_eye_range_and_hold_body_choices_are_the_worlds():
+    from grader.config.model import EYE_RANGE_M
+    from grader.world import sensors, simulation
+    from grader.world.gait_mode import HOLD_BODY_CHOICES
+
+    assert EYE_RANGE_M == sensors.EYE_RANGE
+    assert simulation.HOLD_BODY_CHOICES is HOLD_BODY_CHOICES

@@ -146,6 +146,50 @@ MISTAKES: dict[str, Variant] = {
              '        target_angle[6] = math.sin(phase)\n        target_angle[7] = math.sin(phase + math.pi)\n        target_angle[8] = math.sin(phase + math.pi)\n        target_angle[9] = math.sin(phase)'),
         ),
     ),
+    "walk_body_no_offset": Variant(
+        'The walking body leaves spine_offset out: WALK_AMPL*sin(phase) alone.',
+        (
+            ('target_angle[i] = WALK_AMPL * math.sin(phase) + spine_offset',
+             'target_angle[i] = WALK_AMPL * math.sin(phase)'),
+        ),
+    ),
+    "phase_frozen": Variant(
+        'The phase update is left out: phase never changes, the robot never moves.',
+        (
+            ('    phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP / 1000.0',
+             '    phase -= 0.0'),
+        ),
+    ),
+    "phase_in_degrees": Variant(
+        'The phase advances in degrees: phase -= FREQUENCY*360*CONTROL_STEP/1000 (57 times too big).',
+        (
+            ('phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP / 1000.0',
+             'phase -= FREQUENCY * 360 * CONTROL_STEP / 1000.0'),
+        ),
+    ),
+    "wavelength_sixth": Variant(
+        'The wave term uses 2*pi/(L + 1): 60 degrees between joints instead of 72.',
+        (
+            ('SWIM_AMPL * ((i / L + b) / (1 + b)) * math.sin(2 * math.pi * i / L + phase)',
+             'SWIM_AMPL * ((i / L + b) / (1 + b)) * math.sin(2 * math.pi * i / (L + 1) + phase)'),
+        ),
+    ),
+    "switch_thresholds_swapped": Variant(
+        'The mode switch thresholds swapped: SWIM below WATER_LEVEL - 0.003, WALK above WATER_LEVEL - 0.015, so between the two it switches at every step.',
+        (
+            ('if locomotion == SWIM and elevation > WATER_LEVEL - 0.003:',
+             'if locomotion == SWIM and elevation > WATER_LEVEL - 0.015:'),
+            ('elif locomotion == WALK and elevation < WATER_LEVEL - 0.015:',
+             'elif locomotion == WALK and elevation < WATER_LEVEL - 0.003:'),
+        ),
+    ),
+    "envelope_unnormalised": Variant(
+        'The envelope is not divided by (1 + b): the tail joints are driven into their limits.',
+        (
+            ('SWIM_AMPL * ((i / L + b) / (1 + b)) * math.sin(2 * math.pi * i / L + phase)',
+             'SWIM_AMPL * (i / L + b) * math.sin(2 * math.pi * i / L + phase)'),
+        ),
+    ),
     "wave_minus_phase": Variant(
         'The swimming wave subtracts phase: sin(2*pi*i/L - phase) runs tail to head.',
         (
@@ -157,6 +201,39 @@ MISTAKES: dict[str, Variant] = {
 
 #: correct controllers made the same way (full marks expected)
 CORRECT: dict[str, Variant] = {
+    "trot_numbered_other_way": Variant(
+        "the trot with the legs numbered the other way round: [phase+pi, phase, phase, "
+        "phase+pi]; the handover still takes phase from target_angle[6].",
+        (
+            ("        target_angle[6] = phase\n        target_angle[7] = phase + math.pi\n"
+             "        target_angle[8] = phase + math.pi\n        target_angle[9] = phase\n",
+             "        target_angle[6] = phase + math.pi\n        target_angle[7] = phase\n"
+             "        target_angle[8] = phase\n        target_angle[9] = phase + math.pi\n"),
+        ),
+    ),
+    "pace_gait": Variant(
+        "a pace (legs on one side in phase, [phase, phase+pi, phase, phase+pi]): the handout "
+        "asks only for some phase difference between the legs.",
+        (
+            ("target_angle[8] = phase + math.pi\n        target_angle[9] = phase\n",
+             "target_angle[8] = phase\n        target_angle[9] = phase + math.pi\n"),
+        ),
+    ),
+    "phase_wrapped": Variant(
+        "the phase kept in [0, 2*pi) with phase %= 2*pi after its update.",
+        (
+            ("    phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP / 1000.0\n",
+             "    phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP / 1000.0\n"
+             "    phase %= 2 * math.pi\n"),
+        ),
+    ),
+    "half_gain_avoidance": Variant(
+        "spine_offset = 0.5 * (eyeR_val - eyeL_val): a gentler but proportional response.",
+        (
+            ("    spine_offset = eyeR_val - eyeL_val",
+             "    spine_offset = 0.5 * (eyeR_val - eyeL_val)"),
+        ),
+    ),
     "four_beat_walk": Variant(
         "a four-beat walking gait instead of the trot (legs at 0, 180, 270, 90 degrees); "
         "the handout leaves the walking legs open, and assignment.yaml accepts it.",

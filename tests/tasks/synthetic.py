@@ -50,6 +50,13 @@ class Student:
     walk_legs: Callable[[int, float], float] = walk_legs
     spine: Callable[[float, float], float] = spine
     dphase: float = -TWO_PI * 1.4 * DT
+    #: the given mode switch's thresholds (elevation below the water, m)
+    to_walk_above: float = -0.003
+    to_swim_below: float = -0.015
+    #: the given handover: the walking phase from the parked legs' targets
+    handover: Callable[[np.ndarray, float], float] = lambda targets, phase: targets[6]
+    #: keep phase in [0, 2*pi) after each update (phase %= 2*pi)
+    wrap_phase: bool = False
     state: dict = field(default_factory=dict)
 
 
@@ -67,13 +74,15 @@ def record(student: Student, scenario: Scenario) -> Recording:
         # the controller computes this step's targets from the previous readings
         if k > 0:
             z = reading_z
-            if mode == SWIM and z > -0.003:
+            if mode == SWIM and z > student.to_walk_above:
                 mode = WALK
-                phase = targets[6]
-            elif mode == WALK and z < -0.015:
+                phase = student.handover(targets, phase)
+            elif mode == WALK and z < student.to_swim_below:
                 mode = SWIM
                 targets[6:] = phase - math.fmod(phase, TWO_PI)
             phase += student.dphase
+            if student.wrap_phase:
+                phase %= TWO_PI
             off = student.spine(*reading_eyes)
             if mode == SWIM:
                 targets = np.array([student.swim_body(i, phase, off) for i in range(6)]
