@@ -176,9 +176,14 @@ def _task_section(number: int, task: TaskResult) -> str:
             if task.status == "passed"
             else "<p>No findings were reported.</p>"
         )
-    if task.metrics:
+    parts = task.metrics.get("components")
+    if isinstance(parts, dict) and parts:
+        out.append("<h3>Parts</h3>")
+        out.append(_components_table(task, parts, task.metrics.get("not_judged", {})))
+    numbers = {k: v for k, v in task.metrics.items() if k not in ("components", "not_judged")}
+    if numbers:
         out.append("<h3>Numbers</h3>")
-        out.append(_key_value_table(task.metrics))
+        out.append(_key_value_table(numbers))
     if task.figures:
         out.append("<h3>Plots</h3>")
         out += [_figure(f) for f in task.figures]
@@ -204,6 +209,38 @@ def _diagnostic(d: Diagnostic) -> str:
         out.append("</table>")
     out.append("</div>")
     return "\n".join(out)
+
+
+def _components_table(task: TaskResult, parts: dict[str, Any], not_judged: dict[str, str]
+                      ) -> str:
+    """The task's parts: points, points earned and the verdict (why, if not judged), and
+    the share given only when every part is right."""
+    rows = []
+    earned_parts = points_parts = 0.0
+    for name, part in parts.items():
+        if not isinstance(part, dict):
+            continue
+        verdict = str(part.get("verdict", "passed" if part.get("passed") else "failed"))
+        why = not_judged.get(name, "") if isinstance(not_judged, dict) else ""
+        cls = ("pass" if part.get("passed") else "fail" if verdict.startswith("failed")
+               else "info")
+        earned_parts += float(part.get("earned", 0.0) or 0.0)
+        points_parts += float(part.get("points", 0.0) or 0.0)
+        rows.append(
+            f'<tr class="part-{cls}"><td><code>{esc(name)}</code></td>'
+            f'<td class="num">{esc(format_value(part.get("earned", "")))}</td>'
+            f'<td class="num">{esc(format_value(part.get("points", "")))}</td>'
+            f"<td>{esc(verdict)}{' — ' + esc(why) if why else ''}</td></tr>")
+    whole = max(task.max_score - points_parts, 0.0)
+    if whole > 1e-9:
+        got = min(max(task.score - earned_parts, 0.0), whole)
+        rows.append(
+            f'<tr><td>the whole (every part right)</td><td class="num">{esc(format_value(got))}'
+            f'</td><td class="num">{esc(format_value(whole))}</td>'
+            f"<td>{'given' if got >= whole - 1e-9 else 'in part' if got > 0 else 'not given'}"
+            "</td></tr>")
+    return ('<div class="wide"><table class="parts"><tr><th>part</th><th>earned</th>'
+            f'<th>of</th><th>verdict</th></tr>{"".join(rows)}</table></div>')
 
 
 def _key_value_table(values: dict[str, Any]) -> str:

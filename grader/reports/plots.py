@@ -264,12 +264,37 @@ def _draw_path(frame: _Frame, spec: Figure) -> None:
             ax.plot(x[b], y[b], "X", ms=9, color=style["color"], zorder=4)
     legend["start"] = Line2D([], [], ls="", marker="o", ms=8, mfc="white", mec="k", mew=2)
     legend["end"] = Line2D([], [], ls="", marker="X", ms=9, color="k")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.relim()
-    ax.autoscale_view()
+    _frame_on_path(ax, spec)
     ax.set_xlabel(spec.x_label if spec.x_label != "time (s)" else "x (m)", fontsize=9)
     ax.set_ylabel(spec.y_label or "y (m)", fontsize=9)
     ax.legend(list(legend.values()), list(legend), loc="best", fontsize=8, framealpha=0.85)
+
+
+#: the smallest square a path is framed in (m), and the margin around the path (share of
+#: its extent): a robot that moved a few centimetres still shows its surroundings
+PATH_MIN_SPAN_M = 1.0
+PATH_MARGIN = 0.25
+
+
+def _frame_on_path(ax: Any, spec: Figure) -> None:
+    """Frame the axes on the path (equal scale), not on the arena: walls and water are
+    drawn where they fall inside the frame and clipped beyond it."""
+    xs = [np.asarray(s.x, float) for panel in spec.panels for s in panel]
+    ys = [np.asarray(s.y, float) for panel in spec.panels for s in panel]
+    x = np.concatenate(xs) if xs else np.zeros(0)
+    y = np.concatenate(ys) if ys else np.zeros(0)
+    keep = np.isfinite(x) & np.isfinite(y)
+    if not keep.any():
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.autoscale_view()
+        return
+    x, y = x[keep], y[keep]
+    span = max(float(np.ptp(x)), float(np.ptp(y)))
+    half = max(span * (0.5 + PATH_MARGIN), PATH_MIN_SPAN_M / 2)
+    cx, cy = (float(x.min()) + float(x.max())) / 2, (float(y.min()) + float(y.max())) / 2
+    ax.set_xlim(cx - half, cx + half)
+    ax.set_ylim(cy - half, cy + half)
+    ax.set_aspect("equal", adjustable="box")
 
 
 def _draw_shape(ax: Any, shape: dict[str, Any]) -> tuple[str, Any] | None:

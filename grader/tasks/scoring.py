@@ -166,6 +166,8 @@ class Scorecard:
             status = "failed"
         else:
             status = "partial"
+        if self.ctx.failed_prerequisites:
+            self.metrics["failed_prerequisites"] = list(self.ctx.failed_prerequisites)
         said = any(d.code == "prerequisite_failed" for d in self.diagnostics)
         if self.ctx.failed_prerequisites and status != "passed" and not said:
             pre = ", ".join(self.ctx.failed_prerequisites)

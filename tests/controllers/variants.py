@@ -190,6 +190,16 @@ MISTAKES: dict[str, Variant] = {
              'SWIM_AMPL * (i / L + b) * math.sin(2 * math.pi * i / L + phase)'),
         ),
     ),
+    "phase_wrapped": Variant(
+        "the phase kept in [0, 2*pi) with phase %= 2*pi after its update: the swimming "
+        "legs hold still backward (accepted), but the walking legs' targets jump back a "
+        "whole turn each cycle, which the motors follow.",
+        (
+            ("    phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP / 1000.0\n",
+             "    phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP / 1000.0\n"
+             "    phase %= 2 * math.pi\n"),
+        ),
+    ),
     "wave_minus_phase": Variant(
         'The swimming wave subtracts phase: sin(2*pi*i/L - phase) runs tail to head.',
         (
@@ -217,14 +227,6 @@ CORRECT: dict[str, Variant] = {
         (
             ("target_angle[8] = phase + math.pi\n        target_angle[9] = phase\n",
              "target_angle[8] = phase\n        target_angle[9] = phase + math.pi\n"),
-        ),
-    ),
-    "phase_wrapped": Variant(
-        "the phase kept in [0, 2*pi) with phase %= 2*pi after its update.",
-        (
-            ("    phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP / 1000.0\n",
-             "    phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP / 1000.0\n"
-             "    phase %= 2 * math.pi\n"),
         ),
     ),
     "half_gain_avoidance": Variant(

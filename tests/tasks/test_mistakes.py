@@ -45,6 +45,23 @@ EXPECTED = {
     "offset_some_joints": {"obstacle_avoidance": "offset_not_on_all_joints"},
     "no_hysteresis": {"amphibious_course": "wrong_switch_elevation"},
     "phase_reset_on_walk": {"amphibious_course": "no_phase_handover"},
+    # issue 10: the classes of defect a held-out set found
+    "walk_body_no_offset": {"obstacle_avoidance": "no_avoidance"},
+    "wavelength_sixth": {"swim_body_wave": "wrong_wavelength"},
+    "phase_in_degrees": {"swim_body_wave": "wrong_frequency", "walk_body": "wrong_frequency",
+                         "walk_legs": "wrong_frequency", "swim_legs": "legs_not_rotating"},
+    "switch_thresholds_swapped": {"amphibious_course": "wrong_switch_elevation"},
+    "envelope_unnormalised": {"swim_body_wave": "wrong_amplitude_envelope"},
+    "phase_wrapped": {"walk_legs": "legs_not_rotating"},
+    "phase_frozen": {"swim_body_wave": "no_motion", "swim_legs": "no_motion",
+                     "walk_body": "no_motion", "walk_legs": "no_motion",
+                     "amphibious_course": "not_judged"},
+}
+#: codes a mistake must not be given (a message naming the wrong cause)
+NOT_SAID = {
+    "phase_in_degrees": {"wave_reversed"},
+    "wavelength_sixth": {"waveform_mismatch"},
+    "walk_body_no_offset": {"bang_bang_avoidance"},
 }
 
 
@@ -87,15 +104,31 @@ def test_every_mistake_file_has_an_expectation():
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_mistake_loses_its_task_and_keeps_the_rest(graded, made, name):
+    """Its own task loses at least half, with the code naming the cause; every other
+    task passes every part it judges (a part a failed prerequisite decides is not judged
+    and earns at most what that prerequisite earned: no double charge, no free points)."""
     report = graded(made[name])
     assert report.gradable
+    by_id = {t.id: t for t in report.tasks}
     for task in report.tasks:
         codes = [d.code for d in task.diagnostics]
+        assert not NOT_SAID.get(name, set()) & set(codes), (task.id, codes)
         if task.id in EXPECTED[name]:
             assert task.score <= 0.5 * task.max_score, (task.id, task.score)
             assert EXPECTED[name][task.id] in codes, (task.id, codes)
-        else:
-            assert task.score >= 0.9 * task.max_score, (task.id, task.score, codes)
+            continue
+        unjudged = task.metrics.get("not_judged", {})
+        failed = [k for k, c in task.metrics["components"].items()
+                  if not c["passed"] and k not in unjudged
+                  and not c["verdict"].endswith("(advisory)")]
+        assert not failed, (task.id, failed, codes)
+        if not unjudged:
+            assert task.score == task.max_score, (task.id, task.score, codes)
+        for part in unjudged:
+            comp = task.metrics["components"][part]
+            prerequisites = [by_id[p] for p in task.metrics.get("failed_prerequisites", [])]
+            ceiling = max((p.score / p.max_score for p in prerequisites), default=1.0)
+            assert comp["earned"] <= comp["points"] * ceiling + 1e-6, (task.id, part)
 
 
 @pytest.mark.parametrize("name", sorted([p.stem for p in CORRECT.glob("*.py")]
@@ -120,10 +153,10 @@ def test_a_hair_of_difference_changes_nothing_in_the_world(graded, made):
                 s["forward_speed_bl_s"], rel=0.25)
 
 
-def test_template_is_graded_low_with_no_motion(graded):
+def test_template_is_graded_zero_with_no_motion(graded):
     report = graded(ROOT / "student_template" / "salamander.py")
     assert report.gradable
-    assert report.score <= 10
+    assert report.score == 0
     assert all(t.status != "error" for t in report.tasks)
     assert all(t.diagnostics[0].code == "no_motion" for t in report.tasks)
 
