@@ -26,6 +26,10 @@ import numpy as np
 from grader.analysis.legs import circular_distance
 from grader.world.recording import SWIM, WALK
 
+#: legs (or body joints) equal within this (rad) tell the mode; amphibious_course's
+#: ``mode_feature_rad`` tolerance has this default
+FEATURE_TOL_RAD = 0.05
+
 
 @dataclass(frozen=True)
 class Switch:

@@ -11,10 +11,16 @@ import math
 
 import numpy as np
 
+from grader.analysis.mode_switch import (
+    FEATURE_TOL_RAD,
+    command_modes,
+    expected_modes,
+    switches,
+)
 from grader.analysis.phase_step import explain
 from grader.analysis.reference import align, reference_for
 from grader.analysis.waveform import BodyWave, fit_body
-from grader.tasks.context import BODY, BODY_LIMIT_RAD, TaskContext
+from grader.tasks.context import BODY, BODY_LIMIT_RAD, ScenarioRun, TaskContext
 from grader.tasks.definition import define
 from grader.tasks.figures import joints_figure, path_figure
 from grader.tasks.reference_source import trace_for
@@ -220,16 +226,38 @@ def grade(ctx: TaskContext) -> TaskResult:
         else:
             because = (": the wave on the stand is right, so look at what differs in the water "
                        "(the mode of your commands there, the spine offset).")
+        fig = path_figure(world)
+        if fig is not None:
+            card.figures.append(fig)
+        flips = _mode_flips(ctx, world)
+        if flips and speed < need:
+            z = float(np.median(world.recording.gps[:, 2])) if world.recording else 0.0
+            card.metrics[f"{world.name}_command_mode_switches"] = flips
+            card.not_judged("swims_forward", (
+                f"In {world.name} your commands switch between walking and swimming {flips} "
+                f"times while the robot floats (head at about {z:+.3f} m): how fast it swims "
+                "there shows the mode switch, which amphibious_course judges, not the wave "
+                f"({speed:+.2f} body lengths/s; at least {need:.2f} expected)."), 0.0)
+            continue
         card.check("swims_forward", speed >= need, Diagnostic(
             code,
             f"In {world.name} the robot swims at {speed:+.2f} body lengths/s along its heading; "
             f"at least {need:.2f} is expected" + because,
             measured={"forward_speed_bl_s": round(float(speed), 3)},
             expected={"min_forward_speed_bl_s": need}))
-        fig = path_figure(world)
-        if fig is not None:
-            card.figures.append(fig)
     return card.result()
+
+
+def _mode_flips(ctx: TaskContext, world: ScenarioRun) -> int:
+    """How often the commands of a world run change mode after its first second (0 for a
+    controller that stays in one mode, as the sample's switch does afloat)."""
+    rec = world.recording
+    if rec is None or rec.n < 4:
+        return 0
+    modes, _ = command_modes(rec.commanded, expected_modes(rec.mode),
+                             ctx.assignment.constants.WALK_BODY_PROFILE, FEATURE_TOL_RAD)
+    start = max(int(np.searchsorted(rec.t, rec.t[0] + 1.0)), 2)
+    return len(switches(modes, rec.t, rec.gps[:, 2], min_rows=1, start=start))
 
 
 DEFINITION = define("swim_body_wave", DESCRIPTION, grade, codes=(
