@@ -11,6 +11,12 @@ from typing import Any
 
 import numpy as np
 
+from grader.analysis.mode_switch import (
+    FEATURE_TOL_RAD,
+    command_modes,
+    expected_modes,
+    switches,
+)
 from grader.config.model import EYE_RANGE_M, Assignment, Scenario, TaskConfig
 from grader.world.recording import N_BODY, N_MOTORS, SWIM, WALK, Recording
 from grader.world.robot_model import BODY_JOINT_LIMIT
@@ -120,6 +126,19 @@ class TaskContext:
         run = runs[0]
         w = run.window(self.settle_s)
         return run, run.recording.t[w], run.recording.commanded[w]
+
+    def mode_flips(self, run: ScenarioRun) -> int:
+        """How often the commands of a run change mode after its first second (0 for a
+        controller that keeps to one mode, as the sample's switch does afloat): a
+        changed mode switch that chatters shows here, and what the run shows then is the
+        switch (judged in amphibious_course), not the part a task looks for."""
+        rec = run.recording
+        if rec is None or rec.n < 4:
+            return 0
+        modes, _ = command_modes(rec.commanded, expected_modes(rec.mode),
+                                 self.assignment.constants.WALK_BODY_PROFILE, FEATURE_TOL_RAD)
+        start = max(int(np.searchsorted(rec.t, rec.t[0] + 1.0)), 2)
+        return len(switches(modes, rec.t, rec.gps[:, 2], min_rows=1, start=start))
 
     def world_runs(self) -> list[ScenarioRun]:
         return [r for r in self.runs.values() if not r.scenario.is_bench]

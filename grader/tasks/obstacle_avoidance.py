@@ -255,6 +255,14 @@ def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
         if not walking and not card.judged_unless_failed(
                 component, ("swim_body_wave",), "how the robot swims"):
             continue
+        flips = ctx.mode_flips(world)
+        if flips and contacts > tol["max_wall_contacts"]:
+            card.metrics[f"{world.name}_command_mode_switches"] = flips
+            card.not_judged(component, (
+                f"In {world.name} your commands switch between walking and swimming {flips} "
+                "times: where the robot goes there shows the mode switch, which "
+                "amphibious_course judges, not the avoidance law."), 0.0)
+            continue
         if dist < 0.2:
             card.check(component, False, Diagnostic(
                 "no_motion",

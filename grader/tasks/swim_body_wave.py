@@ -11,16 +11,10 @@ import math
 
 import numpy as np
 
-from grader.analysis.mode_switch import (
-    FEATURE_TOL_RAD,
-    command_modes,
-    expected_modes,
-    switches,
-)
 from grader.analysis.phase_step import explain
 from grader.analysis.reference import align, reference_for
 from grader.analysis.waveform import BodyWave, fit_body
-from grader.tasks.context import BODY, BODY_LIMIT_RAD, ScenarioRun, TaskContext
+from grader.tasks.context import BODY, BODY_LIMIT_RAD, TaskContext
 from grader.tasks.definition import define
 from grader.tasks.figures import joints_figure, path_figure
 from grader.tasks.reference_source import trace_for
@@ -229,7 +223,7 @@ def grade(ctx: TaskContext) -> TaskResult:
         fig = path_figure(world)
         if fig is not None:
             card.figures.append(fig)
-        flips = _mode_flips(ctx, world)
+        flips = ctx.mode_flips(world)
         if flips and speed < need:
             z = float(np.median(world.recording.gps[:, 2])) if world.recording else 0.0
             card.metrics[f"{world.name}_command_mode_switches"] = flips
@@ -247,17 +241,6 @@ def grade(ctx: TaskContext) -> TaskResult:
             expected={"min_forward_speed_bl_s": need}))
     return card.result()
 
-
-def _mode_flips(ctx: TaskContext, world: ScenarioRun) -> int:
-    """How often the commands of a world run change mode after its first second (0 for a
-    controller that stays in one mode, as the sample's switch does afloat)."""
-    rec = world.recording
-    if rec is None or rec.n < 4:
-        return 0
-    modes, _ = command_modes(rec.commanded, expected_modes(rec.mode),
-                             ctx.assignment.constants.WALK_BODY_PROFILE, FEATURE_TOL_RAD)
-    start = max(int(np.searchsorted(rec.t, rec.t[0] + 1.0)), 2)
-    return len(switches(modes, rec.t, rec.gps[:, 2], min_rows=1, start=start))
 
 
 DEFINITION = define("swim_body_wave", DESCRIPTION, grade, codes=(
