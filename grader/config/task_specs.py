@@ -179,7 +179,7 @@ TASK_SPECS: dict[str, TaskSpec] = {
                 "walking_avoids_walls": 0,
             },
             tolerances={
-                "clear_offset_rad": (0.05, "largest offset allowed when both eyes read 0.7"),
+                "clear_offset_rad": (0.05, "largest offset allowed when both eyes see nothing"),
                 "min_response_rad": (0.05, "smallest offset that counts as a response"),
                 "growth_min_rad": (0.03, "offset increase needed from far to near"),
                 "joint_ratio_min": (0.6, "smallest joint offset / largest joint offset"),

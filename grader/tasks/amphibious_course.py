@@ -4,7 +4,7 @@ Two kinds of run feed it. On the stand (``bench_mode_switch``) the GPS elevation
 scripted to sink through WATER_LEVEL - 0.015 and rise back through WATER_LEVEL - 0.003:
 from the commands alone, the controller must switch at those elevations (the sample's
 hysteresis), park the legs backward at the switch to swimming, and hand the phase over
-to the walking legs at the switch back (target_angle[6] carries on without a jump).
+to the walking legs at the switch back (the legs carry on without a jump).
 In ``webots_world`` (started on the slope, the body held straight while walking: see
 docs/grading.md) the robot must walk down to the water, switch to swimming (its commands
 become a travelling wave) and swim on without touching the islands or the walls.
@@ -41,7 +41,9 @@ DESCRIPTION = (
     "rise back above WATER_LEVEL - 0.003, the commands must switch to swimming and back at "
     "those elevations (the given mode switch, with its hysteresis), the legs must be parked "
     "backward at the switch to swimming, and at the switch back the walking legs must carry "
-    "on from target_angle[6] (phase = target_angle[6]) without a jump. In webots_world, "
+    "on without a jump (phase = target_angle[6]: whichever leg numbering, one leg moves by a "
+    "step of phase and none by a whole turn). Every switch counts: one that chatters is "
+    "seen. In webots_world, "
     "started on the slope, the robot must walk down to the water within the time limit, "
     "switch to swimming there (a travelling body wave), swim on, and never touch the "
     "islands or the walls. While it walks there the body is held straight by the stand-in "

@@ -20,9 +20,12 @@ from grader.world.recording import MODE_NAMES, MOTOR_NAMES, WALK
 
 DESCRIPTION = (
     "On the stand, with scripted eye readings, spine_offset (added to every body joint "
-    "target_angle[0..5]) must be 0 when both eyes read 0.7 (nothing in sight), positive "
-    "(turn right) with an obstacle on the left and negative with one on the right, at least "
-    "as large when the obstacle is nearer, and the same on all six joints. In swim_wall "
+    "target_angle[0..5]) must be 0 when both eyes see nothing (their open-space reading), "
+    "positive (turn right) with an obstacle on the left and negative with one on the right, "
+    "at least as large when the obstacle is nearer, and the same on all six joints, in both "
+    "modes. The offset is the change of the body commands that seeing something makes, "
+    "against your controller seeing nothing at the same phase (the clear run on the stand), "
+    "where no command is at a joint limit: a wrong wave costs nothing here. In swim_wall "
     "and the walled pool (swim_pool) the robot must turn away and never touch a wall. "
     "walk_wall is shown (path, contacts) but carries no points by default: walking with "
     "the handout's C-shaped body is chaotic, so whether the robot meets the wall there is "

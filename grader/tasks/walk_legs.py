@@ -2,9 +2,10 @@
 
 The handout leaves the walking legs open, so behaviour is judged, not a formula: every
 leg turns through full revolutions (targets decreasing, as ``phase`` does, which walks
-the robot forward), one turn per cycle, with the phase differences of an accepted gait
-(by default the sample's trot: diagonal legs in phase); and on flat land the robot walks
-forward without tipping over.
+the robot forward), one turn per cycle, with some phase difference between the legs (any
+gait but all legs in phase; one other than the sample's trot is named in a note, and an
+assignment may require gaits); and on flat land the robot walks forward without tipping
+over.
 """
 
 from __future__ import annotations
@@ -24,8 +25,9 @@ from grader.world.recording import MOTOR_NAMES, WALK
 DESCRIPTION = (
     "In walk mode (on the stand) each leg target target_angle[6..9] must turn continuously "
     "through full revolutions at FREQUENCY, decreasing like phase (the walking direction), "
-    "with the phase differences of an accepted gait (the sample's trot: [phase, phase+pi, "
-    "phase+pi, phase]). On flat land (walk_flat) the robot must walk forward, upright, at a "
+    "with some phase difference between the legs, as the handout asks: any gait whose legs "
+    "are not all in phase (a note names one other than the sample's trot [phase, phase+pi, "
+    "phase+pi, phase]; an assignment may require a gait). On flat land (walk_flat) the robot must walk forward, upright, at a "
     "good fraction of the reference's speed. There the six body joints are held straight by "
     "the stand-in fixture, so the legs are judged alone: walking with the handout's C-shaped "
     "body is chaotic (equal controllers would get different speeds), and the walking body "

@@ -111,3 +111,29 @@ def test_missing_replay_and_failing_plot_are_reported_not_raised(
     text = path.read_text()
     assert "could not be drawn: ValueError: bad plot data" in text
     assert "Replay of <code>swim_pool</code> is missing" in text
+
+
+def test_a_tasks_parts_are_a_table_of_points_and_verdicts() -> None:
+    from grader.tasks.result import TaskResult
+
+    task = TaskResult(
+        id="amphibious_course", title="Amphibious course", score=3.5, max_score=10,
+        status="partial",
+        metrics={"components": {
+            "switch_elevation": {"passed": True, "verdict": "passed", "points": 2.5,
+                                 "earned": 2.5},
+            "phase_handover": {"passed": False, "verdict": "not judged", "points": 2.5,
+                               "earned": 0.0}},
+            "not_judged": {"phase_handover": "walk_legs did not pass"},
+            "switch_count": 2})
+    from sample_reports import graded_report
+
+    report = graded_report()
+    report.tasks = [task]
+    text = render_html(report)
+    parts = text.split('<table class="parts">', 1)[1].split("</table>", 1)[0]
+    assert "<code>switch_elevation</code>" in parts and "passed" in parts
+    assert "not judged" in parts and "walk_legs did not pass" in parts
+    assert "the whole (every part right)" in parts and ">5<" in parts.replace(" ", "")
+    assert "{&#x27;passed&#x27;" not in text and "{'passed'" not in text
+    assert "switch_count" in text

@@ -110,3 +110,22 @@ def test_different_signals_in_one_slot_keep_their_own_labels() -> None:
     assert {"ds_left", "ds_right", "expected", "spine offset"} == {
         t.get_text() for t in legend.get_texts()
     }
+
+
+def test_the_path_is_framed_on_the_path_not_the_arena() -> None:
+    """A robot that moved 0.3 m in a 40 m arena fills the frame; walls beyond it are cut."""
+    t = np.linspace(0.0, 1.0, 100)
+    arena = [{"kind": "polygon", "xy": [[-20, -20], [20, -20], [20, -19.8], [-20, -19.8]]},
+             {"kind": "water", "xy": [[-20, -20], [20, -20], [20, 20], [-20, 20]]}]
+    spec = Figure("path", "path", panels=[[Series("head", 5 + 0.3 * t, 2 + 0.1 * t)]],
+                  x_label="x (m)", y_label="y (m)", shapes=arena)
+    (ax,) = [a for a in draw(spec).axes if a.get_visible()]
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    assert x0 <= 5 and x1 >= 5.3 and y0 <= 2 and y1 >= 2.1
+    assert x1 - x0 == pytest.approx(plots.PATH_MIN_SPAN_M)
+    assert x1 - x0 == pytest.approx(y1 - y0)
+    # a long path keeps a margin on both sides, not more
+    long = Figure("path", "path", panels=[[Series("head", 8 * t, 0 * t)]], shapes=arena)
+    (ax,) = [a for a in draw(long).axes if a.get_visible()]
+    lo, hi = ax.get_xlim()
+    assert lo < 0 and hi > 8 and hi - lo <= 8 * (1 + 2 * plots.PATH_MARGIN) + 1e-9

@@ -128,7 +128,8 @@ def test_mistake_loses_its_task_and_keeps_the_rest(graded, made, name):
             comp = task.metrics["components"][part]
             prerequisites = [by_id[p] for p in task.metrics.get("failed_prerequisites", [])]
             ceiling = max((p.score / p.max_score for p in prerequisites), default=1.0)
-            assert comp["earned"] <= comp["points"] * ceiling + 1e-6, (task.id, part)
+            # (earned and points are rounded to 4 decimals)
+            assert comp["earned"] <= comp["points"] * ceiling + 1e-3, (task.id, part)
 
 
 @pytest.mark.parametrize("name", sorted([p.stem for p in CORRECT.glob("*.py")]
