@@ -30,8 +30,8 @@ DESCRIPTION = (
     "phase+pi, phase]; an assignment may require a gait). On flat land (walk_flat) the "
     "robot must walk forward, upright, at half the reference's speed or more. There the "
     "six body joints are held straight by the stand-in fixture, so the legs are judged "
-    "alone: walking with the handout's C-shaped body is chaotic (equal controllers would get different speeds), and the walking body "
-    "is judged on the stand (walk_body)."
+    "alone: walking with the handout's C-shaped body is chaotic (equal controllers would "
+    "get different speeds), and the walking body is judged on the stand (walk_body)."
 )
 
 
