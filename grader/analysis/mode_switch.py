@@ -13,8 +13,11 @@ Which mode the controller is in is told from what it sends, by one of two featur
 
 A controller with one of these wrong (swim legs that keep turning, a travelling wave on
 land) still shows its switches in the other, so the feature that agrees better with the
-expected modes is used. Runs shorter than ``min_rows`` are merged into their neighbours
-so that a feature flickering for a row or two does not count as a switch.
+expected modes is used. Neither feature flickers for a controller that keeps to one
+mode (parked legs are held, a standing body is one value times the profile), so the
+graders count every switch (``min_rows=1``): a changed switch that chatters between the
+modes at every step (thresholds swapped, hysteresis removed) shows as many switches.
+``min_rows`` > 1 merges shorter runs into their neighbours.
 """
 
 from __future__ import annotations
