@@ -234,7 +234,8 @@ def grade(ctx: TaskContext) -> TaskResult:
 def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
     """Closed loop in walled worlds: the robot moves and never touches a wall.
 
-    Swimming worlds count for ``world_avoids_walls``; walking worlds for
+    Swimming worlds (the head below the water for most of the run) count for
+    ``world_avoids_walls``; walking worlds for
     ``walking_avoids_walls``, of weight 0 by default (advisory): with the handout's
     walking body the walk is chaotic, so whether it meets the wall is chance.
     """
@@ -243,7 +244,10 @@ def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
         rec = world.recording
         if rec is None or rec.n == 0:
             continue
-        walking = world.main_mode(ctx.settle_s) == WALK
+        # a walking or a swimming world by where the robot is (its head above or below the
+        # water), not by the mode: a controller that thrashes afloat still swims there
+        level = ctx.assignment.constants.WATER_LEVEL
+        walking = float(np.median(rec.gps[world.window(ctx.settle_s), 2])) >= level
         component = "walking_avoids_walls" if walking else "world_avoids_walls"
         why = (" Walking with the handout's C-shaped body is chaotic: where the robot gets "
                "to in a walking world is partly chance, so the avoidance law in walk mode "

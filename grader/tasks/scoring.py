@@ -101,10 +101,12 @@ class Scorecard:
         if name in self.metrics.get("not_judged", {}):
             credit = min(credit, self.components.get(name, credit))
         self.components[name] = min(self.components.get(name, 1.0), credit)
-        self.metrics.setdefault("not_judged", {})[name] = reason
-        self.diagnostics.append(Diagnostic("not_judged", reason, severity="info",
-                                           measured={"component": name,
-                                                     "credit": round(credit, 4)}))
+        said = self.metrics.setdefault("not_judged", {}).get(name)
+        self.metrics["not_judged"][name] = reason
+        if said != reason:  # once per reason (a part may be checked in several runs)
+            self.diagnostics.append(Diagnostic("not_judged", reason, severity="info",
+                                               measured={"component": name,
+                                                         "credit": round(credit, 4)}))
 
     def opening(self, mode: int, columns: slice, nothing_moves: str
                 ) -> tuple[ScenarioRun, np.ndarray, np.ndarray] | None:

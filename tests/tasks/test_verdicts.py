@@ -287,3 +287,16 @@ def test_the_wavelength_rule_is_tested_on_both_sides(config):
                                   + o), "swim_body_wave")
         assert r.metrics["components"]["wavelength"]["passed"] is ok, lag_deg
     assert np.isfinite(tol)
+
+
+def test_a_swimming_world_is_judged_by_where_the_robot_is_not_by_the_mode(config):
+    """Thrashing afloat (the GPS rule says walk most of the time) into a wall: the swimming
+    world's part is judged, not dropped as a walking world of weight 0 (free points)."""
+    run = world_run(config.scenarios["swim_wall"], config.assignment.constants, speed_m_s=0.1)
+    rec = run.recording
+    rec.mode[:] = 0
+    rec.gps[:, 2] = -0.013
+    rec.wall_contacts[rec.t >= 5.0] = 1
+    r = grade(config, Student(), "obstacle_avoidance", extra={run.name: run})
+    assert r.metrics["components"]["world_avoids_walls"]["passed"] is False
+    assert r.status != "passed" and "wall_contact" in codes(r)
