@@ -13,6 +13,8 @@ from grader.tasks.context import TaskContext
 from grader.tasks.result import Diagnostic
 
 TEMPLATE_STEP_MS = 32
+#: the codes of the notes below
+NOTE_CODES: tuple[str, ...] = ("control_step", "ignored_nan")
 
 
 def controller_notes(ctx: TaskContext) -> list[Diagnostic]:
