@@ -40,6 +40,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                         help="simulated seconds (default: the scenario's)")
     parser.add_argument("--json", metavar="FILE", help="write the run summary as JSON")
     parser.add_argument("--record", metavar="FILE.gif", help="write a GIF replay of the run")
+    parser.add_argument("--trace", metavar="FILE.csv",
+                        help="write the run as CSV, one row per control step "
+                             "(time, mode, GPS, eyes, targets, joint angles, heading)")
     parser.add_argument("--gui", action="store_true", help="show the PyBullet window")
     add_limit_options(parser)
     parser.add_argument("--seed", type=int, default=None,
@@ -61,7 +64,7 @@ def _check(args: argparse.Namespace) -> tuple[Path, Any, float]:
         raise UsageError(f"--duration must be a positive number of seconds, not {duration:g}")
     if args.gui and not os.environ.get("DISPLAY"):
         raise UsageError("--gui needs a display (DISPLAY is not set)")
-    check_output_folders(args, ("json", "record"))
+    check_output_folders(args, ("json", "record", "trace"))
     return path, scenario, duration
 
 
@@ -134,4 +137,15 @@ def run(args: argparse.Namespace) -> int:
         tmp.write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
         tmp.replace(target)
         print(f"summary: {target}")
+    if args.trace:
+        from grader.analysis.run_trace import trace_csv
+        from grader.reports.atomic import write_bytes_atomic
+
+        try:
+            write_bytes_atomic(args.trace, trace_csv(episode.recording).encode())
+        except OSError as exc:
+            print(f"{PROG}: error: --trace: cannot write {args.trace}: {exc.strerror or exc}",
+                  file=sys.stderr)
+            return 2
+        print(f"trace: {args.trace} ({episode.recording.n} control steps)")
     return 0

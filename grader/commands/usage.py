@@ -19,8 +19,13 @@ def existing_controller(name: str) -> Path:
 
 
 def check_output_folders(args: argparse.Namespace, options: tuple[str, ...]) -> None:
-    """UsageError when an output file option points into a folder that does not exist."""
+    """UsageError when an output file option names a folder, or a file in a folder that
+    does not exist: said before the run, not found after it."""
     for option in options:
         target = getattr(args, option)
-        if target and not Path(target).resolve().parent.is_dir():
+        if not target:
+            continue
+        if not Path(target).resolve().parent.is_dir():
             raise UsageError(f"--{option}: folder does not exist: {Path(target).parent}")
+        if Path(target).is_dir():
+            raise UsageError(f"--{option}: {target} is a folder, not a file")
