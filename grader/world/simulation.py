@@ -17,6 +17,7 @@ import numpy as np
 
 from grader.world import arena as arena_mod
 from grader.world import robot_model as m
+from grader.world.body_state import read_body_state
 from grader.world.bullet import pb
 from grader.world.gait_mode import GaitModeRule
 from grader.world.recording import N_MOTORS, WALK, Recording
@@ -104,6 +105,7 @@ class Simulation:
         self.mode_rule = GaitModeRule(CONTROLLER_WATER_LEVEL)
         children = self.robot.all_links[1:]
         self._children = children
+        self._to_head = pb.invertTransform(*self.robot.base_inertial)
         #: rows of the spine bodies (after the head) in a getLinkStates(children) answer
         self._spine_rows = [children.index(i) for i in self.robot.spine_links if i >= 0]
         self._masses = np.array([pb.getDynamicsInfo(rid, i, physicsClientId=c)[0]
@@ -153,10 +155,12 @@ class Simulation:
                                           and self.mode_rule.mode == WALK):
             applied[:6] = 0.0
         self.robot.drive(applied)
-        c = self.client
+        c, water = self.client, self.water
+        state = self._state  # as the last step (or reset) left it: driving moves nothing
         for _ in range(SUBSTEPS):
-            if self.water is not None:
-                self.water.apply()
+            if water is not None:
+                water.apply(state)
+                state = None
             pb.stepSimulation(c)
         self.time = (self._k + 1) * CONTROL_STEP
         if self.gui:  # a window is for watching: no faster than real time
@@ -170,8 +174,11 @@ class Simulation:
         return readings
 
     def _head_frame(self) -> tuple[np.ndarray, np.ndarray]:
-        pos, quat = self.robot.head_frame()
-        return np.array(pos), np.array(quat)
+        """The head's pose, from the robot's state read now (kept for the recording and
+        the water's next computation)."""
+        self._state = state = read_body_state(self.client, self.robot.id, self._to_head,
+                                             self._children)
+        return np.array(state.head_pos), np.array(state.head_quat)
 
     def _head_rotation(self, quat: np.ndarray) -> np.ndarray:
         return np.array(pb.getMatrixFromQuaternion(quat.tolist())).reshape(3, 3)
@@ -194,13 +201,11 @@ class Simulation:
     def _record(self, commanded: np.ndarray, applied: np.ndarray, readings: SensorReadings,
                 head: np.ndarray, quat: np.ndarray) -> None:
         rec, k, c, rid = self.recording, self._k, self.client, self.robot.id
-        lin, ang = pb.getBaseVelocity(rid, physicsClientId=c)
-        # (no computeForwardKinematics: right after a step PyBullet's cached link frames
-        # are current; checked equal to the recomputed ones)
-        all_states = pb.getLinkStates(rid, self._children, physicsClientId=c)
+        state = self._state
+        lin, ang = state.base_lin, state.base_ang
+        all_states = state.states
         states = [all_states[i] for i in self._spine_rows]
-        base_com, _ = pb.getBasePositionAndOrientation(rid, physicsClientId=c)
-        coms = np.array([base_com, *[s[0] for s in all_states]])
+        coms = np.array([state.base_pos, *[s[0] for s in all_states]])
         quats = np.array([quat, *[s[5] for s in states]])
         rec.t[k] = self.time
         rec.commanded[k] = commanded

@@ -42,19 +42,20 @@ import math
 from collections import deque
 from dataclasses import dataclass
 from functools import partial
-from itertools import chain, starmap
+from itertools import chain, repeat, starmap
 
 import numpy as np
 
 from grader.world import robot_model as m
+from grader.world.body_state import BodyState, read_body_state
 from grader.world.bullet import pb
 from grader.world.robot_urdf import foot_position, tibia_direction
 
-_chain = chain.from_iterable
 #: Webots counts a partly immersed cylinder's projected areas only within 0.001 rad of
 #: upright (``sin theta < 0.001`` in ``immersion_revolution_data.cpp``)
 _UPRIGHT_COS = math.sqrt(1.0 - 0.001**2)
-_exhaust = partial(deque, maxlen=0)  # runs an iterator to its end, keeps nothing
+_exhaust = partial(deque, maxlen=0)
+_chain = chain.from_iterable  # runs an iterator to its end, keeps nothing
 GRAVITY = 9.81
 #: Physics steps between two computations of the water's forces (held in between).
 UPDATE_EVERY = 2
@@ -199,13 +200,16 @@ class Water:
                               pb.getDynamicsInfo(body_id, link, physicsClientId=client)[3])
         #: geometry centre relative to its link's centre of mass, link frame
         self._d_col = (el.offset - com_local[self._row])[:, :, None]
-        self._neg_ca_rho = -(el.coeff_area * fluid.density)
         self._not_upright_rule = el.upright_rule == 0
         #: the limbs' geometries come after the spine's
         self._first_limb = int(np.argmax(el.coeff_wet > 0))
+        assert self._first_limb == self._n_spine
+        assert np.all(el.coeff_area[self._n_spine:] == 0)  # the limbs have no projected drag
+        self._neg_ca_rho = -(el.coeff_area * fluid.density)
+        self._scale = np.empty_like(self._neg_ca_rho)
         assert np.all(el.coeff_wet[self._first_limb:] > 0)
         assert np.all(el.coeff_wet[:self._first_limb] == 0)
-        self._neg_cw_rho_limbs = -(el.coeff_wet[self._first_limb:] * fluid.density)
+        self._neg_cw_rho_limbs = (-(el.coeff_wet[self._first_limb:] * fluid.density)).tolist()
         self._buoy = el.volume * fluid.density * GRAVITY
         self._neg_visc_body = -(el.viscous[0:self._n_spine:2] * fluid.viscosity)
         self._area_depth, self._area_base = el.area_depth, el.area_base
@@ -213,24 +217,26 @@ class Water:
         self._half = el.half_extent
         self._heave = fluid.heave_damping * fluid.density * el.waterplane
         self._base_to_head = pb.invertTransform(*base_inertial)
+        self._level = fluid.level
         self._tick = -1
         #: argument tuples of the applyExternalForce / applyExternalTorque calls to repeat
         self._force_calls: list[tuple] = []
         self._torque_calls: list[tuple] = []
 
-    def apply(self) -> None:
+    def apply(self, state: BodyState | None = None) -> None:
         """Apply the water's forces for the coming physics step.
 
         They are recomputed every :data:`UPDATE_EVERY` physics steps (every 8 ms) and
         held in between, like a zero-order hold: the fastest water time scale here,
         a segment's lateral drag, is ~20 ms, and the hold halves the cost of water,
-        which was two thirds of the whole loop.
+        which was two thirds of the whole loop. ``state``: the robot's state as read
+        since the last physics step (a :class:`BodyState`), if the caller has it.
         """
         self._tick += 1
         if self._tick % UPDATE_EVERY:
             self._reapply()
             return
-        self._compute()
+        self._compute(state)
         self._reapply()
 
     def held_forces(self) -> list[tuple[int, list[float], list[float]]]:
@@ -248,44 +254,39 @@ class Water:
         _exhaust(starmap(pb.applyExternalForce, self._force_calls))
         _exhaust(starmap(pb.applyExternalTorque, self._torque_calls))
 
-    def _compute(self) -> None:
+    def _compute(self, state: BodyState | None = None) -> None:
         c, b = self.client, self.body_id
-        # (positional arguments: PyBullet parses keywords at a cost; one flat fromiter:
-        # nested lists cost more to convert than the maths)
-        pos, quat = pb.getBasePositionAndOrientation(b, c)
-        _, quat = pb.multiplyTransforms(pos, quat, *self._base_to_head, c)  # head frame axes
-        lin, ang = pb.getBaseVelocity(b, c)
-        states = pb.getLinkStates(b, self._children, 1, 0, c)  # with velocities, cached FK
+        if state is None:
+            state = read_body_state(c, b, self._base_to_head, self._children)
+        # (one flat fromiter: nested lists cost more to convert than the maths)
         gm = pb.getMatrixFromQuaternion
-        parts = [pos, lin, ang, gm(quat)]
-        for s in states:
+        parts = [state.base_pos, state.base_lin, state.base_ang, gm(state.head_quat)]
+        for s in state.of_links(self._children):
             parts += (s[0], s[6], s[7], gm(s[5]))
         per_link = np.fromiter(_chain(parts), float, 18 * self._n_links)
         per_link = per_link.reshape(self._n_links, 18)  # com, v, w, R by rows
         flat = per_link[self._row]  # the same, for each geometry
         rot = flat[:, 9:18].reshape(-1, 3, 3)
         v_world = flat[:, 3:6]
+        # (the matrix products stay numpy's: BLAS computes them with fused multiply-adds,
+        # which pure Python cannot reproduce bit for bit)
         v_body = (v_world[:, None, :] @ rot)[:, 0, :]  # R^T v: the body's frame
-        up = rot[:, 2, :]  # world z in the body frame
+        abs_up = np.abs(rot[:, 2, :])  # world z in the body frame, its absolute value
         point = flat[:, 0:3] + (rot @ self._d_col)[:, :, 0]  # geometry centre, world
         # (bare ufuncs rather than np.clip / .sum / np.cross: their Python wrappers
         # cost more than the arithmetic on arrays this small)
-        hz = np.add.reduce(np.abs(up) * self._half, axis=1)
-        frac = np.minimum(np.maximum(
-            (self.fluid.level - point[:, 2] + hz) / (hz + hz), 0.0), 1.0)
+        hz = np.add.reduce(abs_up * self._half, axis=1)
+        frac = np.minimum(np.maximum((self._level - point[:, 2] + hz) / (hz + hz), 0.0), 1.0)
         # projected areas: x and y scale with the depth, z is whole once wet; a
         # cylinder's count only fully immersed or within 0.001 rad of upright
-        counted = self._not_upright_rule | (frac >= 1.0) | (np.abs(up[:, 2]) > _UPRIGHT_COS)
-        f_body = self._neg_ca_rho * v_body * np.abs(v_body)
-        f_body *= counted[:, None]
-        f_body[:, :2] *= frac[:, None]
+        counted = self._not_upright_rule | (frac >= 1.0) | (abs_up[:, 2] > _UPRIGHT_COS)
         wet = np.ceil(frac)  # 1 once wet
-        f_body[:, 2] *= wet
+        scale = self._scale  # per axis: counted * (frac, frac, wet), one product below
+        scale[:, 0] = scale[:, 1] = counted * frac
+        scale[:, 2] = counted * wet
+        f_body = self._neg_ca_rho * v_body * np.abs(v_body)
+        f_body *= scale
         force = (rot @ f_body[:, :, None])[:, :, 0]
-        legs = self._first_limb  # "immersed area" geometries: isotropic, -c A |v| v
-        v_leg = v_world[legs:]
-        force[legs:] += ((self._neg_cw_rho_limbs * frac[legs:]
-                          * np.sqrt(np.add.reduce(v_leg * v_leg, axis=1)))[:, None] * v_leg)
         force[:, 2] += frac * (self._buoy - self._heave * v_world[:, 2])
         # at the centre of the immersed part: the slab below the surface
         point[:, 2] -= (1.0 - frac) * hz
@@ -297,14 +298,23 @@ class Water:
         forces, points, torques = force.tolist(), point.tolist(), torque.tolist()
         links, world = self._links_e, pb.WORLD_FRAME
         fracs = frac.tolist()
+        # the legs' "immersed area" drag, isotropic, -c A |v| v: four elements, cheaper
+        # in plain floats (the same operations in the same order as numpy's)
+        for e, v, coeff in zip(range(self._first_limb, len(fracs)), v_world[spine:].tolist(),
+                               self._neg_cw_rho_limbs, strict=True):
+            x, y, z = v
+            k = coeff * fracs[e] * math.sqrt(x * x + y * y + z * z)
+            fx, fy, fz = forces[e]  # the buoyancy alone: a leg has no projected drag
+            forces[e] = [fx + k * x, fy + k * y, fz + k * z]
         if min(fracs) > 0.0:  # swimming: everything is wet
-            self._force_calls = [(b, link, f, p, world, c)
-                                 for link, f, p in zip(links, forces, points, strict=True)]
-            self._torque_calls = [(b, link, t, world, c)
-                                  for link, t in zip(self._spine_links, torques, strict=True)]
+            self._force_calls = list(zip(repeat(b), links, forces, points, repeat(world),
+                                         repeat(c)))
+            self._torque_calls = list(zip(repeat(b), self._spine_links, torques,
+                                          repeat(world), repeat(c)))
         else:
             self._force_calls = [(b, links[e], forces[e], points[e], world, c)
                                  for e, f in enumerate(fracs) if f > 0.0]
             wet_body = frac_body.tolist()
             self._torque_calls = [(b, link, torques[i], world, c)
                                   for i, link in enumerate(self._spine_links) if wet_body[i] > 0.0]
+
