@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import os
 import time
+from itertools import chain
 
 import numpy as np
 
@@ -29,6 +30,7 @@ from grader.world.worlds import WorldSpec, get_world
 
 PHYSICS_STEP = 0.004
 CONTROL_STEP = 0.032
+_chain = chain.from_iterable
 SUBSTEPS = round(CONTROL_STEP / PHYSICS_STEP)
 #: Sequential-impulse iterations. 10 is PyBullet's speed sweet spot and enough for
 #: this light robot (checked: speeds change by < 2 % against 50).
@@ -205,8 +207,9 @@ class Simulation:
         lin, ang = state.base_lin, state.base_ang
         all_states = state.states
         states = [all_states[i] for i in self._spine_rows]
-        coms = np.array([state.base_pos, *[s[0] for s in all_states]])
-        quats = np.array([quat, *[s[5] for s in states]])
+        # (fromiter over one flat sequence: a list of tuples costs more to convert)
+        coms = np.fromiter(_chain([state.base_pos, *[s[0] for s in all_states]]), float,
+                           3 * len(all_states) + 3).reshape(-1, 3)
         rec.t[k] = self.time
         rec.commanded[k] = commanded
         rec.applied[k] = applied
@@ -216,10 +219,13 @@ class Simulation:
         rec.base_lin_vel[k] = lin
         rec.base_ang_vel[k] = ang
         rec.com_pos[k] = self._mass_share @ coms
-        rec.spine[k, 0] = head
-        rec.spine[k, 1:] = [s[4] for s in states]
-        # z of each body's up axis: the (2, 2) entry of its rotation matrix
-        rec.spine_up_z[k] = 1.0 - 2.0 * (quats[:, 0] ** 2 + quats[:, 1] ** 2)
+        spine = rec.spine[k].reshape(-1)  # (a view of the row)
+        spine[:3] = head
+        spine[3:] = [v for s in states for v in s[4]]
+        # z of each body's up axis: the (2, 2) entry of its rotation matrix (nine
+        # numbers: plain floats, the same operations as numpy's square and sums)
+        rec.spine_up_z[k] = [1.0 - 2.0 * (q[0] * q[0] + q[1] * q[1])
+                             for q in (state.head_quat, *[s[5] for s in states])]
         rec.eyes[k] = (readings.ds_left, readings.ds_right)
         rec.gps[k] = readings.gps
         rec.mode[k] = self.mode_rule.update(readings.gps[2])

@@ -26,7 +26,9 @@ half-extents projected on z) against the surface. A leg's four geometries are on
 element here: they share the leg's velocity and, in the isotropic mode, their drags
 simply add; they are merged at their centre of volume. Each element's force is one
 ``applyExternalForce`` at its point, each spine body's viscous torque one
-``applyExternalTorque``; everything else is numpy over all elements.
+``applyExternalTorque``. The three matrix products (velocities into the body frames,
+the geometries' centres and their forces into the world) are numpy's, the rest plain
+floats element by element (see :meth:`Water._compute`).
 
 Simplified against Webots: a box's projected areas, and a cylinder's immersed area, are
 those of a level geometry (Webots cuts a tilted one exactly; the robot floats level
@@ -200,22 +202,35 @@ class Water:
                               pb.getDynamicsInfo(body_id, link, physicsClientId=client)[3])
         #: geometry centre relative to its link's centre of mass, link frame
         self._d_col = (el.offset - com_local[self._row])[:, :, None]
-        self._not_upright_rule = el.upright_rule == 0
         #: the limbs' geometries come after the spine's
         self._first_limb = int(np.argmax(el.coeff_wet > 0))
         assert self._first_limb == self._n_spine
-        assert np.all(el.coeff_area[self._n_spine:] == 0)  # the limbs have no projected drag
-        self._neg_ca_rho = -(el.coeff_area * fluid.density)
-        self._scale = np.empty_like(self._neg_ca_rho)
         assert np.all(el.coeff_wet[self._first_limb:] > 0)
         assert np.all(el.coeff_wet[:self._first_limb] == 0)
-        self._neg_cw_rho_limbs = (-(el.coeff_wet[self._first_limb:] * fluid.density)).tolist()
-        self._buoy = el.volume * fluid.density * GRAVITY
-        self._neg_visc_body = -(el.viscous[0:self._n_spine:2] * fluid.viscosity)
-        self._area_depth, self._area_base = el.area_depth, el.area_base
         assert np.all(el.viscous[self._n_spine:] == 0)  # the limbs have none
-        self._half = el.half_extent
-        self._heave = fluid.heave_damping * fluid.density * el.waterplane
+        rho = fluid.density
+        rows = self._row.tolist()
+        #: per link (each once, in the order of its geometries): its row, and per
+        #: geometry its half-extents, -rho c_i A_i, whether its projected areas always
+        #: count (not a cylinder), buoyancy when immersed, heave damping, -rho c_x A_wet
+        geometry = list(zip(*el.half_extent.T.tolist(), *(-(el.coeff_area * rho)).T.tolist(),
+                            (el.upright_rule == 0).tolist(), (el.volume * rho * GRAVITY).tolist(),
+                            (fluid.heave_damping * rho * el.waterplane).tolist(),
+                            (-(el.coeff_wet * rho)).tolist(), strict=True))
+        self._by_link: list[tuple[int, list[tuple]]] = []
+        for e, row in enumerate(rows):
+            if not self._by_link or self._by_link[-1][0] != row:
+                self._by_link.append((row, []))
+            self._by_link[-1][1].append(geometry[e])
+        assert len({row for row, _ in self._by_link}) == len(self._by_link)
+        #: per spine body: -mu k, its box's and cylinder's area ratios, its link's row
+        spine = self._n_spine
+        self._viscous = list(zip((-(el.viscous[0:spine:2] * fluid.viscosity)).tolist(),
+                                 el.area_depth[0:spine:2].tolist(),
+                                 el.area_base[0:spine:2].tolist(),
+                                 el.area_depth[1:spine:2].tolist(),
+                                 el.area_base[1:spine:2].tolist(), rows[0:spine:2],
+                                 strict=True))
         self._base_to_head = pb.invertTransform(*base_inertial)
         self._level = fluid.level
         self._tick = -1
@@ -255,57 +270,82 @@ class Water:
         _exhaust(starmap(pb.applyExternalTorque, self._torque_calls))
 
     def _compute(self, state: BodyState | None = None) -> None:
+        """The forces, torques and points of every wet geometry, as call arguments.
+
+        Numpy does the three matrix products only (BLAS computes them with fused
+        multiply-adds, which plain Python cannot reproduce bit for bit); the rest is
+        plain floats, element by element, the same operations in the same order as
+        the vectorised formulas in the module docstring, because on 22 elements a
+        numpy call costs more than the arithmetic it does.
+        """
         c, b = self.client, self.body_id
         if state is None:
             state = read_body_state(c, b, self._base_to_head, self._children)
-        # (one flat fromiter: nested lists cost more to convert than the maths)
+        links_states = state.of_links(self._children)
         gm = pb.getMatrixFromQuaternion
-        parts = [state.base_pos, state.base_lin, state.base_ang, gm(state.head_quat)]
-        for s in state.of_links(self._children):
-            parts += (s[0], s[6], s[7], gm(s[5]))
-        per_link = np.fromiter(_chain(parts), float, 18 * self._n_links)
-        per_link = per_link.reshape(self._n_links, 18)  # com, v, w, R by rows
-        flat = per_link[self._row]  # the same, for each geometry
-        rot = flat[:, 9:18].reshape(-1, 3, 3)
-        v_world = flat[:, 3:6]
-        # (the matrix products stay numpy's: BLAS computes them with fused multiply-adds,
-        # which pure Python cannot reproduce bit for bit)
-        v_body = (v_world[:, None, :] @ rot)[:, 0, :]  # R^T v: the body's frame
-        abs_up = np.abs(rot[:, 2, :])  # world z in the body frame, its absolute value
-        point = flat[:, 0:3] + (rot @ self._d_col)[:, :, 0]  # geometry centre, world
-        # (bare ufuncs rather than np.clip / .sum / np.cross: their Python wrappers
-        # cost more than the arithmetic on arrays this small)
-        hz = np.add.reduce(abs_up * self._half, axis=1)
-        frac = np.minimum(np.maximum((self._level - point[:, 2] + hz) / (hz + hz), 0.0), 1.0)
-        # projected areas: x and y scale with the depth, z is whole once wet; a
-        # cylinder's count only fully immersed or within 0.001 rad of upright
-        counted = self._not_upright_rule | (frac >= 1.0) | (abs_up[:, 2] > _UPRIGHT_COS)
-        wet = np.ceil(frac)  # 1 once wet
-        scale = self._scale  # per axis: counted * (frac, frac, wet), one product below
-        scale[:, 0] = scale[:, 1] = counted * frac
-        scale[:, 2] = counted * wet
-        f_body = self._neg_ca_rho * v_body * np.abs(v_body)
-        f_body *= scale
-        force = (rot @ f_body[:, :, None])[:, :, 0]
-        force[:, 2] += frac * (self._buoy - self._heave * v_world[:, 2])
-        # at the centre of the immersed part: the slab below the surface
-        point[:, 2] -= (1.0 - frac) * hz
-        # viscous torque, per body: its two geometries share k and omega
-        spine = self._n_spine
-        ratio = self._area_depth * frac + self._area_base * wet  # immersed / whole area
-        frac_body = ratio[0:spine:2] + ratio[1:spine:2]
-        torque = (self._neg_visc_body * frac_body)[:, None] * flat[0:spine:2, 6:9]
-        forces, points, torques = force.tolist(), point.tolist(), torque.tolist()
+        parts = [state.base_lin, gm(state.head_quat)]  # per link: v, then R by rows
+        for s in links_states:
+            parts += (s[6], gm(s[5]))
+        per_link = np.fromiter(_chain(parts), float, 12 * self._n_links)
+        per_link = per_link.reshape(self._n_links, 12)
+        rot_link = per_link[:, 3:12].reshape(-1, 3, 3)
+        v_body = (per_link[:, None, 0:3] @ rot_link)[:, 0, :].tolist()  # R^T v, body frame
+        up = rot_link[:, 2, :].tolist()  # world z in each body's frame
+        rot = rot_link[self._row]  # each geometry's
+        offset = (rot @ self._d_col)[:, :, 0].tolist()  # R d: from the centre of mass
+        coms = [state.base_pos, *[s[0] for s in links_states]]
+        vels = [state.base_lin, *[s[6] for s in links_states]]
+        level = self._level
+        fracs, points, f_body, lift, drag = [], [], [], [], []
+        offsets = iter(offset)
+        for row, geometries in self._by_link:  # each link once, its geometries in order
+            ux, uy, uz = up[row]
+            aux, auy, auz = abs(ux), abs(uy), abs(uz)
+            upright = auz > _UPRIGHT_COS
+            cx, cy, cz = coms[row]
+            vx, vy, vz = v_body[row]
+            avx, avy, avz = abs(vx), abs(vy), abs(vz)
+            wx, wy, wz = vels[row]
+            for hx, hy, hhz, ax, ay, az, always, buoy, heave, neg_cw_rho in geometries:
+                hz = aux * hx + auy * hy + auz * hhz  # vertical half-extent
+                ox, oy, oz = next(offsets)
+                pz = cz + oz
+                frac = (level - pz + hz) / (hz + hz)  # immersed fraction, as numpy's
+                frac = frac if frac >= 0.0 else 0.0  # np.maximum(x, 0)
+                frac = frac if frac <= 1.0 else 1.0  # np.minimum(x, 1)
+                wet = 1.0 if frac > 0.0 else frac  # np.ceil on [0, 1]
+                # projected areas: x and y scale with the depth, z is whole once wet; a
+                # cylinder's count only fully immersed or within 0.001 rad of upright
+                counted = 1.0 if (always or frac >= 1.0 or upright) else 0.0
+                cf, cw = counted * frac, counted * wet
+                f_body += (ax * vx * avx * cf, ay * vy * avy * cf, az * vz * avz * cw)
+                fracs.append(frac)
+                # at the centre of the immersed part: the slab below the surface
+                points.append([cx + ox, cy + oy, pz - (1.0 - frac) * hz])
+                lift.append(frac * (buoy - heave * wz))
+                if neg_cw_rho:  # "immersed area" (the legs): -c A |v| v, isotropic
+                    k = neg_cw_rho * frac * math.sqrt(wx * wx + wy * wy + wz * wz)
+                    drag.append((k * wx, k * wy, k * wz))
+        f_world = np.fromiter(f_body, float, len(f_body)).reshape(-1, 3, 1)
+        forces = (rot @ f_world)[:, :, 0].tolist()
+        for force, fz in zip(forces, lift, strict=True):
+            force[2] += fz
+        for force, (dx, dy, dz) in zip(forces[self._first_limb:], drag, strict=True):
+            force[0] += dx  # (the projected drag of a leg is zero: its coefficients are)
+            force[1] += dy
+            force[2] += dz
+        # viscous torque, per body: its two geometries share k and omega; the ratio of
+        # the immersed area to the whole, ``area_depth * frac + area_base * wet``
+        torques, wet_body = [], []
+        for i, (nv, depth_box, base_box, depth_cyl, base_cyl, row) in enumerate(self._viscous):
+            f_box, f_cyl = fracs[2 * i], fracs[2 * i + 1]
+            ratio = ((depth_box * f_box + base_box * (1.0 if f_box > 0.0 else f_box))
+                     + (depth_cyl * f_cyl + base_cyl * (1.0 if f_cyl > 0.0 else f_cyl)))
+            wx, wy, wz = (state.base_ang if row == 0 else links_states[row - 1][7])
+            k = nv * ratio
+            torques.append([k * wx, k * wy, k * wz])
+            wet_body.append(ratio)
         links, world = self._links_e, pb.WORLD_FRAME
-        fracs = frac.tolist()
-        # the legs' "immersed area" drag, isotropic, -c A |v| v: four elements, cheaper
-        # in plain floats (the same operations in the same order as numpy's)
-        for e, v, coeff in zip(range(self._first_limb, len(fracs)), v_world[spine:].tolist(),
-                               self._neg_cw_rho_limbs, strict=True):
-            x, y, z = v
-            k = coeff * fracs[e] * math.sqrt(x * x + y * y + z * z)
-            fx, fy, fz = forces[e]  # the buoyancy alone: a leg has no projected drag
-            forces[e] = [fx + k * x, fy + k * y, fz + k * z]
         if min(fracs) > 0.0:  # swimming: everything is wet
             self._force_calls = list(zip(repeat(b), links, forces, points, repeat(world),
                                          repeat(c)))
@@ -314,7 +354,5 @@ class Water:
         else:
             self._force_calls = [(b, links[e], forces[e], points[e], world, c)
                                  for e, f in enumerate(fracs) if f > 0.0]
-            wet_body = frac_body.tolist()
             self._torque_calls = [(b, link, torques[i], world, c)
                                   for i, link in enumerate(self._spine_links) if wet_body[i] > 0.0]
-
