@@ -69,10 +69,16 @@ PROFILED = (
     ("PyBullet stepping (8 stepSimulation)", "pb", "stepSimulation"),
     ("water: the forces computed (every 8 ms)", "Water", "_compute"),
     ("water: the forces applied (every 4 ms)", "Water", "_reapply"),
+    ("the robot's state read after a step (shared)", "simulation", "read_body_state"),
     ("eyes (12 rays)", "Eyes", "read"),
     ("recording a row", "Simulation", "_record"),
     ("motor commands", "SalamanderBody", "drive"),
 )
+#: the percentile of the per-step times that --profile reports
+LOW_PERCENTILE = 10
+#: the child's side, timed through run_episode: waiting for its reply, sending readings
+ROUND_TRIP = (("ControllerProcess", "request"), ("ControllerProcess", "send_readings"))
+
 
 
 def _timed(spent: list[float], index: int, func: Callable) -> Callable:
@@ -88,48 +94,101 @@ def _timed(spent: list[float], index: int, func: Callable) -> Callable:
     return wrapper
 
 
+def _each_call(durations: list[float], func: Callable) -> Callable:
+    clock = time.perf_counter
+
+    def wrapper(*args, **kwargs):
+        start = clock()
+        try:
+            return func(*args, **kwargs)
+        finally:
+            durations.append(clock() - start)
+
+    return wrapper
+
+
+def _per_step(owners: dict, timed: tuple, step_owner: object, step_attr: str,
+              run: Callable[[], object]) -> np.ndarray:
+    """Run ``run()`` with each (owner, attribute) of ``timed`` timed; one row per call of
+    ``step_owner.step_attr``: the time of each timed part during it, then its whole time."""
+    spent = [0.0] * (len(timed) + 1)
+    rows: list[list[float]] = []
+    saved = [getattr(owners[o], a) for o, a in timed]
+    step = getattr(step_owner, step_attr)
+    clock = time.perf_counter
+
+    def timed_step(*args, **kwargs):
+        spent[:] = [0.0] * len(spent)
+        start = clock()
+        try:
+            return step(*args, **kwargs)
+        finally:
+            spent[-1] = clock() - start
+            rows.append(list(spent))
+
+    for i, (owner, attr) in enumerate(timed):
+        setattr(owners[owner], attr, _timed(spent, i, saved[i]))
+    setattr(step_owner, step_attr, timed_step)
+    try:
+        run()
+    finally:
+        setattr(step_owner, step_attr, step)
+        for (owner, attr), func in zip(timed, saved, strict=True):
+            setattr(owners[owner], attr, func)
+    return np.array(rows)
+
+
 def profile(seconds: float, repeats: int) -> None:
-    """Where a control step's time goes: see the module docstring."""
-    from grader.episode import run_episode
+    """Where a control step's time goes: see the module docstring. Each part's figure is
+    its :data:`LOW_PERCENTILE` th percentile over the control steps (of all ``repeats``
+    runs): what a step costs when nothing else took the core meanwhile, which a machine
+    shared with other work inflates much less than a mean."""
+    from grader import episode
+    from grader.sandbox import process
     from grader.world import robot, sensors, simulation, water
 
-    owners = {"pb": pb, "Water": water.Water, "Eyes": sensors.Eyes,
+    owners = {"pb": pb, "Water": water.Water, "Eyes": sensors.Eyes, "simulation": simulation,
               "Simulation": simulation.Simulation, "SalamanderBody": robot.SalamanderBody}
-    steps = math.floor(seconds / CONTROL_STEP + 1e-9)
-    best: tuple[float, list[float]] | None = None  # (wall, time in each part)
-    for _ in range(repeats):
-        spent = [0.0] * len(PROFILED)
-        saved = [getattr(owners[o], a) for _, o, a in PROFILED]
-        for i, (_, owner, attr) in enumerate(PROFILED):
-            setattr(owners[owner], attr, _timed(spent, i, saved[i]))
-        try:
-            wall = seconds / full_loop(seconds)
-        finally:
-            for (_, owner, attr), func in zip(PROFILED, saved, strict=True):
-                setattr(owners[owner], attr, func)
-        if best is None or wall < best[0]:
-            best = (wall, spent)
-    assert best is not None
-    wall, spent = best
-    per_step_us = wall / steps * 1e6
+    # (a part this checkout does not have, e.g. an older one's, is left out)
+    profiled = [(label, o, a) for label, o, a in PROFILED if hasattr(owners[o], a)]
+    world = np.concatenate([
+        _per_step(owners, tuple((o, a) for _, o, a in profiled), simulation.Simulation, "step",
+                  lambda: full_loop(seconds)) for _ in range(repeats)])
     reference = Path(__file__).resolve().parents[1] / "reference" / "salamander_reference.py"
-    episodes = [run_episode(reference, "swim_open_water", seconds) for _ in range(repeats)]
-    fastest = min(episodes, key=lambda e: e.wall_time_s)
-    assert fastest.ok, fastest.message
-    child_us = fastest.controller_wall_s / fastest.recording.n * 1e6
-    parts = [(label, t / steps * 1e6) for (label, _, _), t in zip(PROFILED, spent, strict=True)]
-    rest = per_step_us - sum(us for _, us in parts)
-    parts.append(("the rest of the loop (head frame, GPS, clamping, Python)", rest))
-    total = per_step_us + child_us
-    print(f"swim_open_water, {seconds:g} s simulated ({steps} control steps), "
-          f"fastest of {repeats}; the world in-process, timed part by part: "
-          f"{per_step_us:.0f} us a control step ({seconds / wall:.1f}x real time); "
-          f"through the controller process "
-          f"{fastest.wall_time_s * 1e6 / fastest.recording.n:.0f} us")
+
+    def through_the_child() -> None:
+        ran = episode.run_episode(reference, "swim_open_water", seconds)
+        assert ran.ok, ran.message
+
+    # the child's side: every call of request() (waiting for the reply: the pipe both
+    # ways and the reference's own code) and of send_readings(), once a control step each
+    calls: dict[str, list[float]] = {attr: [] for _, attr in ROUND_TRIP}
+    saved = {attr: getattr(process.ControllerProcess, attr) for _, attr in ROUND_TRIP}
+    for _, attr in ROUND_TRIP:
+        setattr(process.ControllerProcess, attr, _each_call(calls[attr], saved[attr]))
+    try:
+        for _ in range(repeats):
+            through_the_child()
+    finally:
+        for attr, func in saved.items():
+            setattr(process.ControllerProcess, attr, func)
+    def low(values: np.ndarray) -> float:
+        return float(np.percentile(values, LOW_PERCENTILE)) * 1e6
+
+    parts = [(label, low(world[:, i])) for i, (label, _, _) in enumerate(profiled)]
+    parts.append(("the rest of the loop (clamping, GPS, the mode rule, Python)",
+                  low(world[:, -1] - world[:, :-1].sum(axis=1))))
+    step_us = sum(us for _, us in parts)
+    child_us = sum(low(np.array(durations)) for durations in calls.values())
+    parts.append(("the controller round trip (the reference's own code, the pipe)", child_us))
+    total = step_us + child_us
+    print(f"swim_open_water, {seconds:g} s simulated, {repeats} runs, "
+          f"{LOW_PERCENTILE}th percentiles over "
+          f"{len(world)} control steps: the world {step_us:.0f} us a control step, "
+          f"with the controller process {total:.0f} us")
     print("| what | us per control step | share |")
     print("|---|---|---|")
-    for label, us in [*parts, ("the controller round trip (the reference's own code, "
-                               "the pipe, start-up)", child_us)]:
+    for label, us in parts:
         print(f"| {label} | {us:.0f} | {100 * us / total:.0f} % |")
     print(f"| total | {total:.0f} | 100 % |")
 
