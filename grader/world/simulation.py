@@ -18,7 +18,7 @@ import numpy as np
 
 from grader.world import arena as arena_mod
 from grader.world import robot_model as m
-from grader.world.body_state import read_body_state
+from grader.world.body_state import BodyState, read_body_state
 from grader.world.bullet import pb
 from grader.world.gait_mode import GaitModeRule
 from grader.world.recording import N_MOTORS, WALK, Recording
@@ -28,9 +28,10 @@ from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
 from grader.world.water import Water
 from grader.world.worlds import WorldSpec, get_world
 
+_chain = chain.from_iterable
+
 PHYSICS_STEP = 0.004
 CONTROL_STEP = 0.032
-_chain = chain.from_iterable
 SUBSTEPS = round(CONTROL_STEP / PHYSICS_STEP)
 #: Sequential-impulse iterations. 10 is PyBullet's speed sweet spot and enough for
 #: this light robot (checked: speeds change by < 2 % against 50).
@@ -74,6 +75,8 @@ class Simulation:
         self.recording = Recording(capacity=self.n_steps)
         self.motor_limits = list(MOTOR_LIMITS)
         self._k = 0
+        #: the robot's state as last read (after the last step, or at reset)
+        self._state: BodyState | None = None
         self.gif: GifRecorder | None = None
         self.replay_path = None
 
