@@ -14,6 +14,7 @@ the bench (a fixed base, scripted sensors).
 
 from __future__ import annotations
 
+import argparse
 import hashlib
 import math
 
@@ -76,6 +77,7 @@ def digest(rec: Recording) -> str:
 
 
 def main() -> None:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()
     for name, sim in runs().items():
         rec = drive(sim)
         print(f"{name:34s} {rec.n:5d} rows  {digest(rec)}")
