@@ -1,13 +1,17 @@
 """Benchmark of the world alone: the full loop against bare PyBullet stepping.
 
-    python benchmarks/bench_world.py [--seconds 20]
+    python benchmarks/bench_world.py [--seconds 20] [--profile]
 
 Runs ``swim_open_water`` for ``--seconds`` simulated seconds with the handout's
-swimming wave, in-process (no controller process), three ways: the full loop (water
+swimming wave, in-process (no controller process), two ways: the full loop (water
 forces, eyes, recording), and bare PyBullet stepping of the same robot in the same
 world (motors driven, no water, no sensors, no recording). Prints real-time factors,
 their ratio and the peak memory of the process. Pin it to one core with
 ``taskset -c 0`` for the one-core figure.
+
+``--profile`` prints instead where a control step's time goes (the README's breakdown):
+each part of the loop timed on its own (a clock read around every call of it), the
+controller process's share measured through ``run_episode`` with the reference.
 """
 
 from __future__ import annotations
@@ -16,6 +20,8 @@ import argparse
 import math
 import resource
 import time
+from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -58,11 +64,145 @@ def bare_stepping(seconds: float) -> float:
     return seconds / wall
 
 
+#: the parts of a control step timed by --profile: (label, owner, attribute)
+PROFILED = (
+    ("PyBullet stepping (8 stepSimulation)", "pb", "stepSimulation"),
+    ("water: the forces computed (every 8 ms)", "Water", "_compute"),
+    ("water: the forces applied (every 4 ms)", "Water", "_reapply"),
+    ("the robot's state read after a step (shared)", "simulation", "read_body_state"),
+    ("eyes (12 rays)", "Eyes", "read"),
+    ("recording a row", "Simulation", "_record"),
+    ("motor commands", "SalamanderBody", "drive"),
+)
+#: the percentile of the per-step times that --profile reports
+LOW_PERCENTILE = 10
+#: the child's side, timed through run_episode: waiting for its reply, sending readings
+ROUND_TRIP = (("ControllerProcess", "request"), ("ControllerProcess", "send_readings"))
+
+
+
+def _timed(spent: list[float], index: int, func: Callable) -> Callable:
+    clock = time.perf_counter
+
+    def wrapper(*args, **kwargs):
+        start = clock()
+        try:
+            return func(*args, **kwargs)
+        finally:
+            spent[index] += clock() - start
+
+    return wrapper
+
+
+def _each_call(durations: list[float], func: Callable) -> Callable:
+    clock = time.perf_counter
+
+    def wrapper(*args, **kwargs):
+        start = clock()
+        try:
+            return func(*args, **kwargs)
+        finally:
+            durations.append(clock() - start)
+
+    return wrapper
+
+
+def _per_step(owners: dict, timed: tuple, step_owner: object, step_attr: str,
+              run: Callable[[], object]) -> np.ndarray:
+    """Run ``run()`` with each (owner, attribute) of ``timed`` timed; one row per call of
+    ``step_owner.step_attr``: the time of each timed part during it, then its whole time."""
+    spent = [0.0] * (len(timed) + 1)
+    rows: list[list[float]] = []
+    saved = [getattr(owners[o], a) for o, a in timed]
+    step = getattr(step_owner, step_attr)
+    clock = time.perf_counter
+
+    def timed_step(*args, **kwargs):
+        spent[:] = [0.0] * len(spent)
+        start = clock()
+        try:
+            return step(*args, **kwargs)
+        finally:
+            spent[-1] = clock() - start
+            rows.append(list(spent))
+
+    for i, (owner, attr) in enumerate(timed):
+        setattr(owners[owner], attr, _timed(spent, i, saved[i]))
+    setattr(step_owner, step_attr, timed_step)
+    try:
+        run()
+    finally:
+        setattr(step_owner, step_attr, step)
+        for (owner, attr), func in zip(timed, saved, strict=True):
+            setattr(owners[owner], attr, func)
+    return np.array(rows)
+
+
+def profile(seconds: float, repeats: int) -> None:
+    """Where a control step's time goes: see the module docstring. Each part's figure is
+    its :data:`LOW_PERCENTILE` th percentile over the control steps (of all ``repeats``
+    runs): what a step costs when nothing else took the core meanwhile, which a machine
+    shared with other work inflates much less than a mean."""
+    from grader import episode
+    from grader.sandbox import process
+    from grader.world import robot, sensors, simulation, water
+
+    owners = {"pb": pb, "Water": water.Water, "Eyes": sensors.Eyes, "simulation": simulation,
+              "Simulation": simulation.Simulation, "SalamanderBody": robot.SalamanderBody}
+    # (a part this checkout does not have, e.g. an older one's, is left out)
+    profiled = [(label, o, a) for label, o, a in PROFILED if hasattr(owners[o], a)]
+    world = np.concatenate([
+        _per_step(owners, tuple((o, a) for _, o, a in profiled), simulation.Simulation, "step",
+                  lambda: full_loop(seconds)) for _ in range(repeats)])
+    reference = Path(__file__).resolve().parents[1] / "reference" / "salamander_reference.py"
+
+    def through_the_child() -> None:
+        ran = episode.run_episode(reference, "swim_open_water", seconds)
+        assert ran.ok, ran.message
+
+    # the child's side: every call of request() (waiting for the reply: the pipe both
+    # ways and the reference's own code) and of send_readings(), once a control step each
+    calls: dict[str, list[float]] = {attr: [] for _, attr in ROUND_TRIP}
+    saved = {attr: getattr(process.ControllerProcess, attr) for _, attr in ROUND_TRIP}
+    for _, attr in ROUND_TRIP:
+        setattr(process.ControllerProcess, attr, _each_call(calls[attr], saved[attr]))
+    try:
+        for _ in range(repeats):
+            through_the_child()
+    finally:
+        for attr, func in saved.items():
+            setattr(process.ControllerProcess, attr, func)
+    def low(values: np.ndarray) -> float:
+        return float(np.percentile(values, LOW_PERCENTILE)) * 1e6
+
+    parts = [(label, low(world[:, i])) for i, (label, _, _) in enumerate(profiled)]
+    parts.append(("the rest of the loop (clamping, GPS, the mode rule, Python)",
+                  low(world[:, -1] - world[:, :-1].sum(axis=1))))
+    step_us = sum(us for _, us in parts)
+    child_us = sum(low(np.array(durations)) for durations in calls.values())
+    parts.append(("the controller round trip (the reference's own code, the pipe)", child_us))
+    total = step_us + child_us
+    print(f"swim_open_water, {seconds:g} s simulated, {repeats} runs, "
+          f"{LOW_PERCENTILE}th percentiles over "
+          f"{len(world)} control steps: the world {step_us:.0f} us a control step, "
+          f"with the controller process {total:.0f} us")
+    print("| what | us per control step | share |")
+    print("|---|---|---|")
+    for label, us in parts:
+        print(f"| {label} | {us:.0f} | {100 * us / total:.0f} % |")
+    print(f"| total | {total:.0f} | 100 % |")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=20.0)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--profile", action="store_true",
+                        help="print where a control step's time goes, part by part")
     args = parser.parse_args()
+    if args.profile:
+        profile(args.seconds, args.repeats)
+        return
     full = max(full_loop(args.seconds) for _ in range(args.repeats))
     bare = max(bare_stepping(args.seconds) for _ in range(args.repeats))
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024

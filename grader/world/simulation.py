@@ -16,11 +16,13 @@ import math
 import os
 import time
 from collections.abc import Sequence
+from itertools import chain
 
 import numpy as np
 
 from grader.world import arena as arena_mod
 from grader.world import robot_model as m
+from grader.world.body_state import BodyState, read_body_state
 from grader.world.bullet import pb
 from grader.world.gait_mode import HOLD_BODY_CHOICES, GaitModeRule
 from grader.world.recording import N_MOTORS, WALK, Recording
@@ -29,6 +31,8 @@ from grader.world.robot import MAX_VELOCITIES, MOTOR_LIMITS, SalamanderBody, cla
 from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
 from grader.world.water import Water
 from grader.world.worlds import WorldSpec, get_world
+
+_chain = chain.from_iterable
 
 PHYSICS_STEP_MS = 4
 PHYSICS_STEP = PHYSICS_STEP_MS / 1000.0
@@ -79,6 +83,8 @@ class Simulation:
         self.max_velocities = list(MAX_VELOCITIES)
         self._k = 0
         self._physics_k = 0
+        #: the robot's state as last read (after the last step, or at reset)
+        self._state: BodyState | None = None
         self.gif: GifRecorder | None = None
         self.replay_path = None
 
@@ -112,6 +118,7 @@ class Simulation:
         self.mode_rule = GaitModeRule(CONTROLLER_WATER_LEVEL)
         children = self.robot.all_links[1:]
         self._children = children
+        self._to_head = pb.invertTransform(*self.robot.base_inertial)
         #: rows of the spine bodies (after the head) in a getLinkStates(children) answer
         self._spine_rows = [children.index(i) for i in self.robot.spine_links if i >= 0]
         self._masses = np.array([pb.getDynamicsInfo(rid, i, physicsClientId=c)[0]
@@ -189,12 +196,14 @@ class Simulation:
         robot = self.robot
         robot.drive(applied, velocities)
         servo = robot.needs_servo_steps  # only after setVelocity below a maximum
-        c = self.client
+        c, water = self.client, self.water
+        state = self._state  # as the last step (or reset) left it: driving moves nothing
         for _ in range(n):
             if servo:
                 robot.servo_step()
-            if self.water is not None:
-                self.water.apply()
+            if water is not None:
+                water.apply(state)
+                state = None
             pb.stepSimulation(c)
         self._physics_k += n
         self.time = self._physics_k * PHYSICS_STEP_MS / 1000.0
@@ -210,8 +219,11 @@ class Simulation:
         return readings
 
     def _head_frame(self) -> tuple[np.ndarray, np.ndarray]:
-        pos, quat = self.robot.head_frame()
-        return np.array(pos), np.array(quat)
+        """The head's pose, from the robot's state read now (kept for the recording and
+        the water's next computation)."""
+        self._state = state = read_body_state(self.client, self.robot.id, self._to_head,
+                                             self._children)
+        return np.array(state.head_pos), np.array(state.head_quat)
 
     def _head_rotation(self, quat: np.ndarray) -> np.ndarray:
         return np.array(pb.getMatrixFromQuaternion(quat.tolist())).reshape(3, 3)
@@ -240,9 +252,8 @@ class Simulation:
     def _head_velocity(self, head: np.ndarray) -> tuple[float, float, float]:
         """World velocity of the head's frame origin, where the GPS is: what Webots'
         ``WbGps`` reports as the speed vector (``dBodyGetPointVel`` of the head body)."""
-        rid, c = self.robot.id, self.client
-        lin, ang = pb.getBaseVelocity(rid, physicsClientId=c)
-        com, _ = pb.getBasePositionAndOrientation(rid, physicsClientId=c)
+        state = self._state  # read with the head's frame, after the step
+        lin, ang, com = state.base_lin, state.base_ang, state.base_pos
         r = (head[0] - com[0], head[1] - com[1], head[2] - com[2])
         return (lin[0] + ang[1] * r[2] - ang[2] * r[1],
                 lin[1] + ang[2] * r[0] - ang[0] * r[2],
@@ -253,14 +264,13 @@ class Simulation:
         rec, k, c, rid = self.recording, self._k, self.client, self.robot.id
         if k >= rec.capacity:
             rec.grow(min(2 * rec.capacity + 16, self.n_physics_steps))
-        lin, ang = pb.getBaseVelocity(rid, physicsClientId=c)
-        # (no computeForwardKinematics: right after a step PyBullet's cached link frames
-        # are current; checked equal to the recomputed ones)
-        all_states = pb.getLinkStates(rid, self._children, physicsClientId=c)
+        state = self._state
+        lin, ang = state.base_lin, state.base_ang
+        all_states = state.states
         states = [all_states[i] for i in self._spine_rows]
-        base_com, _ = pb.getBasePositionAndOrientation(rid, physicsClientId=c)
-        coms = np.array([base_com, *[s[0] for s in all_states]])
-        quats = np.array([quat, *[s[5] for s in states]])
+        # (fromiter over one flat sequence: a list of tuples costs more to convert)
+        coms = np.fromiter(_chain([state.base_pos, *[s[0] for s in all_states]]), float,
+                           3 * len(all_states) + 3).reshape(-1, 3)
         rec.t[k] = self.time
         rec.commanded[k] = commanded
         rec.applied[k] = applied
@@ -277,10 +287,13 @@ class Simulation:
         rec.base_lin_vel[k] = lin
         rec.base_ang_vel[k] = ang
         rec.com_pos[k] = self._mass_share @ coms
-        rec.spine[k, 0] = head
-        rec.spine[k, 1:] = [s[4] for s in states]
-        # z of each body's up axis: the (2, 2) entry of its rotation matrix
-        rec.spine_up_z[k] = 1.0 - 2.0 * (quats[:, 0] ** 2 + quats[:, 1] ** 2)
+        spine = rec.spine[k].reshape(-1)  # (a view of the row)
+        spine[:3] = head
+        spine[3:] = [v for s in states for v in s[4]]
+        # z of each body's up axis: the (2, 2) entry of its rotation matrix (nine
+        # numbers: plain floats, the same operations as numpy's square and sums)
+        rec.spine_up_z[k] = [1.0 - 2.0 * (q[0] * q[0] + q[1] * q[1])
+                             for q in (state.head_quat, *[s[5] for s in states])]
         rec.eyes[k] = (readings.ds_left, readings.ds_right)
         rec.gps[k] = readings.gps
         rec.mode[k] = self.mode_rule.update(readings.gps[2])
