@@ -13,12 +13,9 @@ from typing import Any
 
 import numpy as np
 
+from grader.world import contacts
 from grader.world.bullet import pb
 from grader.world.sensors import ENVIRONMENT_GROUP
-
-#: Friction of the ground: PyBullet multiplies the two bodies' coefficients, so with
-#: 1 here the robot's own values (legs 5, body 0.2, from the world file) are the result.
-GROUND_FRICTION = 1.0
 
 
 @dataclass(frozen=True)
@@ -102,8 +99,12 @@ def _add_box(client: int, box: Box) -> int:
     return pb.createMultiBody(0.0, col, vis, box.centre, orn, physicsClientId=client)
 
 
-def build(client: int, arena: ArenaSpec) -> list[int]:
-    """Create the parts in ``client``; returns the body ids of the obstacles."""
+def build(client: int, arena: ArenaSpec, *, step_s: float) -> list[int]:
+    """Create the parts in ``client``; returns the body ids of the obstacles.
+
+    Contacts with the parts are Webots' (:mod:`grader.world.contacts`) at the physics
+    step ``step_s``: the ground is the world file's "floor", obstacles have no material.
+    """
     obstacles = []
     for part in arena.parts:
         if isinstance(part, Plane):
@@ -120,8 +121,10 @@ def build(client: int, arena: ArenaSpec) -> list[int]:
             body = _add_box(client, part)
             if part.obstacle:
                 obstacles.append(body)
-        pb.changeDynamics(body, -1, lateralFriction=GROUND_FRICTION, restitution=0.0,
-                          physicsClientId=client)
+        if isinstance(part, Box) and part.obstacle:
+            contacts.obstacle(client, body, step_s=step_s)
+        else:
+            contacts.ground(client, body, step_s=step_s)
         pb.setCollisionFilterGroupMask(body, -1, ENVIRONMENT_GROUP, 0xFFFF,
                                        physicsClientId=client)
     return obstacles

@@ -1,22 +1,28 @@
 """The salamander in a PyBullet client: loading, motors, and reading its state.
 
-Motor model. Webots drives a position-controlled RotationalMotor with a P controller
-on velocity (``controlPID`` 10, 0, 0: velocity = 10 * error), capped at
-``maxVelocity`` and ``maxTorque``. PyBullet's POSITION_CONTROL asks its motor
-constraint for the velocity ``kp * error / dt + v + kd * (v_target - v)`` (v the
-current velocity), limited by ``force``. So:
+Motor model: Webots' servo. Every physics step Webots' position-controlled
+RotationalMotor asks the joint for the velocity ``v = P (target - position)``
+(``controlPID`` 10, 0, 0), capped by the motor's velocity (``maxVelocity``, or less if
+the controller set one with ``setVelocity``), and ODE's joint motor reaches it with at
+most ``maxTorque`` (``WbMotor::computeCurrentDynamicVelocity``, ``WbHingeJoint::
+prePhysicsStep``: ``dParamVel`` and ``dParamFMax``). The same here, with PyBullet's
+POSITION_CONTROL, whose motor row asks for ``kp * error / dt + v + kd * (v_target - v)``
+(v the current velocity), clamped to ``maxVelocity``, within ``force``:
 
-- ``velocityGain`` = :data:`VELOCITY_GAIN` = 1 with ``targetVelocity`` 0: the motor
-  then asks for exactly ``kp / dt * error``, a P servo on velocity as in Webots.
-  (With a gain of 0 the current velocity is never resisted and the joints ring.)
+- ``velocityGain`` = :data:`VELOCITY_GAIN` = 1 with ``targetVelocity`` 0: the row then
+  asks for exactly ``kp / dt * error``, a P servo on velocity as in Webots.
 - ``positionGain`` = :data:`POSITION_GAIN` = 10 * 0.004 s: Webots' P of 10 per second
-  at our 4 ms step (PyBullet's default 0.1 would be 2.5 times stiffer). A 1.4 Hz wave
-  is then followed at 0.76 of its amplitude, 34 deg behind, as the sample's servo
-  does (0.75 and 41 deg by the first-order formula). Walking on land with the
-  handout's C-shaped body wave is sensitive to this gain: P 8 or 11 to 15 turn its
-  forward walk into a sideways or backward one, so keep it at Webots' value.
-- ``force`` = the proto's ``maxTorque`` (100 N m) and ``maxJointVelocity`` 10 rad/s
-  (body, Webots' default) or 20 rad/s (legs, the proto's).
+  at our 4 ms step.
+- the cap: each motor's own, set on its motor row (``maxVelocity`` of
+  ``setJointMotorControl2``, which the row keeps); body 10 rad/s (Webots' default),
+  legs 20 (the proto's). (PyBullet's ``maxJointVelocity`` is one value for the whole
+  body, the last one set: it is left at its default, 100 rad/s, out of the way.)
+  :meth:`SalamanderBody.set_velocity_caps` takes one cap per motor.
+- ``force`` = the proto's ``maxTorque`` (100 N m).
+- solved exactly, as ODE does: the solver sweeps the motor rows
+  :data:`MOTOR_INNER_ITERATIONS` times in each of its iterations (PyBullet's
+  ``numNonContactInnerIterations``). With one sweep the joints swim 0.02 rad rms off
+  the ideal servo; with 5 they are within 0.001 rad, at no measurable cost (10 rows).
 """
 
 from __future__ import annotations
@@ -25,12 +31,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from grader.world import contacts
 from grader.world import robot_model as m
 from grader.world.bullet import pb
 from grader.world.robot_urdf import urdf_path
 
 POSITION_GAIN = 10.0 * 0.004
 VELOCITY_GAIN = 1.0
+#: Sweeps over the motor rows per solver iteration (see the module docstring).
+MOTOR_INNER_ITERATIONS = 5
+#: Each motor's own velocity cap (rad/s), in target order: Webots' ``maxVelocity``.
+MAX_VELOCITY = np.array([m.BODY_MAX_VELOCITY] * len(m.BODY_MOTORS)
+                        + [m.LEG_MAX_VELOCITY] * len(m.LEG_MOTORS))
 #: The motors' limits as Webots reports them (0, 0 = unlimited), in target order.
 MOTOR_LIMITS: tuple[tuple[float, float], ...] = tuple(
     [(-m.BODY_JOINT_LIMIT, m.BODY_JOINT_LIMIT)] * len(m.BODY_MOTORS)
@@ -58,9 +70,11 @@ class SalamanderBody:
     """One salamander loaded in a client. Link index -1 is the head (the root)."""
 
     def __init__(self, client: int, position: tuple[float, float, float], yaw: float,
-                 fixed_base: bool = False, visuals: bool = True) -> None:
+                 fixed_base: bool = False, visuals: bool = True, *,
+                 step_s: float = 0.004) -> None:
         """``visuals=False`` leaves out the shapes that only a camera sees: nothing in the
-        physics changes, and loading takes half the time (a fixed cost of every run)."""
+        physics changes, and loading takes half the time (a fixed cost of every run).
+        ``step_s``: the physics step, which Webots' soft contacts depend on."""
         self.client = client
         orientation = pb.getQuaternionFromEuler((0.0, 0.0, yaw))
         flags = pb.URDF_USE_INERTIA_FROM_FILE
@@ -83,16 +97,15 @@ class SalamanderBody:
         self.spine_links = [links[b.name] for b in m.SPINE]
         self.all_links = [-1, *range(pb.getNumJoints(self.id, physicsClientId=client))]
         self._max_force = [m.MAX_TORQUE] * len(self.motor_joints)
-        self._max_velocity = [m.BODY_MAX_VELOCITY] * len(m.BODY_MOTORS) + [
-            m.LEG_MAX_VELOCITY
-        ] * len(m.LEG_MOTORS)
         for link in self.all_links:
-            friction = m.LEG_FRICTION if link in self.leg_links else m.BODY_FRICTION
-            pb.changeDynamics(self.id, link, lateralFriction=friction, restitution=0.0,
-                              linearDamping=0.0, angularDamping=0.0,
+            contacts.robot_link(client, self.id, link, leg=link in self.leg_links,
+                                step_s=step_s)
+            pb.changeDynamics(self.id, link, linearDamping=0.0, angularDamping=0.0,
                               physicsClientId=client)
-        for j, vmax in zip(self.motor_joints, self._max_velocity, strict=True):
-            pb.changeDynamics(self.id, j, maxJointVelocity=vmax, physicsClientId=client)
+        #: the velocity cap of each motor's row now (rad/s), target order
+        self.velocity_caps = np.full(len(self.motor_joints), np.inf)
+        self._targets = [0.0] * len(self.motor_joints)  # the joints start at 0
+        self.set_velocity_caps(MAX_VELOCITY)
         n = len(self.motor_joints)
         self._zeros, self._kp, self._kd = [0.0] * n, [POSITION_GAIN] * n, [VELOCITY_GAIN] * n
         # PyBullet puts the base at its principal axes of inertia (the proto's inertia
@@ -108,11 +121,33 @@ class SalamanderBody:
         return pb.multiplyTransforms(pos, quat, *self._to_head)
 
 
+    def set_velocity_caps(self, caps: np.ndarray) -> None:
+        """Cap each motor's servo velocity (rad/s, target order), as Webots caps ``v``.
+
+        Only the motors whose cap changes are touched (one ``setJointMotorControl2`` each,
+        whose ``maxVelocity`` the motor row keeps for the ``drive`` calls that follow; it
+        repeats the last target driven). For ``setVelocity``, pass
+        ``min(|requested|, MAX_VELOCITY)`` per motor. Caps must be positive (PyBullet
+        ignores a ``maxVelocity`` of 0: hold a joint with a tiny cap such as 1e-9).
+        """
+        caps = np.asarray(caps, dtype=float)
+        if caps.shape != self.velocity_caps.shape or not np.all(caps > 0):
+            raise ValueError(f"velocity caps must be {len(self.velocity_caps)} positive values "
+                             f"(rad/s), got {caps.tolist()}")
+        for i in np.nonzero(caps != self.velocity_caps)[0]:
+            pb.setJointMotorControl2(
+                self.id, self.motor_joints[i], pb.POSITION_CONTROL,
+                targetPosition=self._targets[i], targetVelocity=0.0,
+                force=m.MAX_TORQUE, positionGain=POSITION_GAIN, velocityGain=VELOCITY_GAIN,
+                maxVelocity=float(caps[i]), physicsClientId=self.client)
+        self.velocity_caps = caps.copy()
+
     def drive(self, targets: np.ndarray) -> None:
         """Command the 10 motors toward ``targets`` (already clamped) for the next step."""
+        self._targets = targets.tolist()
         pb.setJointMotorControlArray(
             self.id, self.motor_joints, pb.POSITION_CONTROL,
-            targetPositions=targets.tolist(), targetVelocities=self._zeros,
+            targetPositions=self._targets, targetVelocities=self._zeros,
             forces=self._max_force, positionGains=self._kp, velocityGains=self._kd,
             physicsClientId=self.client,
         )

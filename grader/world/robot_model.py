@@ -136,6 +136,27 @@ class LegGeometry:
     tibia_radius: float = 0.00575
     tibia_mass: float = 0.0045704
     tibia_bend: float = math.radians(60.0)
+    #: The proto's ``physics`` of the two leg solids, in each solid's own frame, for the
+    #: left legs (the right legs': the y of the centres of mass and the femur's iyz
+    #: negated, the tibia's inertia the same). Inertia about
+    #: the centre of mass, (ixx, iyy, izz, ixy, ixz, iyz) as ``inertiaMatrix``. Both
+    #: centres of mass lie on the side of the hinge opposite the foot (the proto's
+    #: numbers, ported as they are).
+    femur_com: tuple[float, float, float] = (0.0, 0.012, 0.0)
+    femur_inertia: tuple[float, float, float, float, float, float] = (
+        1.99961e-7, 7.57828e-8, 1.99961e-7, 0.0, 0.0, 1.03066e-13)
+    tibia_com: tuple[float, float, float] = (0.0, 0.03, 0.0)
+    tibia_inertia: tuple[float, float, float, float, float, float] = (
+        1.25007e-6, 2.59057e-7, 1.32103e-6, -1.64256e-7, 2.19008e-8, 2.73481e-8)
+    #: The proto's leg solid frames at Webots' joint angle 0 (leg pointing down):
+    #: ``SOLID_LEG_n`` rotation (axis, angle) for a left and a right leg, and the
+    #: tibia solid ``translation`` (x, times -side) and ``rotation`` (about z).
+    femur_rotation_left: tuple[float, float, float, float] = (
+        -0.577352, 0.577348, 0.577352, -2.094405)
+    femur_rotation_right: tuple[float, float, float, float] = (
+        0.577347, -0.577355, 0.577349, -2.094391)
+    tibia_offset: float = 0.024
+    tibia_rotation_z: float = 1.0472
     #: the proto's foot: a disc at the tibia's tip, flat on the ground when the leg
     #: points down (its lowest point 0.043 m below the hinge, the proto's 0.044 stance)
     foot_radius: float = 0.013

@@ -14,6 +14,8 @@ import os
 import tempfile
 from pathlib import Path
 
+import numpy as np
+
 from grader.world import robot_model as m
 
 BODY_RGBA = "1 0.8 0.3 1"
@@ -87,6 +89,54 @@ def foot_position(side: int) -> tuple[float, float, float]:
     return (leg.tibia_length * d[0], side * leg.femur_length + leg.tibia_length * d[1], 0.0)
 
 
+def _rotation(axis: tuple[float, float, float], angle: float) -> np.ndarray:
+    """Rotation matrix of ``angle`` about ``axis`` (Rodrigues), as a VRML rotation."""
+    a = np.asarray(axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    k = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+    return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
+
+
+def _tensor(i: tuple[float, float, float, float, float, float]) -> np.ndarray:
+    ixx, iyy, izz, ixy, ixz, iyz = i
+    return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+
+
+def leg_inertial(side: int) -> tuple[float, tuple[float, float, float],
+                                     tuple[float, float, float, float, float, float]]:
+    """Mass, centre of mass and inertia (about it) of a leg link, in its URDF frame.
+
+    The proto's femur and tibia are two solids fixed together: their ``centerOfMass``
+    and ``inertiaMatrix`` are taken from each solid's frame into the leg frame here
+    and combined (parallel axis theorem). The proto's leg frame at Webots' angle 0
+    points the leg down; this grader's angle 0 points it backwards, a quarter turn
+    about the hinge axis (0, -1, 0) earlier, i.e. +pi/2 about y.
+    """
+    leg = m.LEG
+    # the proto's right legs: centres of mass with y negated, the femur's iyz negated
+    # (its ixy is 0), the tibia's inertia the same as on the left
+    mirror = np.diag([1.0, float(side), 1.0])
+    rot = leg.femur_rotation_left if side > 0 else leg.femur_rotation_right
+    to_ours = _rotation((0.0, 1.0, 0.0), math.pi / 2)
+    femur = to_ours @ _rotation(rot[:3], rot[3])
+    tibia = femur @ _rotation((0.0, 0.0, 1.0), leg.tibia_rotation_z)
+    knee = femur @ np.array([-side * leg.tibia_offset, 0.0, 0.0])
+    parts = [
+        (leg.femur_mass, femur @ (mirror @ leg.femur_com),
+         femur @ (mirror @ _tensor(leg.femur_inertia) @ mirror) @ femur.T),
+        (leg.tibia_mass, knee + tibia @ (mirror @ leg.tibia_com),
+         tibia @ _tensor(leg.tibia_inertia) @ tibia.T),
+    ]
+    mass = sum(p[0] for p in parts)
+    com = sum(p[0] * p[1] for p in parts) / mass
+    total = np.zeros((3, 3))
+    for part_mass, part_com, part_inertia in parts:
+        d = part_com - com
+        total += part_inertia + part_mass * (d @ d * np.eye(3) - np.outer(d, d))
+    inertia = (total[0, 0], total[1, 1], total[2, 2], total[0, 1], total[0, 2], total[1, 2])
+    return mass, (float(com[0]), float(com[1]), float(com[2])), tuple(float(v) for v in inertia)
+
+
 def _leg_link(name: str, side: int) -> str:
     leg = m.LEG
     d = tibia_direction(side)
@@ -104,13 +154,7 @@ def _leg_link(name: str, side: int) -> str:
         ("cylinder", (leg.foot_radius, leg.foot_thickness), foot_position(side),
          (0.0, math.pi / 2, 0.0)),
     ]
-    mass = leg.femur_mass + leg.tibia_mass
-    femur_mid = (0.0, side * leg.femur_length / 2, 0.0)
-    com = tuple((leg.femur_mass * f + leg.tibia_mass * t) / mass
-                for f, t in zip(femur_mid, tibia_mid, strict=True))
-    # The proto's limb inertias are ~1e-6 kg m^2; an isotropic value of that order
-    # keeps the tiny link well conditioned for the solver.
-    inertia = (2e-6, 2e-6, 2e-6, 0.0, 0.0, 0.0)
+    mass, com, inertia = leg_inertial(side)
     return (f"  <link name={quoteattr(name)}>\n{_inertial(mass, com, inertia)}\n"
             f"{_shapes(parts, LEG_RGBA)}\n  </link>")
 

@@ -2,16 +2,26 @@
 
 Eyes, as in the proto: ``ds_left`` at (0, +0.02, 0.03) on the head turned +45 deg
 about z, ``ds_right`` at (0, -0.02, 0.03) turned -45 deg; 6 rays over an aperture of
-0.8 rad, range 0.7 m, lookup table distance -> same distance, no noise. The reading
-is the Gaussian-weighted mean of the rays' distances (Webots' ``gaussianWidth`` 1:
-``w = exp(-(angle / (aperture * width))^2)``), a ray that hits nothing counting 0.7,
-so an eye reads 0.7 in open space. The rays are spread evenly across the aperture in
-the sensor's horizontal plane (so that on flat ground the eyes see walls and
-obstacles, not the floor in front of the robot).
+0.8 rad, range 0.7 m, lookup table distance -> same distance, no noise, Webots'
+default type "generic".
 
-All 12 rays are cast in one ``rayTestBatch`` given in the head's own frame (PyBullet
-moves them with the head), with a collision mask that the robot's links are not in:
-the robot never sees itself.
+The rays are laid out as Webots lays them out (``src/webots/nodes/WbDistanceSensor.cpp``,
+``setupRayDirs``/``polarTo3d``): a predefined table of polar angles (alpha, theta) per
+number of rays, alpha turned by pi/2 (so that the pattern is left/right symmetric),
+theta scaled by aperture / 2. For 6 rays: one central ray and five on a cone 0.4 rad
+off the axis, one of them horizontal to the left, two up and two down (0.23 and 0.38
+rad below the horizontal). The reading of a "generic" sensor (``computeValue``) is the
+weighted mean of the rays' distances, a ray that hits nothing counting the full range,
+with the weights of ``setupRayWeights``: ``exp(-(theta / (aperture * gaussianWidth))^2)``,
+normalised (0.204 for the central ray, 0.159 for each cone ray).
+
+So on flat land the eyes see the floor: the two down rays hit it at 0.32 and 0.20 m
+from an eye 0.074 m up, and an eye in open space there reads 0.56 m, not 0.7. Afloat,
+with nothing in range, it reads 0.7.
+
+All 12 rays are cast in one ``rayTestBatch``, with a collision mask that the robot's
+links are not in: the robot never sees itself (in Webots a sensor's rays ignore its
+own robot's bounding objects too).
 """
 
 from __future__ import annotations
@@ -36,6 +46,54 @@ EYES = (("ds_left", (0.0, 0.02, 0.03), 0.785205), ("ds_right", (0.0, -0.02, 0.03
 ENVIRONMENT_GROUP = 1
 ROBOT_GROUP = 2
 
+_HALF, _THIRD, _QUARTER = math.pi, 2 * math.pi / 3, math.pi / 2
+_FIFTH, _SIXTH, _SEVENTH = 2 * math.pi / 5, math.pi / 3, 2 * math.pi / 7
+#: ``POLAR`` of WbDistanceSensor.cpp: (alpha, theta) of each ray, for 1 to 10 rays
+_POLAR: tuple[tuple[tuple[float, float], ...], ...] = (
+    ((0, 0),),
+    ((_QUARTER, 1), (-_QUARTER, 1)),
+    ((0, 1), (_THIRD, 1), (-_THIRD, 1)),
+    ((0, 0), (0, 1), (_THIRD, 1), (-_THIRD, 1)),
+    ((0, 0), (0, 1), (_QUARTER, 1), (_HALF, 1), (-_QUARTER, 1)),
+    ((0, 0), (0, 1), (_FIFTH, 1), (2 * _FIFTH, 1), (3 * _FIFTH, 1), (4 * _FIFTH, 1)),
+    ((0, 0), (0, 1), *((k * _SIXTH, 1) for k in range(1, 6))),
+    ((0, 0), (0, 1), *((k * _SEVENTH, 1) for k in range(1, 7))),
+    ((0, 0.3), (_THIRD, 0.3), (-_THIRD, 0.3), (0, 1), *((k * _SIXTH, 1) for k in range(1, 6))),
+    ((0, 0), (0, 0.5), (_THIRD, 0.5), (-_THIRD, 0.5), (0, 1),
+     *((k * _SIXTH, 1) for k in range(1, 6))),
+)
+
+
+def ray_directions(n_rays: int = EYE_RAYS, aperture: float = EYE_APERTURE) -> np.ndarray:
+    """Unit ray directions in the sensor's frame (x forward, z up), one row per ray.
+
+    ``WbDistanceSensor::setupRayDirs`` for the predefined layouts (1 to 10 rays) and a
+    non-zero aperture (a zero aperture casts one ray).
+    """
+    if n_rays == 1 or aperture == 0.0:
+        return np.array([[1.0, 0.0, 0.0]])
+    if not 1 <= n_rays <= len(_POLAR):
+        raise ValueError(f"only Webots' predefined layouts of 1 to {len(_POLAR)} rays are "
+                         f"ported, not {n_rays}")
+    rows = []
+    for alpha, theta in _POLAR[n_rays - 1]:
+        alpha += _QUARTER  # turned so that the pattern is left/right symmetric
+        theta *= aperture / 2
+        z0 = -math.sin(theta)
+        rows.append((math.cos(theta), -z0 * math.sin(alpha), z0 * math.cos(alpha)))
+    return np.array(rows)
+
+
+def ray_weights(directions: np.ndarray, aperture: float = EYE_APERTURE,
+                gaussian_width: float = EYE_GAUSSIAN_WIDTH) -> np.ndarray:
+    """``WbDistanceSensor::setupRayWeights``: Gaussian in each ray's angle off the axis,
+    normalised to a sum of 1."""
+    if len(directions) == 1:
+        return np.ones(1)
+    theta = np.arccos(directions[:, 0] / np.linalg.norm(directions, axis=1))
+    w = np.exp(-((theta / (aperture * gaussian_width)) ** 2))
+    return w / w.sum()
+
 
 @dataclass(frozen=True)
 class SensorReadings:
@@ -59,27 +117,20 @@ class SensorScript:
     gps: Callable[[float], tuple[float, float, float]] | None = None
 
 
-def _ray_offsets() -> np.ndarray:
-    if EYE_RAYS == 1:
-        return np.zeros(1)
-    return np.linspace(-EYE_APERTURE / 2, EYE_APERTURE / 2, EYE_RAYS)
-
-
 class Eyes:
     """Both distance sensors; :meth:`read` returns (left, right) in metres."""
 
     def __init__(self, client: int) -> None:
         self.client = client
-        offsets = _ray_offsets()
-        weights = np.exp(-((offsets / (EYE_APERTURE * EYE_GAUSSIAN_WIDTH)) ** 2))
-        self._weights = (weights / weights.sum()).tolist()
+        directions = ray_directions()
+        self._weights = ray_weights(directions).tolist()
         starts, ends = [], []
         for _name, pos, yaw in EYES:
-            for off in offsets:
-                a = yaw + off
+            c, s = math.cos(yaw), math.sin(yaw)
+            turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            for d in directions:
                 starts.append(pos)
-                ends.append((pos[0] + EYE_RANGE * math.cos(a),
-                             pos[1] + EYE_RANGE * math.sin(a), pos[2]))
+                ends.append(tuple(np.asarray(pos) + EYE_RANGE * (turn @ d)))
         #: ray ends in the head frame, as rows of one (3, 24) matrix: starts then ends
         self._local = np.array(starts + ends).T
 

@@ -79,8 +79,10 @@ def test_an_eye_reads_the_distance_to_a_wall_on_its_side(side: int, eye: str) ->
     first = sim.reset()
     seen = getattr(first, eye)
     other = first.ds_right if eye == "ds_left" else first.ds_left
-    # the weighted mean of rays across +-0.4 rad is a little longer than the axis ray
-    assert 0.3 <= seen < 0.38
+    # WbDistanceSensor.cpp's layout: the central ray meets the wall at 0.3, the five on
+    # the 0.4 rad cone at 0.3 / cos(0.4); Gaussian weights (0.204 centre, 0.159 each)
+    w0 = 1 / (1 + 5 * math.exp(-0.25))
+    assert seen == pytest.approx(0.3 * (w0 + (1 - w0) / math.cos(0.4)), abs=1e-4)
     assert other == pytest.approx(0.7)
     sim.close()
 
