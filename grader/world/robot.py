@@ -19,10 +19,16 @@ POSITION_CONTROL, whose motor row asks for ``kp * error / dt + v + kd * (v_targe
   body, the last one set: it is left at its default, 100 rad/s, out of the way.)
   :meth:`SalamanderBody.set_velocity_caps` takes one cap per motor.
 - ``force`` = the proto's ``maxTorque`` (100 N m).
-- solved exactly, as ODE does: the solver sweeps the motor rows
-  :data:`MOTOR_INNER_ITERATIONS` times in each of its iterations (PyBullet's
-  ``numNonContactInnerIterations``). With one sweep the joints swim 0.02 rad rms off
-  the ideal servo; with 5 they are within 0.001 rad, at no measurable cost (10 rows).
+- solved exactly, as ODE does, as nearly as PyBullet's iterative solver allows: it
+  sweeps the motor rows :data:`MOTOR_INNER_ITERATIONS` times in each of its
+  iterations (``numNonContactInnerIterations``): swimming, the joints are then 0.002
+  rad rms off the ideal servo (0.02 with one sweep, 0.0007 with 5, each sweep costing
+  about 5 % of a step). A 7 g leg pressing a 1.85 kg body against the ground converges
+  slowly: with 10 solver iterations the legs on land fall whole turns behind their
+  servo and a legs-only walk does not move; with :data:`CONTACT_SOLVER_ITERATIONS` they
+  follow within 0.33 rad rms and it walks 0.40 BL/s (0.40 with 100 too). So while the
+  robot touches anything, :meth:`SalamanderBody.tune_solver` raises the iterations to
+  that, and lowers them again when it touches nothing (in water: no cost).
 """
 
 from __future__ import annotations
@@ -39,7 +45,9 @@ from grader.world.robot_urdf import urdf_path
 POSITION_GAIN = 10.0 * 0.004
 VELOCITY_GAIN = 1.0
 #: Sweeps over the motor rows per solver iteration (see the module docstring).
-MOTOR_INNER_ITERATIONS = 5
+MOTOR_INNER_ITERATIONS = 3
+#: Solver iterations while the robot touches anything (see the module docstring).
+CONTACT_SOLVER_ITERATIONS = 50
 #: Each motor's own velocity cap (rad/s), in target order: Webots' ``maxVelocity``.
 MAX_VELOCITY = np.array([m.BODY_MAX_VELOCITY] * len(m.BODY_MOTORS)
                         + [m.LEG_MAX_VELOCITY] * len(m.LEG_MOTORS))
@@ -71,10 +79,11 @@ class SalamanderBody:
 
     def __init__(self, client: int, position: tuple[float, float, float], yaw: float,
                  fixed_base: bool = False, visuals: bool = True, *,
-                 step_s: float = 0.004) -> None:
+                 step_s: float = 0.004, solver_iterations: int = 10) -> None:
         """``visuals=False`` leaves out the shapes that only a camera sees: nothing in the
         physics changes, and loading takes half the time (a fixed cost of every run).
-        ``step_s``: the physics step, which Webots' soft contacts depend on."""
+        ``step_s``: the physics step, which Webots' soft contacts depend on;
+        ``solver_iterations``: the client's, used while the robot touches nothing."""
         self.client = client
         orientation = pb.getQuaternionFromEuler((0.0, 0.0, yaw))
         flags = pb.URDF_USE_INERTIA_FROM_FILE
@@ -106,6 +115,10 @@ class SalamanderBody:
         self.velocity_caps = np.full(len(self.motor_joints), np.inf)
         self._targets = [0.0] * len(self.motor_joints)  # the joints start at 0
         self.set_velocity_caps(MAX_VELOCITY)
+        self._free_iterations = solver_iterations
+        self._iterations = solver_iterations
+        pb.setPhysicsEngineParameter(numNonContactInnerIterations=MOTOR_INNER_ITERATIONS,
+                                     physicsClientId=client)
         n = len(self.motor_joints)
         self._zeros, self._kp, self._kd = [0.0] * n, [POSITION_GAIN] * n, [VELOCITY_GAIN] * n
         # PyBullet puts the base at its principal axes of inertia (the proto's inertia
@@ -151,6 +164,17 @@ class SalamanderBody:
             forces=self._max_force, positionGains=self._kp, velocityGains=self._kd,
             physicsClientId=self.client,
         )
+
+    def tune_solver(self) -> None:
+        """Before a control step: :data:`CONTACT_SOLVER_ITERATIONS` if the robot touched
+        anything at the end of the last step, the client's own otherwise (a function
+        of the state: runs stay deterministic)."""
+        touching = bool(pb.getContactPoints(bodyA=self.id, physicsClientId=self.client))
+        wanted = CONTACT_SOLVER_ITERATIONS if touching else self._free_iterations
+        if wanted != self._iterations:
+            pb.setPhysicsEngineParameter(numSolverIterations=wanted,
+                                         physicsClientId=self.client)
+            self._iterations = wanted
 
     def joint_angles(self) -> np.ndarray:
         states = pb.getJointStates(self.id, self.motor_joints, physicsClientId=self.client)

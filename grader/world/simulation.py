@@ -22,12 +22,7 @@ from grader.world.bullet import pb
 from grader.world.gait_mode import GaitModeRule
 from grader.world.recording import N_MOTORS, WALK, Recording
 from grader.world.replay import GifRecorder, ReplayOptions
-from grader.world.robot import (
-    MOTOR_INNER_ITERATIONS,
-    MOTOR_LIMITS,
-    SalamanderBody,
-    clamp_to_limits,
-)
+from grader.world.robot import MOTOR_LIMITS, SalamanderBody, clamp_to_limits
 from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
 from grader.world.water import Water
 from grader.world.worlds import WorldSpec, get_world
@@ -35,14 +30,10 @@ from grader.world.worlds import WorldSpec, get_world
 PHYSICS_STEP = 0.004
 CONTROL_STEP = 0.032
 SUBSTEPS = round(CONTROL_STEP / PHYSICS_STEP)
-#: Sequential-impulse iterations, at most, and the residual (squared impulse change)
-#: that ends them early. Webots' servo is solved exactly; a 7 g leg pressing a
-#: 1.85 kg body against the ground converges slowly: with 10 iterations the legs on
-#: land fall behind their servo by whole turns (12 rad rms) and a legs-only walk does
-#: not move, with 50 they follow within 0.33 rad rms and it walks 0.40 BL/s (0.40
-#: with 100). In water (no contacts) the early end keeps the cost of 10.
-SOLVER_ITERATIONS = 50
-SOLVER_RESIDUAL_THRESHOLD = 1e-6
+#: Sequential-impulse iterations. 10 is PyBullet's speed sweet spot and enough for
+#: this light robot in water; while it touches anything the robot asks for more
+#: (``SalamanderBody.tune_solver``: its legs' servo on the ground needs them).
+SOLVER_ITERATIONS = 10
 #: The controller's WATER_LEVEL: the GPS rule's reference, whatever the world.
 CONTROLLER_WATER_LEVEL = 0.0
 
@@ -100,16 +91,13 @@ class Simulation:
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
         pb.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_STEP, numSubSteps=0,
                                      numSolverIterations=SOLVER_ITERATIONS,
-                                     solverResidualThreshold=SOLVER_RESIDUAL_THRESHOLD,
                                      deterministicOverlappingPairs=1, physicsClientId=c)
-        pb.setPhysicsEngineParameter(numNonContactInnerIterations=MOTOR_INNER_ITERATIONS,
-                                     physicsClientId=c)
         contacts.set_world_parameters(c)
         self.obstacles = set(arena_mod.build(c, self.spec.arena, step_s=PHYSICS_STEP))
         x, y, z, yaw = self.spec.start
         self.robot = SalamanderBody(c, (x, y, z), yaw, fixed_base=self.spec.fixed_base,
                                     visuals=self.gui or self.replay_options is not None,
-                                    step_s=PHYSICS_STEP)
+                                    step_s=PHYSICS_STEP, solver_iterations=SOLVER_ITERATIONS)
         rid = self.robot.id
         for link in self.robot.all_links:
             pb.setCollisionFilterGroupMask(rid, link, ROBOT_GROUP, 0xFFFF, physicsClientId=c)
@@ -169,6 +157,7 @@ class Simulation:
                                           and self.mode_rule.mode == WALK):
             applied[:6] = 0.0
         self.robot.drive(applied)
+        self.robot.tune_solver()
         c = self.client
         for _ in range(SUBSTEPS):
             if self.water is not None:
