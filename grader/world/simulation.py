@@ -52,8 +52,9 @@ class Simulation:
         while the GPS rule says walk, or all the time, whatever the controller sends;
         the recording keeps what it sent in ``commanded`` and what was driven in
         ``applied``. The handout's walking body (the same bend on all six joints)
-        curls the robot into a C, and on land that makes the motion chaotic: 1e-9 rad
-        of difference in a command changes the walking speed from 0.2 to 0 BL/s. A
+        curls the robot into a C, and on land that makes the motion sensitive: 1e-12
+        to 1e-6 rad of difference in a command moves the walking speed between 0.16
+        and 0.22 BL/s. A
         world run that is to judge the legs, or the walk from land into the water,
         holds the body straight so that equal controllers get equal results.
         """

@@ -110,9 +110,9 @@ def test_legs_turning_backward_walk_forward() -> None:
 
 def test_walks_forward_upright_with_the_handout_gait() -> None:
     """The issue's fact, for this exact input. Walking with the handout's C-shaped body
-    is chaotic (a 1e-9 rad nudge moves this speed anywhere in 0 to 0.2 BL/s), so a
-    change of the physics code's rounding can flip it; graded world runs hold the
-    body straight on land instead (Simulation's ``hold_body``)."""
+    is sensitive (nudges of 1e-12 to 1e-6 rad move this speed between 0.16 and 0.22
+    BL/s; before issue 13, anywhere in 0 to 0.2), so graded world runs hold the body
+    straight on land instead (Simulation's ``hold_body``)."""
     rec = drive("walk_flat", 10.0, Gait(mode="walk"))
     assert forward_speed_bl_s(rec) >= 0.1
     assert rec.spine_up_z.min() > 0.7
