@@ -1,22 +1,34 @@
 """The salamander in a PyBullet client: loading, motors, and reading its state.
 
-Motor model. Webots drives a position-controlled RotationalMotor with a P controller
-on velocity (``controlPID`` 10, 0, 0: velocity = 10 * error), capped at
-``maxVelocity`` and ``maxTorque``. PyBullet's POSITION_CONTROL asks its motor
-constraint for the velocity ``kp * error / dt + v + kd * (v_target - v)`` (v the
-current velocity), limited by ``force``. So:
+Motor model: Webots' servo. Every physics step Webots' position-controlled
+RotationalMotor asks the joint for the velocity ``v = P (target - position)``
+(``controlPID`` 10, 0, 0), capped by the motor's velocity (``maxVelocity``, or less if
+the controller set one with ``setVelocity``), and ODE's joint motor reaches it with at
+most ``maxTorque`` (``WbMotor::computeCurrentDynamicVelocity``, ``WbHingeJoint::
+prePhysicsStep``: ``dParamVel`` and ``dParamFMax``). The same here, with PyBullet's
+POSITION_CONTROL, whose motor row asks for ``kp * error / dt + v + kd * (v_target - v)``
+(v the current velocity), clamped to ``maxVelocity``, within ``force``:
 
-- ``velocityGain`` = :data:`VELOCITY_GAIN` = 1 with ``targetVelocity`` 0: the motor
-  then asks for exactly ``kp / dt * error``, a P servo on velocity as in Webots.
-  (With a gain of 0 the current velocity is never resisted and the joints ring.)
+- ``velocityGain`` = :data:`VELOCITY_GAIN` = 1 with ``targetVelocity`` 0: the row then
+  asks for exactly ``kp / dt * error``, a P servo on velocity as in Webots.
 - ``positionGain`` = :data:`POSITION_GAIN` = 10 * 0.004 s: Webots' P of 10 per second
-  at our 4 ms step (PyBullet's default 0.1 would be 2.5 times stiffer). A 1.4 Hz wave
-  is then followed at 0.76 of its amplitude, 34 deg behind, as the sample's servo
-  does (0.75 and 41 deg by the first-order formula). Walking on land with the
-  handout's C-shaped body wave is sensitive to this gain: P 8 or 11 to 15 turn its
-  forward walk into a sideways or backward one, so keep it at Webots' value.
-- ``force`` = the proto's ``maxTorque`` (100 N m) and ``maxJointVelocity`` 10 rad/s
-  (body, Webots' default) or 20 rad/s (legs, the proto's).
+  at our 4 ms step.
+- the cap: each motor's own, set on its motor row (``maxVelocity`` of
+  ``setJointMotorControl2``, which the row keeps); body 10 rad/s (Webots' default),
+  legs 20 (the proto's). (PyBullet's ``maxJointVelocity`` is one value for the whole
+  body, the last one set: it is left at its default, 100 rad/s, out of the way.)
+  :meth:`SalamanderBody.set_velocity_caps` takes one cap per motor.
+- ``force`` = the proto's ``maxTorque`` (100 N m).
+- solved exactly, as ODE does, as nearly as PyBullet's iterative solver allows: it
+  sweeps the motor rows :data:`MOTOR_INNER_ITERATIONS` times in each of its
+  iterations (``numNonContactInnerIterations``): swimming, the joints are then 0.002
+  rad rms off the ideal servo (0.02 with one sweep, 0.0007 with 5, each sweep costing
+  about 5 % of a step). A 7 g leg pressing a 1.85 kg body against the ground converges
+  slowly: with 10 solver iterations the legs on land fall whole turns behind their
+  servo and a legs-only walk does not move; with :data:`CONTACT_SOLVER_ITERATIONS` they
+  follow within 0.33 rad rms and it walks 0.40 BL/s (0.40 with 100 too). So while the
+  robot touches anything, :meth:`SalamanderBody.tune_solver` raises the iterations to
+  that, and lowers them again when it touches nothing (in water: no cost).
 """
 
 from __future__ import annotations
@@ -27,6 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from grader.world import contacts
 from grader.world import robot_model as m
 from grader.world.bullet import pb
 from grader.world.robot_urdf import urdf_path
@@ -35,15 +48,20 @@ from grader.world.robot_urdf import urdf_path
 WEBOTS_P = 10.0
 POSITION_GAIN = WEBOTS_P * 0.004
 VELOCITY_GAIN = 1.0
+#: Sweeps over the motor rows per solver iteration (see the module docstring).
+MOTOR_INNER_ITERATIONS = 3
+#: Solver iterations while the robot touches anything (see the module docstring).
+CONTACT_SOLVER_ITERATIONS = 50
+#: Each motor's own velocity cap (rad/s), in target order: Webots' ``maxVelocity``.
+MAX_VELOCITY = np.array([m.BODY_MAX_VELOCITY] * len(m.BODY_MOTORS)
+                        + [m.LEG_MAX_VELOCITY] * len(m.LEG_MOTORS))
 #: The motors' limits as Webots reports them (0, 0 = unlimited), in target order.
 MOTOR_LIMITS: tuple[tuple[float, float], ...] = tuple(
     [(-m.BODY_JOINT_LIMIT, m.BODY_JOINT_LIMIT)] * len(m.BODY_MOTORS)
     + [(0.0, 0.0)] * len(m.LEG_MOTORS)
 )
-#: Each motor's maxVelocity (rad/s), in target order: body Webots' default, legs the proto's.
-MAX_VELOCITIES: tuple[float, ...] = tuple(
-    [m.BODY_MAX_VELOCITY] * len(m.BODY_MOTORS) + [m.LEG_MAX_VELOCITY] * len(m.LEG_MOTORS)
-)
+#: The same, as plain floats (what the controller's API reports as getMaxVelocity()).
+MAX_VELOCITIES: tuple[float, ...] = tuple(float(v) for v in MAX_VELOCITY)
 #: A finite target this far away is driven as velocity control at the set velocity: Webots'
 #: P servo saturates (v = clamp(P * error, -|v|, |v|)) until it comes within |v| / P = 2 rad,
 #: which a leg at 20 rad/s reaches after 14 hours; PyBullet's own servo would overflow.
@@ -70,9 +88,12 @@ class SalamanderBody:
     """One salamander loaded in a client. Link index -1 is the head (the root)."""
 
     def __init__(self, client: int, position: tuple[float, float, float], yaw: float,
-                 fixed_base: bool = False, visuals: bool = True) -> None:
+                 fixed_base: bool = False, visuals: bool = True, *,
+                 step_s: float = 0.004, solver_iterations: int = 10) -> None:
         """``visuals=False`` leaves out the shapes that only a camera sees: nothing in the
-        physics changes, and loading takes half the time (a fixed cost of every run)."""
+        physics changes, and loading takes half the time (a fixed cost of every run).
+        ``step_s``: the physics step, which Webots' soft contacts depend on;
+        ``solver_iterations``: the client's, used while the robot touches nothing."""
         self.client = client
         orientation = pb.getQuaternionFromEuler((0.0, 0.0, yaw))
         flags = pb.URDF_USE_INERTIA_FROM_FILE
@@ -95,23 +116,25 @@ class SalamanderBody:
         self.spine_links = [links[b.name] for b in m.SPINE]
         self.all_links = [-1, *range(pb.getNumJoints(self.id, physicsClientId=client))]
         self._max_force = [m.MAX_TORQUE] * len(self.motor_joints)
-        self._max_velocity = [m.BODY_MAX_VELOCITY] * len(m.BODY_MOTORS) + [
-            m.LEG_MAX_VELOCITY
-        ] * len(m.LEG_MOTORS)
         for link in self.all_links:
-            friction = m.LEG_FRICTION if link in self.leg_links else m.BODY_FRICTION
-            pb.changeDynamics(self.id, link, lateralFriction=friction, restitution=0.0,
-                              linearDamping=0.0, angularDamping=0.0,
+            contacts.robot_link(client, self.id, link, leg=link in self.leg_links,
+                                step_s=step_s)
+            pb.changeDynamics(self.id, link, linearDamping=0.0, angularDamping=0.0,
                               physicsClientId=client)
-        for j, vmax in zip(self.motor_joints, self._max_velocity, strict=True):
-            pb.changeDynamics(self.id, j, maxJointVelocity=vmax, physicsClientId=client)
-        self._velocities: tuple[float, ...] = tuple(self._max_velocity)
+        self._max_velocity = list(MAX_VELOCITIES)
+        self._velocities: tuple[float, ...] = MAX_VELOCITIES
         self._signed_velocities = list(self._max_velocity)
-        self._caps = list(self._max_velocity)
-        #: True once a motor's set velocity is below its maximum (drive() then caps it)
-        self._capped = False
-        #: (index, joint, target) of the motors servoed by servo_step()
-        self._servoed: list[tuple[int, int, float]] = []
+        #: (index, joint) of the body motors in velocity control, held at their limits by
+        #: servo_step()
+        self._servoed: list[tuple[int, int]] = []
+        #: the velocity cap of each motor's row now (rad/s), target order
+        self.velocity_caps = np.full(len(self.motor_joints), np.inf)
+        self._targets = [0.0] * len(self.motor_joints)  # the joints start at 0
+        self.set_velocity_caps(MAX_VELOCITY)
+        self._free_iterations = solver_iterations
+        self._iterations = solver_iterations
+        pb.setPhysicsEngineParameter(numNonContactInnerIterations=MOTOR_INNER_ITERATIONS,
+                                     physicsClientId=client)
         n = len(self.motor_joints)
         self._zeros, self._kp, self._kd = [0.0] * n, [POSITION_GAIN] * n, [VELOCITY_GAIN] * n
         # PyBullet puts the base at its principal axes of inertia (the proto's inertia
@@ -127,48 +150,68 @@ class SalamanderBody:
         return pb.multiplyTransforms(pos, quat, *self._to_head)
 
 
+    def set_velocity_caps(self, caps: np.ndarray) -> None:
+        """Cap each motor's servo velocity (rad/s, target order), as Webots caps ``v``.
+
+        Only the motors whose cap changes are touched (one ``setJointMotorControl2`` each,
+        whose ``maxVelocity`` the motor row keeps for the ``drive`` calls that follow; it
+        repeats the last target driven). For ``setVelocity``, pass
+        ``min(|requested|, MAX_VELOCITY)`` per motor. Caps must be positive (PyBullet
+        ignores a ``maxVelocity`` of 0: hold a joint with a tiny cap such as 1e-9).
+        """
+        caps = np.asarray(caps, dtype=float)
+        if caps.shape != self.velocity_caps.shape or not np.all(caps > 0):
+            raise ValueError(f"velocity caps must be {len(self.velocity_caps)} positive values "
+                             f"(rad/s), got {caps.tolist()}")
+        for i in np.nonzero(caps != self.velocity_caps)[0]:
+            pb.setJointMotorControl2(
+                self.id, self.motor_joints[i], pb.POSITION_CONTROL,
+                targetPosition=self._targets[i], targetVelocity=0.0,
+                force=m.MAX_TORQUE, positionGain=POSITION_GAIN, velocityGain=VELOCITY_GAIN,
+                maxVelocity=float(caps[i]), physicsClientId=self.client)
+        self.velocity_caps = caps.copy()
+
     def drive(self, targets: np.ndarray, velocities: Sequence[float] | None = None) -> None:
         """Command the 10 motors toward ``targets`` (already clamped) for the next step.
 
         ``velocities`` (rad/s; None: each motor's maximum) is what the controller set with
         ``setVelocity``. As in Webots' ``WbMotor::computeCurrentDynamicVelocity``: in
-        position control the servo's speed is capped at ``|v|`` (at most maxVelocity); an
-        infinite target is velocity control at ``v`` (signed, whatever the infinity's
-        sign). A motor whose velocity was never lowered is driven exactly as before.
+        position control the servo's speed is capped at ``|v|`` (at most maxVelocity: the
+        motor row's cap, :meth:`set_velocity_caps`); an infinite target is velocity
+        control at ``v`` (signed, whatever the infinity's sign).
         """
         if velocities is not None and velocities != self._velocities:
             self._set_velocities(tuple(velocities))
         values = targets.tolist()
-        if (not self._capped and max(values) <= FAR_TARGET
-                and min(values) >= -FAR_TARGET):  # the common case: one call
+        self._targets = values
+        self._servoed = []
+        if max(values) <= FAR_TARGET and min(values) >= -FAR_TARGET:  # the common case
             pb.setJointMotorControlArray(
                 self.id, self.motor_joints, pb.POSITION_CONTROL,
                 targetPositions=values, targetVelocities=self._zeros,
                 forces=self._max_force, positionGains=self._kp, velocityGains=self._kd,
                 physicsClientId=self.client,
             )
-            self._servoed = []
             return
         c = self.client
-        self._servoed = []
         for i, (joint, x) in enumerate(zip(self.motor_joints, values, strict=True)):
             if math.isinf(x) and MOTOR_LIMITS[i][0] != MOTOR_LIMITS[i][1]:
-                self._servoed.append((i, joint, x))  # turns up to its limit: servo_step()
+                self._servoed.append((i, joint))  # turns up to its limit: servo_step()
             elif abs(x) > FAR_TARGET:
                 # velocity control (inf), or saturated toward a far target, which turns
                 # the motor at |v| toward it for the next 14 hours
                 v = (self._signed_velocities[i] if math.isinf(x)
-                     else math.copysign(self._caps[i], x))
+                     else math.copysign(float(self.velocity_caps[i]), x))
                 pb.setJointMotorControl2(self.id, joint, pb.VELOCITY_CONTROL,
                                          targetVelocity=v, force=m.MAX_TORQUE,
                                          physicsClientId=c)
-            elif self._caps[i] < self._max_velocity[i]:
-                self._servoed.append((i, joint, x))  # see servo_step()
             else:
                 pb.setJointMotorControl2(self.id, joint, pb.POSITION_CONTROL,
                                          targetPosition=x, targetVelocity=0.0,
                                          force=m.MAX_TORQUE, positionGain=POSITION_GAIN,
-                                         velocityGain=VELOCITY_GAIN, physicsClientId=c)
+                                         velocityGain=VELOCITY_GAIN,
+                                         maxVelocity=float(self.velocity_caps[i]),
+                                         physicsClientId=c)
 
     @property
     def needs_servo_steps(self) -> bool:
@@ -176,40 +219,43 @@ class SalamanderBody:
         return bool(self._servoed)
 
     def servo_step(self) -> None:
-        """Webots' capped P servo for the motors whose velocity was lowered, once per
-        physics step as ``WbMotor::computeCurrentDynamicVelocity`` runs it: velocity
-        ``P * error`` (P = 10/s) clamped to ``|v|``, driven at maxTorque. (PyBullet's own
-        ``maxVelocity`` clamp is not that: its solver lets the joint reach about 0.6 of
-        the cap.) A body joint in velocity control turns at ``v`` until it reaches its
-        limit and is held there, as the joint's stops hold it in Webots (PyBullet does
-        not enforce the URDF's limits)."""
+        """A body joint in velocity control turns at ``v`` until it reaches its limit and
+        is held there, as the joint's stops hold it in Webots (PyBullet does not enforce
+        the URDF's limits): once per physics step, Webots' P servo toward the limit."""
         c = self.client
-        joints = [joint for _, joint, _ in self._servoed]
+        joints = [joint for _, joint in self._servoed]
         states = pb.getJointStates(self.id, joints, physicsClientId=c)
-        for (i, joint, x), state in zip(self._servoed, states, strict=True):
+        for (i, joint), state in zip(self._servoed, states, strict=True):
             position = state[0]
-            if math.isinf(x):
-                v = self._signed_velocities[i]
-                lo, hi = MOTOR_LIMITS[i]
-                if v > 0.0 and position >= hi:
-                    v = WEBOTS_P * (hi - position)
-                elif v < 0.0 and position <= lo:
-                    v = WEBOTS_P * (lo - position)
-            else:
-                cap = self._caps[i]
-                v = min(max(WEBOTS_P * (x - position), -cap), cap)
+            v = self._signed_velocities[i]
+            lo, hi = MOTOR_LIMITS[i]
+            if v > 0.0 and position >= hi:
+                v = WEBOTS_P * (hi - position)
+            elif v < 0.0 and position <= lo:
+                v = WEBOTS_P * (lo - position)
             pb.setJointMotorControl2(self.id, joint, pb.VELOCITY_CONTROL, targetVelocity=v,
                                      force=m.MAX_TORQUE, physicsClientId=c)
 
     def _set_velocities(self, velocities: tuple[float, ...]) -> None:
         """The velocities set with ``setVelocity``, capped at maxVelocity as WbMotor caps
-        them. (Not PyBullet's ``maxJointVelocity``: that is one value per body.)"""
+        them, and each motor row's cap set to ``|v|`` (a velocity of 0 holds the joint:
+        a tiny positive cap, PyBullet ignores 0)."""
         self._velocities = velocities
         vmax = self._max_velocity
         self._signed_velocities = [min(max(v, -c), c)
                                    for v, c in zip(velocities, vmax, strict=True)]
-        self._caps = [abs(v) for v in self._signed_velocities]
-        self._capped = self._caps != list(vmax)
+        self.set_velocity_caps(np.maximum(np.abs(self._signed_velocities), 1e-9))
+
+    def tune_solver(self) -> None:
+        """Before a control step: :data:`CONTACT_SOLVER_ITERATIONS` if the robot touched
+        anything at the end of the last step, the client's own otherwise (a function
+        of the state: runs stay deterministic)."""
+        touching = bool(pb.getContactPoints(bodyA=self.id, physicsClientId=self.client))
+        wanted = CONTACT_SOLVER_ITERATIONS if touching else self._free_iterations
+        if wanted != self._iterations:
+            pb.setPhysicsEngineParameter(numSolverIterations=wanted,
+                                         physicsClientId=self.client)
+            self._iterations = wanted
 
     def joint_angles(self) -> np.ndarray:
         states = pb.getJointStates(self.id, self.motor_joints, physicsClientId=self.client)

@@ -21,6 +21,7 @@ from itertools import chain
 import numpy as np
 
 from grader.world import arena as arena_mod
+from grader.world import contacts
 from grader.world import robot_model as m
 from grader.world.body_state import BodyState, read_body_state
 from grader.world.bullet import pb
@@ -40,7 +41,8 @@ PHYSICS_STEP = PHYSICS_STEP_MS / 1000.0
 CONTROL_STEP = 0.032
 SUBSTEPS = round(CONTROL_STEP / PHYSICS_STEP)
 #: Sequential-impulse iterations. 10 is PyBullet's speed sweet spot and enough for
-#: this light robot (checked: speeds change by < 2 % against 50).
+#: this light robot in water; while it touches anything the robot asks for more
+#: (``SalamanderBody.tune_solver``: its legs' servo on the ground needs them).
 SOLVER_ITERATIONS = 10
 #: The controller's WATER_LEVEL: the GPS rule's reference, whatever the world.
 CONTROLLER_WATER_LEVEL = 0.0
@@ -57,8 +59,9 @@ class Simulation:
         while the GPS rule says walk, or all the time, whatever the controller sends;
         the recording keeps what it sent in ``commanded`` and what was driven in
         ``applied``. The handout's walking body (the same bend on all six joints)
-        curls the robot into a C, and on land that makes the motion chaotic: 1e-9 rad
-        of difference in a command changes the walking speed from 0.2 to 0 BL/s. A
+        curls the robot into a C, and on land that makes the motion sensitive: 1e-12
+        to 1e-6 rad of difference in a command moves the walking speed between 0.16
+        and 0.22 BL/s. A
         world run that is to judge the legs, or the walk from land into the water,
         holds the body straight so that equal controllers get equal results.
         """
@@ -104,10 +107,12 @@ class Simulation:
         pb.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_STEP, numSubSteps=0,
                                      numSolverIterations=SOLVER_ITERATIONS,
                                      deterministicOverlappingPairs=1, physicsClientId=c)
-        self.obstacles = set(arena_mod.build(c, self.spec.arena))
+        contacts.set_world_parameters(c)
+        self.obstacles = set(arena_mod.build(c, self.spec.arena, step_s=PHYSICS_STEP))
         x, y, z, yaw = self.spec.start
         self.robot = SalamanderBody(c, (x, y, z), yaw, fixed_base=self.spec.fixed_base,
-                                    visuals=self.gui or self.replay_options is not None)
+                                    visuals=self.gui or self.replay_options is not None,
+                                    step_s=PHYSICS_STEP, solver_iterations=SOLVER_ITERATIONS)
         rid = self.robot.id
         for link in self.robot.all_links:
             pb.setCollisionFilterGroupMask(rid, link, ROBOT_GROUP, 0xFFFF, physicsClientId=c)
@@ -195,7 +200,8 @@ class Simulation:
             applied[:6] = 0.0
         robot = self.robot
         robot.drive(applied, velocities)
-        servo = robot.needs_servo_steps  # only after setVelocity below a maximum
+        robot.tune_solver()
+        servo = robot.needs_servo_steps  # a body joint in velocity control
         c, water = self.client, self.water
         state = self._state  # as the last step (or reset) left it: driving moves nothing
         for _ in range(n):
