@@ -33,7 +33,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
+from grader.sandbox import runtimes
 from grader.sandbox.limits import Limits
+from grader.sandbox.runtimes import EndingFacts, Prepared, PrepareError
 from grader.sandbox.webots import _grader_protocol as proto
 
 Status = Literal["ok", "error", "timeout", "exited_early", "invalid_command"]
@@ -182,8 +184,15 @@ class ControllerProcess:
         seed: int = 0,
         run_duration_s: float = 0.0,
         basic_time_step_ms: float = 32.0,
+        prepared: Prepared | None = None,
     ) -> None:
         self.controller_path = Path(controller_path).resolve()
+        #: the controller made ready by its runtime (grader.sandbox.runtimes); prepared
+        #: in start() when not given (a cache hit once the submission has been prepared)
+        self.prepared = prepared
+        self._unprepared: Ending | None = None
+        self._to_child: int | None = None
+        self._from_child: int | None = None
         self.limits = limits
         self.motor_limits = [(float(lo), float(hi)) for lo, hi in motor_limits]
         self.seed = int(seed)
@@ -207,6 +216,12 @@ class ControllerProcess:
     def start(self) -> None:
         lim = self.limits
         user = child_user(lim.run_as)
+        if self.prepared is None:
+            try:
+                self.prepared = runtimes.prepare(self.controller_path)
+            except PrepareError as exc:  # not runnable: request() returns this ending
+                self._unprepared = Ending("error", exc.message, traceback=exc.details)
+                return
         self._tmp = Path(tempfile.mkdtemp(prefix="salamander-run-"))
         work = self._tmp / "work"
         work.mkdir()
@@ -225,6 +240,11 @@ class ControllerProcess:
         }
         if lim.confine_files:
             child_limits["confine"] = confinement_paths(self.controller_path.parent, work)
+        program = _stage_program(self.prepared, self._tmp)
+        if program is not None:  # the bootstrap runs it in its own place (see runtimes.c)
+            child_limits["exec"] = {"path": str(program), "env": dict(self.prepared.env)}
+            if lim.confine_files:
+                child_limits["confine"]["read"].append(str(program.parent))
         if user is not None and not (lim.confine_files and landlock_abi() > 0):
             _check_reachable_by_others(Path(os.__file__).parent, lim.run_as)
         if user is not None:  # the child switches itself, after its limits and confinement
@@ -295,6 +315,8 @@ class ControllerProcess:
     # -- stepping -----------------------------------------------------------------------
     def request(self) -> Command | Ending:
         """Wait for the controller's next ``robot.step``; its targets, or how the run ended."""
+        if self._unprepared is not None:
+            return self._unprepared
         lim = self.limits
         # From the moment the readings were sent: on one core the child computes while
         # the grader is still inside os.write.
@@ -427,6 +449,17 @@ class ControllerProcess:
                       sim_time_s=self._sim_time)
 
     def _ended(self) -> Ending:
+        """The child closed its pipe before the end: why, in the runtime's terms."""
+        ending = self._ended_by_status()
+        if self.prepared is None:
+            return ending
+        runtime = runtimes.RUNTIMES[self.prepared.runtime]
+        facts = EndingFacts(returncode=self._returncode, report=self._parse_report(),
+                            log=self._read_log() if self._log_path else "", at=self._at(),
+                            run_duration_s=self.run_duration_s)
+        return runtime.read_ending(ending, facts, self.prepared)  # type: ignore[return-value]
+
+    def _ended_by_status(self) -> Ending:
         """The child closed its pipe before the end: decide why from its exit status."""
         self._reap(timeout=max(self.limits.exit_grace_s, 0.05))
         if self._returncode is None:  # closed the pipe but kept running
@@ -544,6 +577,20 @@ class ControllerProcess:
         return (head.decode("utf-8", "replace")
                 + f"\n[... {size - len(head) - len(tail)} bytes of output left out ...]\n"
                 + tail.decode("utf-8", "replace"))
+
+
+def _stage_program(prepared: Prepared | None, run_dir: Path) -> Path | None:
+    """A copy of the prepared program in the run's own folder (never run from the build
+    cache, which holds other submissions' programs), or None when there is none."""
+    if prepared is None or prepared.program is None:
+        return None
+    folder = run_dir / "program"
+    folder.mkdir()
+    target = folder / prepared.program.name
+    shutil.copyfile(prepared.program, target)
+    os.chmod(target, 0o555)
+    os.chmod(folder, 0o555)
+    return target
 
 
 def _clean(value: object, limit: int, *, keep_newlines: bool = False) -> str:

@@ -97,6 +97,24 @@ def _run_as_main(path: str) -> None:
     exec(code, module.__dict__)
 
 
+def _exec_program(program: dict, fd_in: int, fd_out: int) -> None:
+    """Replace this process by a compiled controller (the C runtime), once confined.
+
+    The resource limits, Landlock's rules and the user switch all survive ``execve``;
+    the two pipes stay open (inherited) and their numbers go in the environment, where
+    the program's Webots library finds them. Never returns.
+    """
+    env = dict(os.environ)
+    env.update(program.get("env") or {})
+    env["SALAMANDER_GRADER_FDS"] = f"{fd_in},{fd_out}"
+    path = program["path"]
+    try:
+        os.execve(path, [os.path.basename(path)], env)
+    except OSError as exc:
+        sys.stderr.write(f"grader: cannot start the compiled controller: {exc}\n")
+        os._exit(71)
+
+
 def main(argv: list[str]) -> None:
     fd_in, fd_out = int(argv[1]), int(argv[2])
     controller_path = os.path.abspath(argv[3])
@@ -121,6 +139,8 @@ def main(argv: list[str]) -> None:
             except OSError as exc:  # never run the student's file with more rights than asked
                 sys.stderr.write(f"grader: cannot switch to user {uid}: {exc}\n")
                 os._exit(70)
+    if limits.get("exec"):
+        _exec_program(limits["exec"], fd_in, fd_out)
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.reconfigure(line_buffering=True)
