@@ -23,6 +23,7 @@ from grader.config import GradingConfig, Scenario, load_config, to_sensor_script
 from grader.reports.model import GradeReport
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import CoreSlots, claim_core
+from grader.sandbox.runtimes import PrepareError, prepare, runtime_for
 from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.registry import TASKS
 from grader.tasks.result import Diagnostic, TaskResult
@@ -134,6 +135,23 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
         raise KeyError(f"unknown task {', '.join(unknown)}; tasks are {', '.join(all_ids)}")
     scenarios = config.scenarios_for(wanted)
     controller = str(Path(controller_path))
+    # prepared once (C: compiled, cached by content) before any scenario's worker runs it
+    language, build, unprepared = _prepare(controller)
+    if unprepared is not None:
+        max_score = float(sum(config.assignment.tasks[t].points for t in wanted))
+        tasks = grade_runs(config, {}, wanted)
+        for t in tasks:
+            t.status = "error"
+            t.score = 0.0
+            t.diagnostics = [Diagnostic("not_compiled" if language == "c" else "controller_error",
+                                        unprepared.message)]
+        report = GradeReport(controller=controller, tasks=tasks, gradable=False,
+                             reason=unprepared.message,
+                             score=0.0, max_score=max_score, language=language,
+                             build={"notes": [], "output": unprepared.details},
+                             assignment=config.assignment.constants.to_dict())
+        report.wall_time_s = time.perf_counter() - started
+        return report
     replay_dir: str | None = None
     if replays:
         if isinstance(replays, str | Path):
@@ -193,5 +211,22 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                              max_score=max_score, **report_kwargs)
     else:
         report = GradeReport(tasks=tasks, max_score=max_score, **report_kwargs)
+    report.language = language
+    report.build = build
     report.wall_time_s = time.perf_counter() - started
     return report
+
+
+def _prepare(controller: str) -> tuple[str, dict[str, Any], PrepareError | None]:
+    """(language, build notes, the error when it cannot be run) of a controller file."""
+    try:
+        language = runtime_for(controller).name
+    except PrepareError as exc:
+        return Path(controller).suffix.lstrip(".") or "unknown", {}, exc
+    if not Path(controller).is_file():  # the runs report it, as for any missing file
+        return language, {}, None
+    try:
+        prepared = prepare(controller)
+    except PrepareError as exc:
+        return language, {}, exc
+    return language, ({"notes": list(prepared.notes)} if prepared.notes else {}), None

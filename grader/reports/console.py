@@ -68,7 +68,12 @@ def render_console(report: GradeReport, *, width: int | None = None, colour: boo
             "This is not a score of 0: nothing could be measured. Fix this first:",
         ]
         out += _wrap(clean_text(report.reason), width, indent="  ")
+        if report.build.get("output"):  # the compiler's own words, with file and line
+            out += [truncate("  " + clean_text(line), width)
+                    for line in str(report.build["output"]).splitlines()[:40]]
         out.append(paint(bar, "error"))
+    for note in report.build.get("notes", [])[:20]:
+        out.append(truncate(f"Compiler warning: {clean_text(note)}", width))
 
     if report.tasks:
         id_w = max(len("Task"), *(len(clean_text(t.id)) for t in report.tasks))

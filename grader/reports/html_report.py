@@ -126,8 +126,14 @@ def _summary(report: GradeReport) -> str:
         out.append(
             '<div class="ungradable"><strong>This controller could not be graded.</strong> '
             "This is not a score of 0: nothing could be measured. Fix this first:"
-            f'<p class="msg">{esc(report.reason)}</p></div>'
+            f'<p class="msg">{esc(report.reason)}</p>'
+            + (f'<pre>{esc(report.build["output"])}</pre>' if report.build.get("output") else "")
+            + "</div>"
         )
+    if report.build.get("notes"):  # compiler warnings often point at the very line
+        out.append("<p>Compiler warnings (notes, not errors):</p><ul>"
+                   + "".join(f"<li><code>{esc(n)}</code></li>" for n in report.build["notes"])
+                   + "</ul>")
     else:
         pct = 100 * report.fraction
         out.append(

@@ -49,6 +49,8 @@ JSON_KEYS: tuple[str, ...] = (
     "seeds",
     "grader_version",
     "wall_time_s",
+    "language",
+    "build",
 )
 
 
@@ -68,6 +70,11 @@ class GradeReport:
     replays: dict[str, Path] = field(default_factory=dict)
     grader_version: str = __version__
     wall_time_s: float = 0.0
+    #: the controller's language, by its runtime ("python", "c")
+    language: str = "python"
+    #: what building it said (a compiled language): ``notes``, one line per compiler
+    #: warning, and ``output``, the compiler's whole output when it did not compile
+    build: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.max_score is None:
@@ -103,6 +110,8 @@ class GradeReport:
             "seeds": self.seeds,
             "grader_version": self.grader_version,
             "wall_time_s": round(float(self.wall_time_s), 3),
+            "language": self.language,
+            "build": self.build,
         }
         return to_plain(data)
 
@@ -143,4 +152,6 @@ class GradeReport:
             seeds=dict(data.get("seeds", {})),
             grader_version=data.get("grader_version", __version__),
             wall_time_s=float(data.get("wall_time_s", 0.0)),
+            language=data.get("language", "python") or "python",
+            build=dict(data.get("build", {}) or {}),
         )

@@ -362,8 +362,10 @@ class ControllerProcess:
         """The run is over: tell the controller (``step`` returns -1), let it exit, stop it."""
         self._write(proto.TO_CHILD.pack(proto.OVER, self._sim_time, 0.0, 0.0, 0.0, 0.0, 0.0))
         deadline = time.perf_counter() + self.limits.exit_grace_s
-        while self._next_frame(deadline) not in (None, "eof"):
-            pass  # whatever it says now does not matter
+        while True:  # whatever it says now does not matter
+            frame = self._next_frame(deadline)
+            if frame is None or frame == "eof" or frame[0] == -1:  # -1: a broken frame,
+                break  # which _next_frame returns again and again: it is never consumed
         self._kill()
         self._reap(timeout=None)
         return Ending("ok", f"ran to the end of the run (t = {self._sim_time:.3f} s)",

@@ -185,10 +185,8 @@ def build(sources: dict[str, bytes]) -> Build:
         (out_dir / _RECORD).write_text(json.dumps(record))
         if ok:
             os.chmod(program, 0o755)
-        try:
+        with contextlib.suppress(OSError):  # another process published the same key first
             _publish(out_dir, entry)
-        except OSError:  # another process published the same key first
-            pass
     loaded = _load(entry)
     assert loaded is not None
     return loaded

@@ -97,13 +97,30 @@ def _run_as_main(path: str) -> None:
     exec(code, module.__dict__)
 
 
-def _exec_program(program: dict, fd_in: int, fd_out: int) -> None:
+def _before_exec(limits: dict) -> dict:
+    """The limits to set first. When a program is executed after a user switch, the
+    process limit waits until after the switch: a switch into a user already at its
+    limit marks the process, and the kernel then refuses its ``execve`` (EAGAIN)."""
+    if limits.get("exec") and limits.get("run_as"):
+        return {k: v for k, v in limits.items() if k != "nproc"}
+    return limits
+
+
+def _exec_program(program: dict, fd_in: int, fd_out: int, nproc: int | None) -> None:
     """Replace this process by a compiled controller (the C runtime), once confined.
 
     The resource limits, Landlock's rules and the user switch all survive ``execve``;
     the two pipes stay open (inherited) and their numbers go in the environment, where
     the program's Webots library finds them. Never returns.
     """
+    if nproc is not None:  # held back by _before_exec
+        import resource
+
+        try:
+            resource.setrlimit(resource.RLIMIT_NPROC, (nproc, nproc))
+        except (ValueError, OSError):
+            sys.stderr.write("grader: cannot limit the controller's processes\n")
+            os._exit(72)
     env = dict(os.environ)
     env.update(program.get("env") or {})
     env["SALAMANDER_GRADER_FDS"] = f"{fd_in},{fd_out}"
@@ -119,7 +136,7 @@ def main(argv: list[str]) -> None:
     fd_in, fd_out = int(argv[1]), int(argv[2])
     controller_path = os.path.abspath(argv[3])
     limits = marshal.loads(bytes.fromhex(argv[4]))
-    _set_limits(limits)
+    _set_limits(_before_exec(limits))
 
     here = os.path.dirname(os.path.abspath(__file__))
     student_dir = os.path.dirname(controller_path)
@@ -140,7 +157,8 @@ def main(argv: list[str]) -> None:
                 sys.stderr.write(f"grader: cannot switch to user {uid}: {exc}\n")
                 os._exit(70)
     if limits.get("exec"):
-        _exec_program(limits["exec"], fd_in, fd_out)
+        held = limits.get("nproc") if limits.get("run_as") else None
+        _exec_program(limits["exec"], fd_in, fd_out, held)
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.reconfigure(line_buffering=True)

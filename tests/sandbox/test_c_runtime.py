@@ -1,0 +1,181 @@
+"""C controllers in the sandbox: the Webots C API over the pipe, and every way a C
+program can end (a fake world: no physics). The C files are in tests/controllers/c."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+import pytest
+from conftest import CONTROLLERS, FAST
+from fake_simulation import FakeSimulation
+
+from grader.episode import Episode, run_in_simulation
+from grader.sandbox.limits import Limits, default_run_as
+from grader.sandbox.process import landlock_abi
+
+C = CONTROLLERS / "c"
+pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
+
+
+def run(name: str, duration_s: float = 1.0, limits: Limits = FAST) -> Episode:
+    return run_in_simulation(C / name, lambda: FakeSimulation(duration_s), world="fake",
+                             duration_s=duration_s, limits=limits)
+
+
+def seen(log: str) -> dict[str, object]:
+    out: dict[str, object] = {}
+    for line in log.splitlines():
+        if line.startswith("{"):
+            ((key, value),) = json.loads(line).items()
+            out.setdefault(key, value)
+    return out
+
+
+def test_a_c_controller_runs_to_the_end():
+    episode = run("still.c")
+    assert episode.status == "ok", episode.message
+    assert episode.recording.n == 31
+    assert np.all(episode.recording.commanded == 0.0)
+
+
+def test_the_c_api_answers_as_webots_does():
+    episode = run("observe_api.c")
+    assert episode.status == "ok", episode.message
+    first = seen(episode.log)
+    # an unknown device: Webots' message and tag 0 (robot.c), and its calls do nothing
+    assert first["missing_tag"] == 0
+    assert 'Device "motor_7" was not found on robot "Salamander"' in episode.log
+    assert "Error: wb_motor_set_position(): invalid device tag." in episode.log
+    assert first["name"] == "Salamander"
+    assert first["devices"] == 13
+    assert first["node_types"] == [1, 1, 1]
+    assert first["body_limits"] == pytest.approx([-1.13446, 1.13446])
+    assert first["leg_limits"] == [0.0, 0.0]
+    assert first["left_before_enable_is_nan"] == 1
+    assert first["key"] == -1
+    assert first["target"] == 0.25
+    assert first["time_before"] == 0.0
+    assert first["time"] == pytest.approx(0.032)
+    assert first["left"] == pytest.approx(0.7 - 0.032 / 100.0)
+    # the 0.25 was sent, the command to the missing device went nowhere
+    assert episode.recording.commanded[0, 0] == 0.25
+    assert np.all(episode.recording.commanded[:, 1:] == 0.0)
+
+
+def test_a_nan_target_is_ignored_with_webots_message():
+    episode = run("nan_position.c")
+    assert episode.status == "ok", episode.message
+    assert "wb_motor_set_position() called with an invalid 'position' argument (NaN)" \
+        in episode.log
+    assert np.all(episode.recording.commanded[1:, 1] == 0.5)  # the previous target stays
+
+
+def test_a_segmentation_fault_names_sigsegv_and_the_line():
+    episode = run("segfault.c")
+    assert episode.status == "error"
+    assert "SIGSEGV" in episode.message
+    assert "write_through() (segfault.c, line 5)" in episode.message
+    assert 'File "segfault.c", line 12, in main' in episode.traceback
+    assert episode.recording.n > 5
+
+
+def test_a_floating_point_trap_names_sigfpe_and_the_line():
+    episode = run("sigfpe.c")
+    assert episode.status == "error"
+    assert "SIGFPE" in episode.message and "(sigfpe.c, line 13)" in episode.message
+
+
+def test_a_failed_assert_names_sigabrt_and_the_assertion():
+    episode = run("failed_assert.c")
+    assert episode.status == "error"
+    assert "SIGABRT" in episode.message
+    assert "Assertion" in episode.message and "time must stay small" in episode.message
+    assert "failed_assert.c, line 8" in episode.message
+
+
+def test_an_index_past_target_angle_is_stopped_with_the_line():
+    episode = run("index_out_of_bounds.c")
+    assert episode.status == "error"
+    assert "index 10 out of bounds for type 'double [10]'" in episode.message
+    assert "(index_out_of_bounds.c, line 13)" in episode.message
+    assert episode.recording.n == 1  # the first step's zeros; stopped in the first pass
+
+
+def test_an_integer_division_by_zero_is_stopped_with_the_line():
+    episode = run("integer_division_by_zero.c")
+    assert episode.status == "error"
+    assert "division by zero" in episode.message
+    assert "(integer_division_by_zero.c, line 10)" in episode.message
+
+
+def test_an_endless_loop_times_out():
+    episode = run("endless_loop.c", 2.0)
+    assert episode.status == "timeout"
+    assert "did not call robot.step() again" in episode.message
+
+
+def test_returning_from_main_is_an_early_exit_in_c_terms():
+    episode = run("returns_early.c")
+    assert episode.status == "exited_early"
+    assert "returned from main() or called exit()" in episode.message
+    assert "while (wb_robot_step(CONTROL_STEP) != -1)" in episode.message
+
+
+def test_a_file_that_does_not_compile_ends_before_it_starts(tmp_path):
+    bad = tmp_path / "broken.c"
+    bad.write_text("#include <webots/robot.h>\nint main() {\n  wb_robot_init()\n}\n")
+    episode = run_in_simulation(bad, lambda: FakeSimulation(1.0), world="fake",
+                                duration_s=1.0, limits=FAST)
+    assert episode.status == "error"
+    assert episode.message.startswith(
+        "broken.c does not compile: broken.c:3:18: error: expected ';'")
+    assert "broken.c:" in episode.traceback and str(tmp_path) not in episode.traceback
+
+
+# -- hostile C programs: each refused by the sandbox, or harmless -------------------------
+
+CONFINED = landlock_abi() > 0
+#: as batch and run_autograder run them: as "nobody" when the grader is root
+HOSTILE_LIMITS = Limits(**{**FAST.to_dict(), "run_as": default_run_as()})
+
+
+@pytest.mark.skipif(not CONFINED, reason="needs Landlock")
+@pytest.mark.parametrize("name", ["hostile_open.c", "hostile_socket.c", "hostile_ptrace.c",
+                                  "hostile_fork.c"])
+def test_a_hostile_c_call_is_refused_and_the_run_goes_on(name):
+    episode = run(name, limits=HOSTILE_LIMITS)
+    assert "ESCAPED" not in episode.log, episode.log
+    assert "refused" in episode.log
+    assert episode.status == "ok", episode.message
+
+
+@pytest.mark.skipif(not CONFINED, reason="needs Landlock")
+def test_a_hostile_execve_runs_nothing_outside_the_sandbox():
+    episode = run("hostile_execve.c", limits=HOSTILE_LIMITS)
+    assert episode.status == "exited_early"  # the shell ran, confined, and left the pipe
+    assert "root:" not in episode.log  # /etc/shadow: not readable
+
+
+def test_frames_written_on_the_pipe_directly_break_the_protocol():
+    episode = run("hostile_pipe.c")
+    assert episode.status == "invalid_command"
+    assert "broke the grader's protocol (frame tag 119" in episode.message
+    assert episode.recording.n == 1
+    assert "PASSED" not in episode.message
+
+
+def test_nothing_a_c_controller_starts_outlives_the_run():
+    before = set(os.listdir("/proc"))
+    run("hostile_fork.c", limits=HOSTILE_LIMITS)
+    after = {p for p in set(os.listdir("/proc")) - before if p.isdigit()}
+    survivors = []
+    for pid in after:
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as fh:
+                if b"controller" in fh.read():
+                    survivors.append(pid)
+        except OSError:
+            pass
+    assert not survivors
