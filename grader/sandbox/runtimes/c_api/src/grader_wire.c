@@ -1,30 +1,32 @@
-/* Frames of the grader's pipe protocol, protocol "SGv1" (see _grader_protocol.py):
+/* Frames of the grader's pipe protocol, version "SGv2": the layout, field by field, is
+ * documented in grader/sandbox/webots/_grader_protocol.py, which the grader's side and
+ * the Python child use. This is the one C file that knows it.
  *
- *   HELLO     <4sdq10d10d   magic, basic time step (ms), seed, 10 min, 10 max positions
- *   TO_CHILD  <B7x6d        tag (1 readings, 2 over), time, ds_left, ds_right, gps x y z
- *   STEP      <B3xI10d      tag 1, number of 32 ms control steps, 10 targets
- *   TEXT      <B3xI + text  tag (2 note, 3 error, 4 exit), byte count, UTF-8 text
+ *   HELLO     <4sdq10d10d10d  magic, basic time step (ms), seed, 10 min, 10 max positions,
+ *                             10 max velocities                                (260 bytes)
+ *   TO_CHILD  <B7x9d          tag (1 readings, 2 over), time, ds_left, ds_right,
+ *                             gps x y z, gps vx vy vz                           (80 bytes)
+ *   STEP      <B3xI10d10d     tag 1, duration (ms), 10 targets, 10 velocities  (168 bytes)
+ *   TEXT      <B3xI + text    tag (2 note, 3 error, 4 exit), byte count, UTF-8 text
  *
  * Little-endian, fixed offsets, one write per frame (all below PIPE_BUF: atomic). */
 
 #include "grader_wire.h"
 
 #include <errno.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
-#define HELLO_SIZE (4 + 8 + 8 + 8 * 2 * GRADER_N_MOTORS)
-#define TO_CHILD_SIZE (8 + 6 * 8)
-#define STEP_SIZE (8 + 8 * GRADER_N_MOTORS)
+#define N GRADER_N_MOTORS
+#define HELLO_SIZE (4 + 8 + 8 + 8 * 3 * N)
+#define TO_CHILD_SIZE (8 + 9 * 8)
+#define STEP_SIZE (8 + 8 * 2 * N)
 #define TEXT_MAX 16384
-#define CONTROL_STEP_MS 32
 
 static int fd_in = -1, fd_out = -1;
 static int over = 0;
-static int warned_rounding = 0;
 
 static int read_exact(unsigned char *buf, size_t n) {
   size_t got = 0;
@@ -64,40 +66,38 @@ int grader_wire_open(GraderHello *hello) {
     return -1;
   unsetenv("SALAMANDER_GRADER_FDS");
   unsigned char buf[HELLO_SIZE];
-  if (read_exact(buf, sizeof buf) != 0 || memcmp(buf, "SGv1", 4) != 0)
+  if (read_exact(buf, sizeof buf) != 0 || memcmp(buf, "SGv2", 4) != 0)
     return -1;
   hello->basic_time_step_ms = get_double(buf + 4);
   memcpy(&hello->seed, buf + 12, 8);
-  for (int i = 0; i < GRADER_N_MOTORS; i++) {
+  for (int i = 0; i < N; i++) {
     hello->min_position[i] = get_double(buf + 20 + 8 * i);
-    hello->max_position[i] = get_double(buf + 20 + 8 * (GRADER_N_MOTORS + i));
+    hello->max_position[i] = get_double(buf + 20 + 8 * (N + i));
+    hello->max_velocity[i] = get_double(buf + 20 + 8 * (2 * N + i));
   }
   return 0;
 }
 
-int grader_wire_step(const double targets[GRADER_N_MOTORS],
-                     const double velocities[GRADER_N_MOTORS], int duration_ms,
-                     GraderReadings *out) {
-  (void)velocities; /* this protocol has no velocities: the motors run at their maximum */
+int grader_wire_send_step(const double targets[N], const double velocities[N],
+                          unsigned int duration_ms) {
   if (over)
     return 1;
-  /* this protocol steps in whole 32 ms control steps, as the Python controller module */
-  int n_steps = duration_ms <= 0 ? 1 : (duration_ms + CONTROL_STEP_MS - 1) / CONTROL_STEP_MS;
-  if (n_steps * CONTROL_STEP_MS != duration_ms && !warned_rounding) {
-    warned_rounding = 1;
-    fprintf(stderr, "Warning: wb_robot_step(%d): the grader steps in multiples of %d ms; using %d ms.\n",
-            duration_ms, CONTROL_STEP_MS, n_steps * CONTROL_STEP_MS);
-  }
   unsigned char buf[STEP_SIZE];
   memset(buf, 0, 8);
   buf[0] = 1;
-  unsigned int count = (unsigned int)n_steps;
-  memcpy(buf + 4, &count, 4);
-  memcpy(buf + 8, targets, 8 * GRADER_N_MOTORS);
+  memcpy(buf + 4, &duration_ms, 4);
+  memcpy(buf + 8, targets, 8 * N);
+  memcpy(buf + 8 + 8 * N, velocities, 8 * N);
   if (write_all(buf, sizeof buf) != 0) {
     over = 1;
     return 1;
   }
+  return 0;
+}
+
+int grader_wire_read_readings(GraderReadings *out) {
+  if (over)
+    return 1;
   unsigned char in[TO_CHILD_SIZE];
   if (read_exact(in, sizeof in) != 0 || in[0] != 1) {
     over = 1;
@@ -106,9 +106,15 @@ int grader_wire_step(const double targets[GRADER_N_MOTORS],
   out->time_s = get_double(in + 8);
   out->ds_left = get_double(in + 16);
   out->ds_right = get_double(in + 24);
-  for (int k = 0; k < 3; k++)
+  for (int k = 0; k < 3; k++) {
     out->gps[k] = get_double(in + 32 + 8 * k);
+    out->gps_velocity[k] = get_double(in + 56 + 8 * k);
+  }
   return 0;
+}
+
+int grader_wire_over(void) {
+  return over;
 }
 
 void grader_wire_text(int tag, const char *text, size_t length) {

@@ -14,6 +14,7 @@ typedef struct {
   long long seed;
   double min_position[GRADER_N_MOTORS];
   double max_position[GRADER_N_MOTORS];
+  double max_velocity[GRADER_N_MOTORS];
 } GraderHello;
 
 typedef struct {
@@ -21,6 +22,7 @@ typedef struct {
   double ds_left;
   double ds_right;
   double gps[3];
+  double gps_velocity[3];
 } GraderReadings;
 
 enum { GRADER_TEXT_NOTE = 2, GRADER_TEXT_ERROR = 3, GRADER_TEXT_EXIT = 4 };
@@ -29,11 +31,16 @@ enum { GRADER_TEXT_NOTE = 2, GRADER_TEXT_ERROR = 3, GRADER_TEXT_EXIT = 4 };
  * 0 on success; -1 when the program was not started by the grader. */
 int grader_wire_open(GraderHello *hello);
 
-/* Send the targets (and velocities) for the next `duration_ms`; wait for the readings.
- * 0: readings in `out`; 1: the run is over (or the grader has gone). */
-int grader_wire_step(const double targets[GRADER_N_MOTORS],
-                     const double velocities[GRADER_N_MOTORS], int duration_ms,
-                     GraderReadings *out);
+/* Send the targets and velocities for the next `duration_ms` (1 .. 2^32-1; a step of 0
+ * never crosses the pipe). 0: sent; 1: the run is over (or the grader has gone). */
+int grader_wire_send_step(const double targets[GRADER_N_MOTORS],
+                          const double velocities[GRADER_N_MOTORS], unsigned int duration_ms);
+
+/* Wait for the readings at the end of the step sent. 0: readings in `out`; 1: over. */
+int grader_wire_read_readings(GraderReadings *out);
+
+/* Whether the grader has said the run is over (or gone). */
+int grader_wire_over(void);
 
 /* A text frame (NOTE, ERROR or EXIT); async-signal-safe (plain write calls). */
 void grader_wire_text(int tag, const char *text, size_t length);

@@ -1,7 +1,12 @@
 /* salamander-grader's implementation of the Webots C API for the salamander's devices:
- * the same rules as the Python `controller` module beside it (grader/sandbox/webots/
- * controller.py). Our own code over the grader's pipes (grader_wire.c); it shares no code
- * with Webots. Messages are Webots' own where Webots prints one. */
+ * the same rules as the Python `controller` module (grader/sandbox/webots/controller.py,
+ * whose docstrings cite Webots' sources): the 4 ms basic time step, wb_robot_step(0)
+ * without time passing, a step lasting the first multiple of 4 ms at or after its
+ * duration (the grader rounds), an unknown device -> Webots' message and tag 0, a NaN
+ * position or velocity ignored with Webots' message (and told to the grader: a finding),
+ * INFINITY as velocity control, sensors NaN before their first sample and Webots' error
+ * on every read of a disabled one. Our own code over the grader's pipes (grader_wire.c);
+ * it shares no code with Webots. */
 
 #include <math.h>
 #include <stdio.h>
@@ -24,6 +29,12 @@ enum { TAG_FIRST_MOTOR = 1, TAG_DS_LEFT = 11, TAG_DS_RIGHT = 12, TAG_GPS = 13, N
 static const char *const DEVICE_NAMES[N_DEVICES] = {
   "motor_1", "motor_2", "motor_3", "motor_4", "motor_5", "motor_6",
   "motor_leg_1", "motor_leg_2", "motor_leg_3", "motor_leg_4", "ds_left", "ds_right", "gps"};
+/* wb_robot_get_device_by_index(): the proto's order, depth first (as controller.py's
+ * PROTO_DEVICE_ORDER): gps, ds_left, ds_right, motor_leg_1, motor_leg_2, motor_1..3,
+ * motor_leg_3, motor_leg_4, motor_4..6 */
+static const WbDeviceTag PROTO_ORDER[N_DEVICES] = {13, 11, 12, 7, 8, 1, 2, 3, 9, 10, 4, 5, 6};
+#define MAX_NAN_NOTES 5
+#define MAX_TORQUE 100.0 /* Salamander.proto: maxTorque 100 on every motor */
 
 typedef struct {
   int period_ms; /* 0: disabled */
@@ -39,7 +50,19 @@ static double velocities[GRADER_N_MOTORS];
 static Sampling sampling[N_DEVICES + 1];
 static double ds_values[2] = {NAN, NAN};
 static double gps_values[3] = {NAN, NAN, NAN};
+static double gps_speed[3] = {NAN, NAN, NAN};
 static int keyboard_period = 0;
+static long long last_step_ms = 0;
+static int pending_ms = 0; /* a wb_robot_step_begin() awaiting its wb_robot_step_end() */
+static int nan_notes = 0;
+
+static void note_nan(const char *what, int motor) {
+  if (++nan_notes > MAX_NAN_NOTES)
+    return;
+  char note[200];
+  int n = snprintf(note, sizeof note, "ignored NaN: %s(%s, NAN)", what, DEVICE_NAMES[motor]);
+  grader_wire_text(GRADER_TEXT_NOTE, note, n > 0 ? (size_t)n : 0);
+}
 
 static void report_exit(void) {
   fflush(NULL);
@@ -61,7 +84,7 @@ int wb_robot_init() {
   setvbuf(stderr, NULL, _IONBF, 0);
   for (int i = 0; i < GRADER_N_MOTORS; i++) {
     targets[i] = 0.0;
-    velocities[i] = i < 6 ? 10.0 : 20.0;
+    velocities[i] = hello.max_velocity[i]; /* motor.c: velocity = max_velocity */
   }
   srand((unsigned int)hello.seed);
   grader_crash_install();
@@ -93,34 +116,57 @@ static int refresh_due(int tag) {
   return 0;
 }
 
-int wb_robot_step(int duration) {
-  if (!check_init("wb_robot_step"))
-    return -1;
-  if (duration < 0) {
-    fprintf(stderr, "Error: wb_robot_step() called with a negative duration (%d).\n", duration);
-    return -1;
-  }
-  fflush(stdout);
+/* The readings at the end of a step: the clock and the sensors that are due. Returns
+ * what Webots returns: by how much the previous step outlasted this duration, >= 0. */
+static int arrived(int duration) {
   GraderReadings r;
-  if (grader_wire_step(targets, velocities, duration, &r) != 0)
+  if (grader_wire_read_readings(&r) != 0)
     return -1;
+  long long ms = llround(r.time_s * 1000.0);
+  long long delay = last_step_ms - duration;
+  last_step_ms = ms - now_ms;
   now_s = r.time_s;
-  now_ms = llround(r.time_s * 1000.0);
+  now_ms = ms;
   if (refresh_due(TAG_DS_LEFT))
     ds_values[0] = r.ds_left;
   if (refresh_due(TAG_DS_RIGHT))
     ds_values[1] = r.ds_right;
-  if (refresh_due(TAG_GPS))
+  if (refresh_due(TAG_GPS)) {
     memcpy(gps_values, r.gps, sizeof gps_values);
-  return 0;
+    memcpy(gps_speed, r.gps_velocity, sizeof gps_speed);
+  }
+  return delay > 0 ? (int)delay : 0;
 }
 
 int wb_robot_step_begin(int duration) {
-  return wb_robot_step(duration);
+  if (!check_init("wb_robot_step_begin"))
+    return -1;
+  if (duration == 0) /* an immediate request in Webots: no time passes */
+    return grader_wire_over() ? -1 : 0;
+  fflush(stdout);
+  /* a negative duration goes as Webots' library sends it: an unsigned 32-bit number */
+  if (grader_wire_send_step(targets, velocities, (unsigned int)duration) != 0)
+    return -1;
+  pending_ms = duration;
+  return 0;
 }
 
 int wb_robot_step_end() {
-  return 0;
+  if (!pending_ms)
+    return grader_wire_over() ? -1 : 0;
+  int duration = pending_ms;
+  pending_ms = 0;
+  return arrived(duration);
+}
+
+int wb_robot_step(int duration) {
+  if (!check_init("wb_robot_step"))
+    return -1;
+  if (duration == 0)
+    return grader_wire_over() ? -1 : 0;
+  if (wb_robot_step_begin(duration) != 0)
+    return -1;
+  return wb_robot_step_end();
 }
 
 void wb_robot_cleanup() {
@@ -170,9 +216,11 @@ WbDeviceTag wb_robot_get_device(const char *name) {
     if (strcmp(name, DEVICE_NAMES[i]) == 0)
       return (WbDeviceTag)(i + 1);
   fprintf(stderr, "Device \"%s\" was not found on robot \"Salamander\"\n", name ? name : "(null)");
-  char note[300];
-  int n = snprintf(note, sizeof note, "wb_robot_get_device(\"%.200s\") returned 0: no such device",
-                   name ? name : "(null)");
+  char note[400];
+  int n = snprintf(note, sizeof note,
+                   "Device \"%.200s\" was not found on robot \"Salamander\" (wb_robot_get_device() "
+                   "returned 0; its devices: motor_1, ..., motor_6, motor_leg_1, ..., motor_leg_4, "
+                   "ds_left, ds_right, gps)", name ? name : "(null)");
   grader_wire_text(GRADER_TEXT_NOTE, note, n > 0 ? (size_t)n : 0);
   return 0;
 }
@@ -183,10 +231,10 @@ int wb_robot_get_number_of_devices() {
 
 WbDeviceTag wb_robot_get_device_by_index(int index) {
   if (index < 0 || index >= N_DEVICES) {
-    fprintf(stderr, "Error: wb_robot_get_device_by_index(): index %d out of range.\n", index);
+    fprintf(stderr, "Error: The index of wb_robot_get_device_by_index() is out of the bounds.\n");
     return 0;
   }
-  return (WbDeviceTag)(index + 1);
+  return PROTO_ORDER[index];
 }
 
 /* -- devices ------------------------------------------------------------------------ */
@@ -221,25 +269,30 @@ void wb_motor_set_position(WbDeviceTag tag, double position) {
   if (i < 0)
     return;
   if (isnan(position)) { /* Webots refuses it with this message and keeps the previous target */
-    static const char nan_error[] =
-      "Error: wb_motor_set_position() called with an invalid 'position' argument (NaN).";
-    fprintf(stderr, "%s\n", nan_error);
-    char note[200];
-    int n = snprintf(note, sizeof note, "%s: wb_motor_set_position(NAN) ignored", DEVICE_NAMES[i]);
-    grader_wire_text(GRADER_TEXT_NOTE, note, n > 0 ? (size_t)n : 0);
+    fprintf(stderr, "Error: wb_motor_set_position() called with an invalid 'position' argument (NaN).\n");
+    note_nan("wb_motor_set_position", i);
     return;
   }
-  targets[i] = position; /* the grader checks every target: infinities, absurd values */
+  targets[i] = position; /* INFINITY: velocity control; beyond the limits: clamped */
 }
 
 void wb_motor_set_velocity(WbDeviceTag tag, double velocity) {
   int i = motor_index(tag, "wb_motor_set_velocity");
   if (i < 0)
     return;
-  if (isnan(velocity)) {
-    fprintf(stderr, "Error: wb_motor_set_velocity() called with an invalid 'velocity' argument (NaN).\n");
+  if (isnan(velocity)) { /* motor.c's message, word for word */
+    fprintf(stderr, "Error: wb_motor_set_velocity() called with an invalid 'velocity' argument.(NaN)\n");
+    note_nan("wb_motor_set_velocity", i);
     return;
   }
+  if (velocity < 0.0 && !isinf(targets[i])) {
+    fprintf(stderr, "Error: wb_motor_set_velocity() called with negative 'velocity' argument in "
+                    "position control mode (%g).\n", targets[i]);
+    return;
+  }
+  if (fabs(velocity) > hello.max_velocity[i]) /* the simulator caps it (WbMotor::setVelocity) */
+    fprintf(stderr, "Warning: %s: The requested velocity %g exceeds 'maxVelocity' = %g.\n",
+            DEVICE_NAMES[i], velocity, hello.max_velocity[i]);
   velocities[i] = velocity;
 }
 
@@ -265,7 +318,7 @@ double wb_motor_get_velocity(WbDeviceTag tag) {
 
 double wb_motor_get_max_velocity(WbDeviceTag tag) {
   int i = motor_index(tag, "wb_motor_get_max_velocity");
-  return i < 0 ? NAN : (i < 6 ? 10.0 : 20.0);
+  return i < 0 ? NAN : hello.max_velocity[i];
 }
 
 double wb_motor_get_acceleration(WbDeviceTag tag) {
@@ -273,11 +326,11 @@ double wb_motor_get_acceleration(WbDeviceTag tag) {
 }
 
 double wb_motor_get_max_torque(WbDeviceTag tag) {
-  return motor_index(tag, "wb_motor_get_max_torque") < 0 ? NAN : 100.0;
+  return motor_index(tag, "wb_motor_get_max_torque") < 0 ? NAN : MAX_TORQUE;
 }
 
 double wb_motor_get_available_torque(WbDeviceTag tag) {
-  return motor_index(tag, "wb_motor_get_available_torque") < 0 ? NAN : 100.0;
+  return motor_index(tag, "wb_motor_get_available_torque") < 0 ? NAN : MAX_TORQUE;
 }
 
 double wb_motor_get_multiplier(WbDeviceTag tag) {
@@ -380,6 +433,23 @@ const double *wb_gps_get_values(WbDeviceTag tag) {
   return gps_values;
 }
 
+const double wb_gps_get_speed(WbDeviceTag tag) {
+  if (!sensor_tag(tag, TAG_GPS, TAG_GPS, "wb_gps_get_speed"))
+    return NAN;
+  if (sampling[tag].period_ms <= 0)
+    fprintf(stderr, "Error: wb_gps_get_speed() called for a disabled device! Please use: wb_gps_enable().\n");
+  return sqrt(gps_speed[0] * gps_speed[0] + gps_speed[1] * gps_speed[1] + gps_speed[2] * gps_speed[2]);
+}
+
+const double *wb_gps_get_speed_vector(WbDeviceTag tag) {
+  static const double none[3] = {NAN, NAN, NAN};
+  if (!sensor_tag(tag, TAG_GPS, TAG_GPS, "wb_gps_get_speed_vector"))
+    return none;
+  if (sampling[tag].period_ms <= 0)
+    fprintf(stderr, "Error: wb_gps_get_speed_vector() called for a disabled device! Please use: wb_gps_enable().\n");
+  return gps_speed;
+}
+
 WbGpsCoordinateSystem wb_gps_get_coordinate_system(WbDeviceTag tag) {
   sensor_tag(tag, TAG_GPS, TAG_GPS, "wb_gps_get_coordinate_system");
   return WB_GPS_LOCAL_COORDINATE;
@@ -400,4 +470,12 @@ int wb_keyboard_get_sampling_period() {
 
 int wb_keyboard_get_key() {
   return -1;
+}
+
+double wb_motor_get_available_force(WbDeviceTag tag) {
+  return motor_index(tag, "wb_motor_get_available_force") < 0 ? NAN : MAX_TORQUE;
+}
+
+double wb_motor_get_max_force(WbDeviceTag tag) {
+  return motor_index(tag, "wb_motor_get_max_force") < 0 ? NAN : MAX_TORQUE;
 }
