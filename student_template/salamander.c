@@ -74,8 +74,9 @@ int main() {
      * The salamander has two eyes and these give you a signal eyeL_val and eyeR_val.
      * Work out how to use these to get the salamander to bend in the correct way to
      * avoid the walls. HINT: Do not use if(...)'s. It's really quite simple. */
-    (void)eyeL_val;
-    (void)eyeR_val;
+    (void)eyeL_val; /* (void): "not used yet", which keeps the compiler quiet; */
+    (void)eyeR_val; /* remove these three lines once you use the three variables */
+    (void)spine_offset;
 
     /* -- switch between WALK and SWIM (given) ------------------------------------------ */
     if (locomotion == SWIM && elevation > WATER_LEVEL - 0.003) {
