@@ -24,6 +24,7 @@ from grader.reports.model import GradeReport
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import CoreSlots, claim_core
 from grader.sandbox.runtimes import PrepareError, prepare, runtime_for
+from grader.tasks.c_terms import in_language
 from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.registry import TASKS
 from grader.tasks.result import Diagnostic, TaskResult
@@ -190,6 +191,7 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                 if progress:
                     progress("done", s.name, len(runs), total)
     tasks = grade_runs(config, runs, wanted)
+    in_language(tasks, language)
     reason = _ungradable_reason(runs)
     max_score = float(sum(config.assignment.tasks[t].points for t in wanted))
     summaries = [runs[n].summary for n in sorted(runs)]

@@ -1,0 +1,74 @@
+"""C's mistakes, named: each C variant (tests/controllers/c_variants.py) is caught by the
+same check as its Python twin, on the bench scenarios of its own task.
+
+The C file and its twin send bit-identical commands, so their task results must be equal
+(score and finding codes): the C path adds no check of its own and loses none. When the
+source is C, the findings say so in C's terms (grader/tasks/c_terms.py).
+"""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+
+from grader.config import default_scenarios_dir, load_config
+from grader.grading import grade
+from tests.controllers import c_variants
+from tests.tasks.test_mistakes import EXPECTED
+
+
+@pytest.fixture(scope="module")
+def bench_config(tmp_path_factory):
+    d = tmp_path_factory.mktemp("bench_set")
+    for f in default_scenarios_dir().glob("*.yaml"):
+        text = f.read_text()
+        if f.name == "assignment.yaml" or "world: bench" in text:
+            shutil.copy(f, d)
+    return load_config(d)
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory):
+    return tmp_path_factory.mktemp("c_variants")
+
+
+def task_result(path, task, config):
+    report = grade(path, task_ids=[task], config=config, jobs=2)
+    assert report.gradable, report.reason
+    return report, report.tasks[0]
+
+
+def test_there_are_at_least_six_c_variants_among_them_integer_division():
+    assert len(c_variants.ALL) >= 6
+    assert any(name.startswith("integer_division") for name in c_variants.PITFALLS)
+    for name, variant in c_variants.PORTS.items():  # a port is caught as its twin is
+        assert EXPECTED[variant.twin][variant.task] == variant.code, name
+
+
+@pytest.mark.parametrize("name", sorted(c_variants.ALL))
+def test_a_c_mistake_is_caught_by_the_check_that_catches_its_python_twin(
+        name, bench_config, folder):
+    variant = c_variants.ALL[name]
+    c_path, py_path = c_variants.write(name, folder)
+    c_report, c_task = task_result(c_path, variant.task, bench_config)
+    codes = [d.code for d in c_task.diagnostics]
+    assert variant.code in codes, (name, codes)
+    assert c_task.score <= 0.5 * c_task.max_score
+    assert c_report.language == "c"
+    if variant.warning:  # the compiler's warning points at the very line
+        assert any(variant.warning in note and f"{name}.c:" in note
+                   for note in c_report.build.get("notes", [])), c_report.build
+    if name in c_variants.PITFALLS:
+        _, py_task = task_result(py_path, variant.task, bench_config)
+        assert (c_task.score, codes) == (py_task.score, [d.code for d in py_task.diagnostics])
+
+
+def test_a_c_finding_speaks_c(bench_config, folder):
+    c_path, py_path = c_variants.write("integer_division_phase", folder)
+    _, c_task = task_result(c_path, "swim_body_wave", bench_config)
+    _, py_task = task_result(py_path, "swim_body_wave", bench_config)
+    c_text = " ".join(d.message for d in c_task.diagnostics)
+    py_text = " ".join(d.message for d in py_task.diagnostics)
+    assert "(double)CONTROL_STEP / 1000.0" in c_text and "integer division" in c_text
+    assert "(double)" not in py_text
