@@ -2,11 +2,14 @@
 
 SUBMISSIONS may be
 
-* a folder of ``.py`` files: one submission per file, named after the file;
+* a folder of controller files (``.py`` or ``.c``): one submission per file, named after
+  the file;
 * a folder of per-student folders: one submission per folder, named after it, holding
-  every file in it (a controller may import its own helper modules); the controller is
-  the only ``.py`` file, or, when there are several, the only one that builds a
-  ``Robot`` (``Robot()`` or ``controller.Robot()``);
+  every file in it (a controller may import its own helper modules, or, in C, be compiled
+  with its folder's other ``.c`` files); the controller is the only ``.py`` or ``.c``
+  file, or, when there are several, the only one that is a controller: a ``.py`` that
+  builds a ``Robot`` (``Robot()`` or ``controller.Robot()``) or a ``.c`` that calls
+  ``wb_robot_init()``;
 * a zip of either (a zip holding one top folder is opened into it).
 
 Both kinds may be mixed in one folder. Hidden files, ``__pycache__`` and ``__MACOSX``
@@ -25,6 +28,8 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from grader.sandbox.runtimes.c import calls_robot_init
+
 #: a submission folder larger than this is not graded (MB)
 MAX_SUBMISSION_MB = 20.0
 #: limits on an uploaded zip: number of members and total unpacked size (MB)
@@ -32,6 +37,8 @@ MAX_ZIP_MEMBERS = 20_000
 MAX_ZIP_MB = 2_000.0
 _IGNORED = {"__pycache__", "__MACOSX"}
 _ROBOT_TEXT = re.compile(r"\bRobot\s*\(")
+#: suffixes of controller files, by the runtimes the sandbox has (grader.sandbox.runtimes)
+CONTROLLER_SUFFIXES = (".py", ".c")
 
 
 class DiscoveryError(Exception):
@@ -101,7 +108,7 @@ def discover(source: str | os.PathLike[str],
         raise DiscoveryError(f"{path} is neither a folder nor a zip file")
     submissions: list[Submission] = []
     for entry in _entries(path):
-        if entry.is_file() and entry.suffix == ".py":
+        if entry.is_file() and entry.suffix in CONTROLLER_SUFFIXES:
             submissions.append(Submission(entry.stem, entry, files=[""]))
         elif entry.is_dir():
             submissions.append(folder_submission(entry))
@@ -124,6 +131,12 @@ def builds_robot(text: str) -> bool:
     return False
 
 
+def is_controller(path: Path) -> bool:
+    """A ``.py`` that builds a Robot or a ``.c`` that calls wb_robot_init."""
+    text = _read_text(path)
+    return calls_robot_init(text) if path.suffix == ".c" else builds_robot(text)
+
+
 def folder_submission(folder: Path) -> Submission:
     """The submission of one student's folder (its controller chosen as described above)."""
     files = sorted(str(p.relative_to(folder)) for p in _all_files(folder))
@@ -132,22 +145,24 @@ def folder_submission(folder: Path) -> Submission:
     if size_mb > MAX_SUBMISSION_MB:
         sub.problem = f"the folder holds {size_mb:.0f} MB, more than {MAX_SUBMISSION_MB:g} MB"
         return sub
-    py = [f for f in files if f.endswith(".py")]
-    if not py:
-        sub.problem = "no .py file in this folder"
+    sources = [f for f in files if Path(f).suffix in CONTROLLER_SUFFIXES]
+    if not sources:
+        sub.problem = "no .py or .c file in this folder"
         return sub
-    if len(py) == 1:
-        sub.controller = py[0]
+    if len(sources) == 1:
+        sub.controller = sources[0]
         return sub
-    robots = [f for f in py if builds_robot(_read_text(folder / f))]
+    robots = [f for f in sources if is_controller(folder / f)]
     if len(robots) == 1:
         sub.controller = robots[0]
     elif not robots:
-        sub.problem = (f"{len(py)} .py files and none builds a Robot, so none is the "
-                       f"controller: {', '.join(py)}")
+        sub.problem = (f"{len(sources)} source files and none is a controller (a .py that "
+                       f"builds a Robot or a .c that calls wb_robot_init()): "
+                       f"{', '.join(sources)}")
     else:
-        sub.problem = (f"{len(robots)} .py files build a Robot; keep one controller per "
-                       f"submission: {', '.join(robots)}")
+        sub.problem = (f"{len(robots)} files are controllers (a .py that builds a Robot or "
+                       f"a .c that calls wb_robot_init()); keep one per submission: "
+                       f"{', '.join(robots)}")
     return sub
 
 

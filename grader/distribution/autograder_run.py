@@ -1,8 +1,9 @@
 """What ``run_autograder`` runs on Gradescope: grade the submission, write results.json.
 
 ``python -m grader.distribution.autograder_run --root /autograder --scenarios DIR``.
-The submission folder's controller is chosen as in a batch (the only ``.py`` file, or
-the one that builds a Robot), copied to a private folder and graded there, one scenario
+The submission folder's controller is chosen as in a batch (the only ``.py`` or ``.c``
+file, or the one that builds a Robot or calls ``wb_robot_init``: ``salamander.py`` or
+``salamander.c``), copied to a private folder and graded there, one scenario
 after the other (Gradescope gives half a CPU and 768 MB). As root (Gradescope's
 default) the student's code runs as ``nobody``, confined by Landlock where the kernel
 has it, and the results folder is closed to other users before it runs.

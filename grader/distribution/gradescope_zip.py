@@ -25,7 +25,7 @@ from grader.distribution.wheel import DistributionError, build_wheel, pinned_req
 from grader.reports.gradescope import could_not_grade_results, results_json
 
 #: a file with one of these names is never put in a distribution
-FORBIDDEN_NAMES = ("salamander_reference.py",)
+FORBIDDEN_NAMES = ("salamander_reference.py", "salamander_reference.c")
 
 SETUP_SH = r"""#!/usr/bin/env bash
 # Gradescope runs this once, as root, when it builds the autograder image.
@@ -41,6 +41,11 @@ if [ "${SALAMANDER_OFFLINE:-0}" != "1" ]; then
   if command -v apt-get >/dev/null 2>&1; then
     apt-get update -q
     DEBIAN_FRONTEND=noninteractive apt-get install -y -q python3 python3-venv python3-pip
+    # C submissions (salamander.c) are compiled with the system's cc; addr2line (binutils)
+    # turns a crash into the student's file and line
+    if ! command -v cc >/dev/null 2>&1 || ! command -v addr2line >/dev/null 2>&1; then
+      DEBIAN_FRONTEND=noninteractive apt-get install -y -q gcc libc6-dev binutils
+    fi
   fi
   "$PYTHON" -c 'import sys; assert sys.version_info >= (3, 11), \
     "the grader needs Python 3.11+ (pick a newer base image or set SALAMANDER_PYTHON)"'
@@ -51,6 +56,11 @@ fi
 "$VENV/bin/python" -m pip install -q --no-deps --no-index --force-reinstall wheels/*.whl
 "$VENV/bin/python" -c "import grader, pybullet, numpy; print('salamander-grader', \
   grader.__version__, 'ready')"
+# compile the grader's C library once now (and check the compiler), if there is one
+if command -v cc >/dev/null 2>&1; then
+  "$VENV/bin/python" -c "from grader.sandbox.runtimes import c_build as b; \
+    b._library(*b.compiler()); print('C controllers: ready,', b.compiler()[1])"
+fi
 """
 
 RUN_AUTOGRADER = r"""#!/usr/bin/env bash

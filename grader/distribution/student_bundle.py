@@ -27,6 +27,9 @@ STUDENT_README = """# Salamander coursework: your files
 
 * `salamander/salamander.py`: the controller template. Fill in its TODO blocks; it runs
   unchanged in Webots. `salamander/README.md` explains each block.
+* `salamander/salamander.c`: the same template in C, the handout's own language (the
+  same six TODO blocks and names). Write one of the two; the grader compiles a `.c` file
+  with the system's C compiler (gcc or clang: `cc --version` must work).
 * `wheels/`: the grader, the same one that marks your work.
 * `scenarios/`: the public scenarios it runs (a hidden set may be used for marking).
 
@@ -42,6 +45,7 @@ pip install wheels/salamander_grader-*.whl
 
 ```sh
 salamander-grader check salamander/salamander.py --report report
+salamander-grader check salamander/salamander.c --report report   # or the C one
 ```
 
 It prints a score, a status and the first finding per task, and writes

@@ -42,9 +42,9 @@ def test_a_folder_without_a_single_controller_says_why(tmp_path):
         for f, text in files.items():
             (cls / name / f).write_text(text)
     subs = {s.name: s for s in discover(cls, tmp_path / "unpack")}
-    assert "none builds a Robot" in subs["erin"].problem and "a.py, b.py" in subs["erin"].problem
-    assert "2 .py files build a Robot" in subs["frank"].problem
-    assert subs["grace"].problem == "no .py file in this folder"
+    assert "none is a controller" in subs["erin"].problem and "a.py, b.py" in subs["erin"].problem
+    assert "2 files are controllers" in subs["frank"].problem
+    assert subs["grace"].problem == "no .py or .c file in this folder"
 
 
 def test_a_zip_of_the_class_folder(tmp_path):
@@ -88,3 +88,31 @@ def test_builds_robot_reads_the_syntax_tree():
     assert builds_robot(ROBOT)
     assert not builds_robot("# Robot() in a comment\nx = 'Robot()'\n")
     assert builds_robot("robot = Robot(\n")  # a syntax error: by its text
+
+
+C_CONTROLLER = "#include <webots/robot.h>\nint main() {\n  wb_robot_init();\n  return 0;\n}\n"
+C_HELPER = ("/* wb_robot_init() is called by the controller, not here */\n"
+            "double twice(double x) {\n  return 2 * x;\n}\n")
+
+
+def test_a_class_may_mix_c_and_python_and_a_c_folder_keeps_its_helpers(tmp_path):
+    cls = tmp_path / "class"
+    (cls / "heidi").mkdir(parents=True)
+    (cls / "heidi" / "salamander.c").write_text(C_CONTROLLER)
+    (cls / "heidi" / "maths.c").write_text(C_HELPER)  # a helper: compiled with it
+    (cls / "heidi" / "maths.h").write_text("double twice(double x);\n")
+    (cls / "ivan").mkdir()
+    (cls / "ivan" / "a.c").write_text(C_CONTROLLER)
+    (cls / "ivan" / "b.py").write_text(ROBOT)
+    (cls / "judy.c").write_text(C_CONTROLLER)
+    (cls / "alice.py").write_text(ROBOT)
+    subs = {s.name: s for s in discover(cls, tmp_path / "unpack")}
+    assert sorted(subs) == ["alice", "heidi", "ivan", "judy"]
+    assert subs["heidi"].controller == "salamander.c" and not subs["heidi"].problem
+    assert subs["judy"].controller_path.name == "judy.c"
+    assert "2 files are controllers" in subs["ivan"].problem and "a.c, b.py" in subs["ivan"].problem
+
+    from grader.sandbox.runtimes.c import controller_sources
+
+    staged = subs["heidi"].stage(tmp_path / "stage")
+    assert sorted(controller_sources(staged)) == ["maths.c", "maths.h", "salamander.c"]

@@ -55,3 +55,18 @@ def test_bundle_through_the_cli(tmp_path, capsys, monkeypatch, grader_wheel):
     assert cli.main(["bundle", "--out", str(tmp_path / "s.zip")]) == 0
     assert zipfile.is_zipfile(tmp_path / "s.zip")
     assert "wrote" in capsys.readouterr().out
+
+
+def test_the_bundle_ships_the_c_template_and_the_wheel_the_c_api(tmp_path, grader_wheel):
+    bundle = build_student_bundle(tmp_path / "student.zip", wheel=grader_wheel)
+    with zipfile.ZipFile(bundle) as zf:
+        names = zf.namelist()
+        assert zf.read("salamander/salamander.c") == \
+            (REPO / "student_template" / "salamander.c").read_bytes()
+        assert (REPO / "reference" / "salamander_reference.c").read_bytes() not in \
+            [zf.read(n) for n in names]
+    with zipfile.ZipFile(grader_wheel) as wz:
+        inner = wz.namelist()
+    for header in ("robot.h", "motor.h", "distance_sensor.h", "gps.h", "keyboard.h", "types.h"):
+        assert f"grader/sandbox/runtimes/c_api/include/webots/{header}" in inner
+    assert "grader/sandbox/runtimes/c_api/src/webots_api.c" in inner

@@ -139,3 +139,18 @@ def test_our_own_failure_still_leaves_a_valid_results_json(autograder):
     assert results["score"] == 0.0
     assert results["extra_data"] == {"autograder_error": True}
     assert "not your grade" in results["output"]
+
+
+def test_run_autograder_grades_a_c_submission(autograder):
+    c_reference = REFERENCE.with_suffix(".c").read_text()
+    results = run_autograder(autograder, {"salamander.c": c_reference})
+    tests = {t["extra_data"]["task_id"]: t for t in results["tests"]}
+    assert tests["swim_legs"]["score"] == tests["swim_legs"]["max_score"] > 0
+    assert results["extra_data"]["gradable"] is True
+
+
+def test_a_c_file_that_does_not_compile_is_ungradable_with_the_compiler_message(autograder):
+    broken = "#include <webots/robot.h>\nint main() {\n  wb_robot_init()\n  return 0;\n}\n"
+    results = run_autograder(autograder, {"salamander.c": broken})
+    assert results["extra_data"]["gradable"] is False
+    assert "salamander.c:3:18: error: expected ';'" in json.dumps(results)

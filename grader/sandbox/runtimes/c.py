@@ -22,7 +22,8 @@ from grader.sandbox.runtimes.base import EndingFacts, Prepared, PrepareError
 #: options of the undefined-behaviour sanitizer in the child: stop at the first error,
 #: print its stack without symbolizing (no helper process; the grader resolves it)
 UBSAN_OPTIONS = "halt_on_error=1:print_stacktrace=1:symbolize=0:exitcode=1"
-_INIT_CALL = re.compile(rb"\bwb_robot_init\s*\(")
+_INIT_CALL = re.compile(r"\bwb_robot_init\s*\(")
+_COMMENT_OR_STRING = re.compile(r"/\*.*?\*/|//[^\n]*|\"(?:\\.|[^\"\\\n])*\"", re.DOTALL)
 _SIGNALS = {
     4: ("SIGILL", "an illegal instruction"),
     6: ("SIGABRT", "the program aborted: abort() or a failed assert()"),
@@ -36,6 +37,12 @@ _UBSAN = re.compile(r"^(?P<file>[^\s:]+):(?P<line>\d+):(?P<col>\d+): runtime err
 _UBSAN_FRAME = re.compile(r"^\s*#\d+ 0x[0-9a-f]+\s+\((?P<module>[^+)]+)\+(?P<off>0x[0-9a-f]+)\)",
                           re.MULTILINE)
 _ASSERT = re.compile(r"^.*Assertion `.*' failed\.$", re.MULTILINE)
+
+
+def calls_robot_init(text: str) -> bool:
+    """Whether a C source calls ``wb_robot_init()`` (comments and strings aside): the
+    mark of a controller, as opposed to a helper file compiled with one."""
+    return bool(_INIT_CALL.search(_COMMENT_OR_STRING.sub(" ", text)))
 
 
 def controller_sources(controller: Path) -> dict[str, bytes]:
@@ -52,7 +59,7 @@ def controller_sources(controller: Path) -> dict[str, bytes]:
             sources[path.name] = path.read_bytes()
         elif path.suffix == ".c":
             data = path.read_bytes()
-            if not _INIT_CALL.search(data):
+            if not calls_robot_init(data.decode("utf-8", "replace")):
                 sources[path.name] = data
     return sources
 
