@@ -54,6 +54,8 @@ COMMON_FLAGS = ("-g", "-O0", "-fno-omit-frame-pointer", "-ffp-contract=off")
 STUDENT_FLAGS = ("-Wall", "-Wextra", "-fsanitize=undefined", "-fno-sanitize-recover=all")
 GCC_ONLY_FLAGS = ("-fsanitize=bounds-strict",)
 LINK_FLAGS = ("-no-pie", "-lm")
+#: gold links the sanitizer's runtime 3-4x faster than the default linker (most of a
+#: build's time); used when the system has it
 #: a compile taking longer than this is stopped (an include of /dev/zero, a huge file)
 COMPILE_TIMEOUT_S = 30.0
 PROGRAM_NAME = "controller"
@@ -99,6 +101,11 @@ def compiler() -> tuple[str, str]:
 
 def _is_gcc(identity: str) -> bool:
     return "clang" not in identity.lower()
+
+
+@cache
+def link_flags() -> tuple[str, ...]:
+    return (*LINK_FLAGS, "-fuse-ld=gold") if shutil.which("ld.gold") else LINK_FLAGS
 
 
 def student_flags(identity: str) -> tuple[str, ...]:
@@ -153,7 +160,7 @@ def build(sources: dict[str, bytes]) -> Build:
     cc, identity = compiler()
     flags = student_flags(identity)
     library = _library(cc, identity)
-    key = _digest([identity.encode(), " ".join((*flags, *LINK_FLAGS)).encode(),
+    key = _digest([identity.encode(), " ".join((*flags, *link_flags())).encode(),
                    library.name.encode(),
                    *(part for name, data in sources.items() for part in (name.encode(), data))])
     entry = cache_root() / "builds" / key
@@ -171,7 +178,7 @@ def build(sources: dict[str, bytes]) -> Build:
         program = out_dir / PROGRAM_NAME
         compiled = [name for name in sources if name.endswith(".c")]
         command = [cc, *flags, "-isystem", str(INCLUDE_DIR), *compiled, str(library),
-                   *LINK_FLAGS, "-o", str(program)]
+                   *link_flags(), "-o", str(program)]
         try:
             proc = subprocess.run(command, cwd=work, capture_output=True, text=True,
                                   errors="replace", timeout=COMPILE_TIMEOUT_S,
