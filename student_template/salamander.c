@@ -123,7 +123,7 @@ int main() {
       double angle = target_angle[i];
       double low = min_motor_position[i], high = max_motor_position[i];
       if (low != high) /* a motor reporting (0, 0) has no limits (the legs) */
-        angle = fmin(fmax(angle, low), high);
+        angle = angle < low ? low : angle > high ? high : angle; /* the Webots sample's clamp */
       wb_motor_set_position(motors[i], angle);
     }
   }

@@ -33,6 +33,10 @@ C_HINTS: dict[str, str] = {
     "wrong_amplitude": (
         "In C, an integer division in the envelope ((i / L + b) / (1 + b) with ints) "
         "changes the amplitude: write (double)i / L."),
+    "ignored_nan": (
+        "In C, a misspelt device name gives tag 0 (wb_robot_get_device prints Device "
+        "\"NAME\" was not found on robot \"Salamander\" in the output), and a sensor read "
+        "through tag 0 is NaN."),
     "no_avoidance": (
         "In C, abs() is for ints: on a double it truncates to 0; use fabs() (and no "
         "abs() is needed here)."),

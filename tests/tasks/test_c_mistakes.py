@@ -72,3 +72,16 @@ def test_a_c_finding_speaks_c(bench_config, folder):
     py_text = " ".join(d.message for d in py_task.diagnostics)
     assert "(double)CONTROL_STEP / 1000.0" in c_text and "integer division" in c_text
     assert "(double)" not in py_text
+
+
+def test_a_misspelt_device_name_is_tag_0_and_the_report_says_what_that_means(
+        bench_config, tmp_path):
+    source = c_variants.C_REFERENCE.read_text()
+    assert source.count('wb_robot_get_device("ds_right")') == 1
+    path = tmp_path / "misspelt.c"
+    path.write_text(source.replace('wb_robot_get_device("ds_right")',
+                                   'wb_robot_get_device("ds_rigth")'))
+    _, task = task_result(path, "obstacle_avoidance", bench_config)
+    nan = next(d for d in task.diagnostics if d.code == "ignored_nan")
+    assert "misspelt device name gives tag 0" in nan.message
+    assert task.score <= 0.5 * task.max_score
