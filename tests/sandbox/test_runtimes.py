@@ -13,7 +13,7 @@ from fake_simulation import FakeSimulation
 
 from grader.episode import run_in_simulation
 from grader.sandbox.process import Ending
-from grader.sandbox.runtimes import RUNTIMES, EndingFacts, PrepareError, Prepared, runtime_for
+from grader.sandbox.runtimes import RUNTIMES, EndingFacts, Prepared, PrepareError, runtime_for
 
 #: per runtime: (a controller that runs to the end, one that exits at once)
 CONTROLLERS_BY_RUNTIME: dict[str, tuple[Path, Path]] = {
@@ -38,7 +38,7 @@ def test_suffixes_name_exactly_one_runtime():
 def test_an_unknown_language_is_refused_and_cpp_says_why():
     with pytest.raises(PrepareError, match=r"C\+\+ controllers are not supported yet"):
         runtime_for("salamander.cpp")
-    with pytest.raises(PrepareError, match="runs .py, .c files"):
+    with pytest.raises(PrepareError, match=r"runs \.py, \.c files"):
         runtime_for("salamander.m")
 
 
