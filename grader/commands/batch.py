@@ -1,7 +1,8 @@
 """``salamander-grader batch SUBMISSIONS --out DIR``: grade a whole class.
 
-SUBMISSIONS is a folder of ``.py`` files, a folder of per-student folders (the
-controller of each is its only ``.py`` file or the one that builds a Robot), or a zip of
+SUBMISSIONS is a folder of ``.py`` or ``.c`` files, a folder of per-student folders (the
+controller of each is its only ``.py`` or ``.c`` file, or the one that builds a Robot or
+calls ``wb_robot_init``), or a zip of
 either. Writes ``grades.csv``, ``grades.json``, ``summary.html`` and, per submission,
 ``reports/<name>/report.json`` and ``report.html``. A rerun skips what is already graded
 with the same files, scenarios, limits and grader (``--force`` regrades everything); a
@@ -29,7 +30,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "batch", help="grade a class: a folder or zip of submissions -> gradebook, reports",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("submissions", metavar="SUBMISSIONS",
-                        help="folder of .py files or of per-student folders, or a zip")
+                        help="folder of .py/.c files or of per-student folders, or a zip")
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
     parser.add_argument("--jobs", type=int, metavar="N",
                         help="submissions graded at once, one core each (default: cores)")
