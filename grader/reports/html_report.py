@@ -130,16 +130,16 @@ def _summary(report: GradeReport) -> str:
             + (f'<pre>{esc(report.build["output"])}</pre>' if report.build.get("output") else "")
             + "</div>"
         )
-    if report.build.get("notes"):  # compiler warnings often point at the very line
-        out.append("<p>Compiler warnings (notes, not errors):</p><ul>"
-                   + "".join(f"<li><code>{esc(n)}</code></li>" for n in report.build["notes"])
-                   + "</ul>")
     else:
         pct = 100 * report.fraction
         out.append(
             f'<div class="total">{esc(format_score(report.score, report.max_score))} points '
             f"({pct:.1f}%)</div>"
         )
+    if report.build.get("notes"):  # compiler warnings often point at the very line
+        out.append("<p>Compiler warnings (notes, not errors):</p><ul>"
+                   + "".join(f"<li><code>{esc(n)}</code></li>" for n in report.build["notes"])
+                   + "</ul>")
     if report.tasks:
         out.append(
             "<table><tr><th>task</th><th>score</th><th>verdict</th><th>first finding</th></tr>"

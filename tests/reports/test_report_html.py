@@ -111,3 +111,17 @@ def test_missing_replay_and_failing_plot_are_reported_not_raised(
     text = path.read_text()
     assert "could not be drawn: ValueError: bad plot data" in text
     assert "Replay of <code>swim_pool</code> is missing" in text
+
+
+def test_compiler_warnings_are_notes_and_a_compile_error_shows_the_compiler(ungradable):
+    from dataclasses import replace
+
+    from grader.reports.html_report import render_html
+
+    warned = replace(ungradable, gradable=True, language="c", build={
+        "notes": ["salamander.c:70:9: warning: suggest parentheses [-Wparentheses]"]})
+    text = render_html(warned)
+    assert "Compiler warnings" in text and "salamander.c:70:9" in text and "points (" in text
+    broken = replace(ungradable, language="c", build={
+        "notes": [], "output": "salamander.c:3:18: error: expected ';' before '}' token"})
+    assert "salamander.c:3:18: error" in render_html(broken)
