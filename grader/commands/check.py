@@ -31,7 +31,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     parser = subparsers.add_parser(
         "check", help="grade a controller file: a verdict per task, reports, plots",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("controller", metavar="CONTROLLER", help="the controller file (.py, or .c: C, compiled)")
+    parser.add_argument("controller", metavar="CONTROLLER",
+                        help="the controller file (.py, or .c: C, compiled)")
     parser.add_argument("--task", action="append", dest="tasks", metavar="ID",
                         help="grade only this task (repeatable; default: all)")
     parser.add_argument("--scenarios", metavar="DIR",

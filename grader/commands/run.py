@@ -26,7 +26,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     parser = subparsers.add_parser(
         "run", help="run a controller file in one scenario and summarise how it moved",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("controller", metavar="CONTROLLER", help="the controller file (.py, or .c: C, compiled)")
+    parser.add_argument("controller", metavar="CONTROLLER",
+                        help="the controller file (.py, or .c: C, compiled)")
     where = parser.add_mutually_exclusive_group(required=True)
     where.add_argument("--scenario", metavar="NAME",
                        help="a graded scenario, run as `check` runs it "
