@@ -137,3 +137,17 @@ def test_a_tasks_parts_are_a_table_of_points_and_verdicts() -> None:
     assert "the whole (every part right)" in parts and ">5<" in parts.replace(" ", "")
     assert "{&#x27;passed&#x27;" not in text and "{'passed'" not in text
     assert "switch_count" in text
+
+
+def test_compiler_warnings_are_notes_and_a_compile_error_shows_the_compiler(ungradable):
+    from dataclasses import replace
+
+    from grader.reports.html_report import render_html
+
+    warned = replace(ungradable, gradable=True, language="c", build={
+        "notes": ["salamander.c:70:9: warning: suggest parentheses [-Wparentheses]"]})
+    text = render_html(warned)
+    assert "Compiler warnings" in text and "salamander.c:70:9" in text and "points (" in text
+    broken = replace(ungradable, language="c", build={
+        "notes": [], "output": "salamander.c:3:18: error: expected ';' before '}' token"})
+    assert "salamander.c:3:18: error" in render_html(broken)

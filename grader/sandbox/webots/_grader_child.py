@@ -127,12 +127,27 @@ def _confine(limits: dict) -> None:
             pass
         os.close(fd_sup)
     if limits.get("exec"):
-        program = [str(a) for a in limits["exec"]]
-        try:
-            os.execv(program[0], program)
-        except OSError as exc:
-            sys.stderr.write(f"grader: cannot start {program[0]}: {exc}\n")
-            os._exit(71)
+        _exec_program(limits["exec"], int(limits["fd_in"]), int(limits["fd_out"]))
+
+
+def _exec_program(program: dict, fd_in: int, fd_out: int) -> None:
+    """Replace this process by a compiled controller (the C runtime), once confined.
+
+    ``program``: ``argv`` and extra ``env``. The resource limits, Landlock's rules, the
+    seccomp filter, the namespaces and the user switch all survive ``execve``; the two
+    pipes stay open (inherited) and their numbers go in the environment
+    (``SALAMANDER_GRADER_FDS``), where the program's Webots library finds them. Never
+    returns.
+    """
+    argv = [str(a) for a in program["argv"]]
+    env = dict(os.environ)
+    env.update(program.get("env") or {})
+    env["SALAMANDER_GRADER_FDS"] = f"{fd_in},{fd_out}"
+    try:
+        os.execve(argv[0], argv, env)
+    except OSError as exc:
+        sys.stderr.write(f"grader: cannot start {os.path.basename(argv[0])}: {exc}\n")
+        os._exit(71)
 
 
 def main(argv: list[str]) -> None:
