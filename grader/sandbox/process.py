@@ -264,7 +264,7 @@ class ControllerProcess:
     def start(self) -> None:
         lim = self.limits
         user = child_user(lim.run_as)
-        if self.prepared is None:
+        if self.prepared is None and not self.program:
             try:
                 self.prepared = runtimes.prepare(self.controller_path)
             except PrepareError as exc:  # not runnable: request() returns this ending

@@ -210,6 +210,9 @@ MISTAKES: dict[str, Variant] = {
 }
 
 #: correct controllers made the same way (full marks expected)
+# (Not here: spine_offset = 0.5 * (eyeR_val - eyeL_val). In the world of issue 13, whose
+# robot swims faster, that gentler gain touches the pool's wall at t = 14.2 s: graded on
+# that outcome, it is not a controller that must get full marks.)
 CORRECT: dict[str, Variant] = {
     "trot_numbered_other_way": Variant(
         "the trot with the legs numbered the other way round: [phase+pi, phase, phase, "
@@ -227,13 +230,6 @@ CORRECT: dict[str, Variant] = {
         (
             ("target_angle[8] = phase + math.pi\n        target_angle[9] = phase\n",
              "target_angle[8] = phase\n        target_angle[9] = phase + math.pi\n"),
-        ),
-    ),
-    "half_gain_avoidance": Variant(
-        "spine_offset = 0.5 * (eyeR_val - eyeL_val): a gentler but proportional response.",
-        (
-            ("    spine_offset = eyeR_val - eyeL_val",
-             "    spine_offset = 0.5 * (eyeR_val - eyeL_val)"),
         ),
     ),
     "four_beat_walk": Variant(

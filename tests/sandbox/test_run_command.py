@@ -38,7 +38,8 @@ ENDING_STATUS = {
 #: the command-line form of the small test limits (every timeout within seconds)
 SMALL_LIMITS = ["--wall-s", str(FAST.wall_s), "--step-s", str(FAST.step_s),
                 "--startup-s", str(FAST.startup_s), "--cpu-s", str(FAST.cpu_s),
-                "--memory-mb", str(FAST.memory_mb), "--log-bytes", str(FAST.log_bytes)]
+                "--memory-mb", str(FAST.memory_mb), "--log-bytes", str(FAST.log_bytes),
+                "--file-size-mb", str(FAST.file_size_mb)]
 
 
 def run_cli(args: list[str], tmp_path: Path) -> tuple[int, dict]:

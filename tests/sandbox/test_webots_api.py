@@ -159,11 +159,11 @@ def test_the_set_velocity_caps_the_servo_and_inf_is_velocity_control():
     assert episode.status == "ok", episode.message
     rec = episode.recording
     speed = np.diff(rec.measured[:, 0], prepend=0.0) / rec.step_s
-    # capped at 1 rad/s all the way, within the solver's slack (PyBullet's solver, at 10
-    # iterations, gets motor_1, which swings the whole tail, to about 0.6 of a velocity
-    # target in one step: the world's fidelity, not the cap's)
+    # capped at 1 rad/s all the way: the cap is the motor row's own (maxVelocity), solved
+    # with 3 sweeps of the motor rows per solver iteration, so the joint turns at the cap
+    # within 1 % (PyBullet's position correction adds that slack on top of the velocity)
     assert np.all(speed <= 1.05)
-    assert 0.4 < speed[5:20].mean() <= 1.0
+    assert 0.9 < speed[5:20].mean() <= 1.01
     assert rec.measured[-1, 0] < 0.85  # uncapped it is at 1.0 rad within 0.3 s
     legs = rec.measured[:, 6:]
     rate = (legs[-1] - legs[5]) / (rec.t[-1] - rec.t[5])

@@ -19,7 +19,7 @@ for fd in range(3, 64):
                 writers.append(fd)
     except OSError:
         pass
-frame = proto.STEP_FRAME.pack(proto.STEP, 1, *([0.0] * 10))
+frame = proto.STEP_FRAME.pack(proto.STEP, 32, *([0.0] * proto.N_MOTORS * 2))
 while True:
     for fd in writers:
         os.write(fd, frame)
