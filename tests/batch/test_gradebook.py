@@ -105,8 +105,12 @@ def test_the_limits_given_to_batch_are_the_ones_its_runs_keep(graded):
 
 
 def test_the_batch_finishes_within_its_limits(graded):
-    # 28 files on 2 jobs; every hostile one is stopped by a limit of a few seconds
-    assert graded["wall"] < 150
+    # 35 files on 2 jobs; every hostile one is stopped by a limit of a few seconds in each
+    # of its runs. Measured alone on 2 cores: 238 s (issue 11 made NaN and huge targets
+    # runnable, so those files now run every scenario to its end, and issue 13's contact
+    # solver costs 1.4-1.85x on land); a batch that waited out its whole-submission
+    # deadlines instead would take well over 1 000 s.
+    assert graded["wall"] < 400
 
 
 def test_the_summary_shows_histogram_pass_rates_and_common_codes(graded):
