@@ -437,7 +437,9 @@ class ControllerProcess:
             if tag == proto.NOTE:
                 if sum(map(len, self._notes)) < _MAX_NOTES:
                     self._notes.append(payload)
-            else:  # ERROR or EXIT: the child is about to exit
+            elif self._report is None or self._report[0] != proto.ERROR:
+                # ERROR or EXIT: the child is about to exit. The first ERROR stands: a C
+                # program's abort() that its PID namespace ignores ends in a second fault
                 self._report = (tag, payload)
 
     def send_readings(self, sim_time: float, ds_left: float, ds_right: float,

@@ -164,7 +164,8 @@ def test_the_set_velocity_caps_the_servo_and_inf_is_velocity_control():
     # within 1 % (PyBullet's position correction adds that slack on top of the velocity)
     assert np.all(speed <= 1.05)
     assert 0.9 < speed[5:20].mean() <= 1.01
-    assert rec.measured[-1, 0] < 0.85  # uncapped it is at 1.0 rad within 0.3 s
+    k = int(np.searchsorted(rec.t, 0.3))
+    assert rec.measured[k, 0] < 0.4  # uncapped it is at 1.0 rad within 0.3 s
     legs = rec.measured[:, 6:]
     rate = (legs[-1] - legs[5]) / (rec.t[-1] - rec.t[5])
     assert rate == pytest.approx([3.0] * 4, rel=0.05)

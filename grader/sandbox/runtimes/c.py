@@ -91,7 +91,10 @@ class CRuntime:
         report = facts.report
         if ending.status == "error" and code is not None and code < 0 \
                 and report.get("kind") == "signal":
-            return self._crash(ending, facts, prepared, -code)
+            # the signal the handler reported first (as PID 1 of its namespace, a program
+            # whose abort() is ignored dies of a later SIGSEGV), else the exit status's
+            sig = report.get("signal")
+            return self._crash(ending, facts, prepared, sig if isinstance(sig, int) else -code)
         if code == 1 and ending.status == "exited_early":
             found = list(_UBSAN.finditer(facts.log))
             if found:

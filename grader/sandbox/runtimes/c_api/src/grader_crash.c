@@ -12,7 +12,6 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "grader_wire.h"
 
@@ -44,14 +43,9 @@ static size_t put_hex(size_t at, unsigned long value) {
   return put(at, digits + k);
 }
 
-static volatile sig_atomic_t reported = 0;
-
 static void on_fatal_signal(int sig, siginfo_t *info, void *context) {
   (void)info;
   (void)context;
-  if (reported)  /* a second fatal signal (abort()'s own fallback): the first one stands */
-    _exit(128 + sig);
-  reported = 1;
   void *frames[MAX_FRAMES];
   int n = backtrace(frames, MAX_FRAMES);
   size_t at = put(0, "{\"kind\": \"signal\", \"signal\": ");
@@ -67,10 +61,6 @@ static void on_fatal_signal(int sig, siginfo_t *info, void *context) {
   grader_wire_text(GRADER_TEXT_ERROR, report, at);
   signal(sig, SIG_DFL);
   raise(sig);
-  /* Still here: the program is PID 1 of its own PID namespace, where a signal it sends
-   * itself with its default action is ignored (abort()'s SIGABRT, say). The report sent
-   * above names the signal; end as a shell would report it. */
-  _exit(128 + sig);
 }
 
 void grader_crash_install(void) {
