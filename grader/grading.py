@@ -144,19 +144,14 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     controller = str(Path(controller_path))
     # prepared once (C: compiled, cached by content) before any scenario's worker runs it
     language, build, unprepared = _prepare(controller)
+    # the most the graded tasks can earn, whatever happens next
+    max_score = config.assignment.max_score(wanted)
     if unprepared is not None:
-        max_score = float(sum(config.assignment.tasks[t].points for t in wanted))
-        tasks = grade_runs(config, {}, wanted)
-        for t in tasks:
-            t.status = "error"
-            t.score = 0.0
-            t.diagnostics = [Diagnostic("not_compiled" if language == "c" else "controller_error",
-                                        unprepared.message)]
-        report = GradeReport(controller=controller, tasks=tasks, gradable=False,
-                             reason=unprepared.message,
-                             score=0.0, max_score=max_score, language=language,
-                             build={"notes": [], "output": unprepared.details},
-                             assignment=config.assignment.constants.to_dict())
+        report = not_gradable(
+            config, wanted, "not_compiled" if language == "c" else "controller_error",
+            unprepared.message, controller=controller, language=language,
+            build={"notes": [], "output": unprepared.details},
+            assignment=config.assignment.constants.to_dict())
         report.wall_time_s = time.perf_counter() - started
         return report
     replay_dir: str | None = None
@@ -199,7 +194,6 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     tasks = grade_runs(config, runs, wanted)
     in_language(tasks, language)
     reason = _ungradable_reason(runs)
-    max_score = float(sum(config.assignment.tasks[t].points for t in wanted))
     summaries = [runs[n].summary for n in sorted(runs)]
     report_kwargs: dict[str, Any] = dict(
         controller=controller,
@@ -210,19 +204,29 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                  if r.summary.get("replay_path")},
     )
     if reason is not None:
-        code = ENDING_CODES.get(next(iter(runs.values())).status, "controller_error")
-        for t in tasks:
-            t.status = "error"
-            t.score = 0.0
-            t.diagnostics = [Diagnostic(code, reason)]
-        report = GradeReport(tasks=tasks, gradable=False, reason=reason, score=0.0,
-                             max_score=max_score, **report_kwargs)
+        code = ENDING_CODES.get(runs[sorted(runs)[0]].status, "controller_error")
+        report = not_gradable(config, wanted, code, reason, **report_kwargs)
     else:
         report = GradeReport(tasks=tasks, max_score=max_score, **report_kwargs)
     report.language = language
     report.build = build
     report.wall_time_s = time.perf_counter() - started
     return report
+
+
+def not_gradable(config: GradingConfig, task_ids: list[str], code: str, reason: str,
+                 **report: Any) -> GradeReport:
+    """The one way a submission is marked as not gradable (distinct from a 0): every
+    wanted task an error with the one finding that says why, in rubric order, no score,
+    and the same maximum as a graded run's, so that a gradebook shows "could not be
+    graded", never 0 of 0. ``report``: the other fields of the :class:`GradeReport`."""
+    tasks = [TaskResult(id=t, title=config.assignment.tasks[t].title, score=0.0,
+                        max_score=float(config.assignment.tasks[t].points), status="error",
+                        diagnostics=[Diagnostic(code, reason)])
+             for t in config.assignment.tasks if t in task_ids]
+    report.setdefault("controller", "")
+    return GradeReport(tasks=tasks, gradable=False, reason=reason, score=0.0,
+                       max_score=config.assignment.max_score(task_ids), **report)
 
 
 def _prepare(controller: str) -> tuple[str, dict[str, Any], PrepareError | None]:

@@ -1,7 +1,7 @@
 # The salamander assignment: the handout's constants and the six tasks graded.
 # Everything else (points, weights, tolerances, prerequisites, each task's options) has
-# its default in grader/config/task_specs.py, declared once with its meaning; this file
-# holds only what an instructor sets or overrides, for instance:
+# its default in its task's module (the SPEC in grader/tasks/<task>.py), declared once
+# with its meaning; this file holds only what an instructor sets or overrides, e.g.:
 #
 #   tasks:
 #     walk_legs:

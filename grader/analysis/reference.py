@@ -20,11 +20,14 @@ import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from grader.config.model import Constants
 from grader.world.recording import MOTOR_NAMES, N_MOTORS, SWIM, WALK
+
+if TYPE_CHECKING:  # the configuration layer reads the tasks' specs: types only here
+    from grader.config.model import Constants
 
 TRACE_COLUMNS = ("time", *MOTOR_NAMES)
 

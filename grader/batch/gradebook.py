@@ -35,7 +35,7 @@ def columns(task_ids: list[str]) -> list[str]:
 def gradebook_rows(records: list[Record], config: GradingConfig,
                    task_ids: list[str]) -> list[dict[str, Any]]:
     """One row per record, in the order given."""
-    max_score = float(sum(config.assignment.tasks[t].points for t in task_ids))
+    max_score = config.assignment.max_score(task_ids)
     return [_row(r, max_score, task_ids) for r in records]
 
 

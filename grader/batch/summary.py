@@ -54,7 +54,7 @@ def summary_html(rows: list[dict[str, Any]], config: GradingConfig,
     e = html.escape
     graded = [r for r in rows if r["gradable"] and r["score"] is not None]
     scores = [float(r["score"]) for r in graded]
-    max_score = float(sum(config.assignment.tasks[t].points for t in task_ids))
+    max_score = config.assignment.max_score(task_ids)
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>Class summary</title>"
              f"<style>{_CSS}</style></head><body><h1>Class summary</h1>"]
     mean = sum(scores) / len(scores) if scores else float("nan")

@@ -33,7 +33,6 @@ from grader.reports.model import GradeReport
 from grader.reports.outputs import write_outputs
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import pin_to
-from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import ENDING_CODES
 
 OUTCOME = "outcome.json"
@@ -76,7 +75,7 @@ def _stop(signum: int, _frame: object) -> None:
 def grade_with_probe(controller: Path, config: GradingConfig, task_ids: list[str],
                      limits: Limits | None = None) -> GradeReport:
     """Grade ``controller`` (one scenario at a time) after the start-up probe."""
-    from grader.grading import grade, run_scenario
+    from grader.grading import grade, not_gradable, run_scenario
 
     wanted = task_ids or list(config.assignment.tasks)
     scenarios = config.scenarios_for(wanted)
@@ -84,20 +83,10 @@ def grade_with_probe(controller: Path, config: GradingConfig, task_ids: list[str
         probe = min(scenarios, key=lambda s: (s.duration_s, s.name))
         run = run_scenario(str(controller), probe, limits=limits)
         if run.status != "ok" and (run.recording is None or run.recording.n == 0):
-            return _not_gradable(config, wanted, run)
+            # it never reached its first step: not gradable, without the other scenarios
+            reason = run.message or f"the controller could not be run ({run.status})"
+            return not_gradable(config, wanted, ENDING_CODES.get(run.status, "controller_error"),
+                                reason, scenarios=[run.summary],
+                                assignment=config.assignment.constants.to_dict(),
+                                seeds={run.scenario.name: run.scenario.seed})
     return grade(controller, task_ids=wanted, jobs=1, config=config, limits=limits)
-
-
-def _not_gradable(config: GradingConfig, wanted: list[str], run: Any) -> GradeReport:
-    """The report of a controller that never reached its first step in the probe."""
-    reason = run.message or f"the controller could not be run ({run.status})"
-    code = ENDING_CODES.get(run.status, "controller_error")
-    tasks = [TaskResult(id=t, title=config.assignment.tasks[t].title, score=0.0,
-                        max_score=float(config.assignment.tasks[t].points), status="error",
-                        diagnostics=[Diagnostic(code, reason)])
-             for t in config.assignment.tasks if t in wanted]
-    return GradeReport(controller="", tasks=tasks, gradable=False, reason=reason, score=0.0,
-                       max_score=float(sum(t.max_score for t in tasks)),
-                       scenarios=[run.summary],
-                       assignment=config.assignment.constants.to_dict(),
-                       seeds={run.scenario.name: run.scenario.seed})

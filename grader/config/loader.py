@@ -25,8 +25,8 @@ from grader.config.model import (
 )
 from grader.config.schema import ASSIGNMENT_SCHEMA, SCENARIO_SCHEMA, validate
 from grader.config.signals import EyesFunction, GpsFunction, signal_from_spec
-from grader.config.task_specs import TASK_SPECS
 from grader.config.yaml_source import read_yaml
+from grader.tasks.registry import TASK_SPECS
 
 ASSIGNMENT_FILE = "assignment.yaml"
 

@@ -8,12 +8,13 @@ from pathlib import Path
 from typing import Any
 
 from grader.config.signals import EyesFunction, GpsFunction
+from grader.world.robot_model import EYE_RANGE
 
-#: the eyes' range (m): a reading is a distance from 0 to this; afloat and on the stand,
-#: also what an eye reads with nothing in sight (grader.world.sensors.EYE_RANGE, the
-#: proto's lookup table). Graders take "nothing in sight" from the scenarios' own
-#: readings (grader.tasks.context), not from this number.
-EYE_RANGE_M = 0.7
+#: the eyes' range (m): a scripted reading is a distance from 0 to this (the proto's
+#: lookup table, grader.world.robot_model.EYE_RANGE). Graders take "nothing in sight" from
+#: the scenarios' own readings (grader.tasks.context), not from this number: on land
+#: Webots' eyes see the floor and read less.
+EYE_RANGE_M = EYE_RANGE
 
 @dataclass(frozen=True)
 class Constants:
@@ -54,7 +55,7 @@ class TaskConfig:
     prerequisites: tuple[str, ...]
     weights: dict[str, float]
     tolerances: dict[str, float]
-    #: the task's own options (declared in grader.config.task_specs), defaults filled in
+    #: the task's own options (declared in its module's spec, grader.tasks.spec), defaults filled in
     options: dict[str, Any] = field(default_factory=dict)
 
     def option(self, name: str) -> Any:
@@ -81,9 +82,11 @@ class Assignment:
     grading: GradingOptions
     tasks: dict[str, TaskConfig]
 
-    @property
-    def max_score(self) -> float:
-        return float(sum(t.points for t in self.tasks.values()))
+    def max_score(self, task_ids: list[str] | tuple[str, ...] | None = None) -> float:
+        """The most ``task_ids`` (all the tasks when None) can earn: the one maximum every
+        report, gradebook row and Gradescope result states, graded or not."""
+        wanted = self.tasks if task_ids is None else task_ids
+        return float(sum(self.tasks[t].points for t in wanted))
 
 
 @dataclass(frozen=True)

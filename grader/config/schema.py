@@ -14,8 +14,8 @@ from typing import Any
 import jsonschema
 
 from grader.config.errors import ConfigError
-from grader.config.task_specs import TASK_SPECS
 from grader.config.yaml_source import YamlDocument
+from grader.tasks.registry import TASK_SPECS
 from grader.world.gait_mode import HOLD_BODY_CHOICES
 
 _NUMBER = {"type": "number"}

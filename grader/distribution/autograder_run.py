@@ -53,7 +53,7 @@ def main(argv: list[str] | None = None) -> int:
         scenarios = args.scenarios if args.scenarios and Path(args.scenarios).is_dir() \
             else None
         config = load_config(scenarios)
-        max_score = float(sum(t.points for t in config.assignment.tasks.values()))
+        max_score = config.assignment.max_score()
         from grader.sandbox.limits import default_run_as
 
         run_as = default_run_as() if args.run_as is None else args.run_as
@@ -84,8 +84,7 @@ def _grade(submission: Path, config, limits: Limits):  # type: ignore[no-untyped
     if sub.problem:
         return GradeReport(controller=submission.name, gradable=False,
                            reason=f"no controller to grade: {sub.problem}",
-                           max_score=float(sum(t.points
-                                               for t in config.assignment.tasks.values())))
+                           max_score=config.assignment.max_score())
     from grader.sandbox.scratch import make_scratch
 
     scratch = make_scratch("gradescope")

@@ -29,10 +29,11 @@ from grader.analysis.mode_switch import (
 )
 from grader.analysis.waveform import fit_body
 from grader.tasks.context import ScenarioRun, TaskContext
-from grader.tasks.definition import define
+from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
 from grader.tasks.scoring import Scorecard
+from grader.tasks.spec import TaskSpec
 from grader.world.gait_mode import TO_SWIM_BELOW_SURFACE, TO_WALK_BELOW_SURFACE
 from grader.world.recording import MODE_NAMES, MOTOR_NAMES, SWIM, WALK, Recording
 
@@ -49,6 +50,40 @@ DESCRIPTION = (
     "islands or the walls. While it walks there the body is held straight by the stand-in "
     "fixture: walking with the handout's C-shaped body is chaotic, and a course equal "
     "controllers pass or fail by chance would be unfair."
+)
+
+SPEC = TaskSpec(
+    id="amphibious_course",
+    title="Amphibious course",
+    points=10,
+    prerequisites=(
+        "swim_body_wave",
+        "swim_legs",
+        "walk_body",
+        "walk_legs",
+        "obstacle_avoidance",
+    ),
+    weights={
+        # bench_mode_switch: from the commands, scripted GPS elevation
+        "switch_elevation": 1,
+        "legs_parked_at_switch": 1,
+        "phase_handover": 1,
+        # webots_world, closed loop
+        "reached_water": 1,
+        "mode_transition": 1,
+        "swims_on": 1,
+        "avoids_walls": 1,
+    },
+    tolerances={
+        "switch_rows": (2.0, "control steps a switch may come early or late"),
+        "mode_feature_rad": (0.05, "legs/body equal within this to tell the mode"),
+        "park_angle_rad": (0.35, "parked legs' distance from backward (0 mod 2*pi)"),
+        "handover_jump_rad": (0.2, "leg 1 jump at SWIM->WALK beyond a phase step"),
+        "reach_water_within_s": (15.0, "time allowed to reach the water (s)"),
+        "min_swim_s": (4.0, "time to spend swimming after the switch (s)"),
+        "min_swim_distance_m": (0.5, "distance to swim after the switch (m)"),
+        "max_wall_contacts": (0.0, "control steps in contact with a wall or island"),
+    },
 )
 
 #: rows (of the template's 32 ms; the same time at any control step) after the switch to
@@ -371,7 +406,7 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
             expected={"max_wall_contact_steps": tol["max_wall_contacts"]}))
 
 
-DEFINITION = define("amphibious_course", DESCRIPTION, grade, codes=(
+DEFINITION = TaskDefinition(SPEC, DESCRIPTION, grade, codes=(
     "wrong_switch_elevation",
     "legs_not_parked",
     "no_phase_handover",

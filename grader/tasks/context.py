@@ -7,7 +7,7 @@ controller's ending and the run summary); tasks never see PyBullet or the sandbo
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -17,9 +17,11 @@ from grader.analysis.mode_switch import (
     expected_modes,
     switches,
 )
-from grader.config.model import EYE_RANGE_M, Assignment, Scenario, TaskConfig
 from grader.world.recording import N_BODY, N_MOTORS, SWIM, WALK, Recording
-from grader.world.robot_model import BODY_JOINT_LIMIT
+from grader.world.robot_model import BODY_JOINT_LIMIT, EYE_RANGE
+
+if TYPE_CHECKING:  # the configuration layer reads the tasks' specs: types only here
+    from grader.config.model import Assignment, Scenario, TaskConfig
 
 #: the columns of ``target_angle`` (and of every recorded command array), defined once:
 #: the six body joints head to tail, then the four legs
@@ -99,7 +101,7 @@ class TaskContext:
         """
         readings = [float(np.max(r.eye_readings(0.0))) for r in self.runs.values()
                     if r.scenario.is_bench and len(r.eye_readings(0.0))]
-        return max(readings) if readings else EYE_RANGE_M
+        return max(readings) if readings else EYE_RANGE
 
     def eyes_clear(self, run: ScenarioRun) -> bool:
         """Whether both eyes read the open-space reading throughout the run's window."""

@@ -12,10 +12,11 @@ import numpy as np
 
 from grader.analysis.avoidance import EyeSegment, eye_segments, wave_frequency
 from grader.tasks.context import BODY_LIMIT_RAD, ScenarioRun, TaskContext
-from grader.tasks.definition import define
+from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
 from grader.tasks.scoring import Scorecard
+from grader.tasks.spec import NONNEGATIVE, TaskOption, TaskSpec
 from grader.world.recording import MODE_NAMES, MOTOR_NAMES, WALK
 
 DESCRIPTION = (
@@ -32,6 +33,39 @@ DESCRIPTION = (
     "chance; the avoidance law in walk mode is judged on the stand instead. An "
     "if-based (bang-bang) response gets an advisory note: the handout's hint is to do "
     "without if statements."
+)
+
+AVOIDANCE_OPTIONS: dict[str, TaskOption] = {
+    "bang_bang_penalty": TaskOption(
+        default=0.0, schema=NONNEGATIVE, convert=float,
+        meaning="points taken for an on/off (if-based) response; 0: an advisory note"),
+}
+
+SPEC = TaskSpec(
+    id="obstacle_avoidance",
+    title="Obstacle avoidance",
+    points=20,
+    prerequisites=("swim_body_wave", "walk_body", "walk_legs"),
+    weights={
+        "zero_when_clear": 1,
+        "turns_away": 1,
+        "grows_with_nearness": 1,
+        "all_joints": 1,
+        # swimming worlds (deterministic): no wall contact
+        "world_avoids_walls": 1,
+        # walking worlds: reported, no points by default (walking with the
+        # handout's C-shaped body is chaotic: contact or not is chance)
+        "walking_avoids_walls": 0,
+    },
+    tolerances={
+        "clear_offset_rad": (0.05, "largest offset allowed when both eyes see nothing"),
+        "min_response_rad": (0.05, "smallest offset that counts as a response"),
+        "growth_min_rad": (0.03, "offset increase needed from far to near"),
+        "joint_ratio_min": (0.6, "smallest joint offset / largest joint offset"),
+        "bang_bang_ratio": (0.85, "far/near offset ratio above which it is bang-bang"),
+        "max_wall_contacts": (0.0, "control steps in contact with a wall"),
+    },
+    options=AVOIDANCE_OPTIONS,
 )
 
 
@@ -290,7 +324,7 @@ def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
             card.check(component, True)
 
 
-DEFINITION = define("obstacle_avoidance", DESCRIPTION, grade, codes=(
+DEFINITION = TaskDefinition(SPEC, DESCRIPTION, grade, codes=(
     "no_avoidance",
     "offset_without_obstacle",
     "turns_toward_obstacle",

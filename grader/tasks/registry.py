@@ -1,14 +1,15 @@
-"""Every task, registered once: task id -> its definition and its graded function.
+"""Every task, registered once: task id -> its definition, its spec and its graded function.
 
-The ids and specs are grader.config.task_specs'; each task module exports one
-:class:`~grader.tasks.definition.TaskDefinition` as ``DEFINITION``.
+Each task module exports one :class:`~grader.tasks.definition.TaskDefinition` as
+``DEFINITION``; adding a task is one new module and one line here. The order here is the
+rubric's (the handout's) order. The assignment's schema, model and loader
+(grader.config) read :data:`TASK_SPECS`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 
-from grader.config.task_specs import TASK_IDS
 from grader.tasks import (
     amphibious_course,
     obstacle_avoidance,
@@ -22,6 +23,7 @@ from grader.tasks.controller_notes import NOTE_CODES, controller_notes
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.result import TaskResult
 from grader.tasks.scoring import ENDING_CODES, SHARED_CODES, ending_result
+from grader.tasks.spec import TaskSpec
 
 DEFINITIONS: dict[str, TaskDefinition] = {
     d.id: d for d in (
@@ -33,8 +35,9 @@ DEFINITIONS: dict[str, TaskDefinition] = {
         amphibious_course.DEFINITION,
     )
 }
-if tuple(DEFINITIONS) != TASK_IDS:  # pragma: no cover - a programming error, said at import
-    raise RuntimeError(f"registered tasks {tuple(DEFINITIONS)} are not the specs' {TASK_IDS}")
+#: each task's part of ``assignment.yaml``, in rubric order
+TASK_SPECS: dict[str, TaskSpec] = {tid: d.spec for tid, d in DEFINITIONS.items()}
+TASK_IDS: tuple[str, ...] = tuple(DEFINITIONS)
 
 #: the codes every task may give: the controller's endings and the scoring notes
 COMMON_CODES: tuple[str, ...] = (*ENDING_CODES.values(), *SHARED_CODES, *NOTE_CODES)

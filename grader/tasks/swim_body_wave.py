@@ -15,11 +15,12 @@ from grader.analysis.phase_step import explain
 from grader.analysis.reference import align, reference_for
 from grader.analysis.waveform import BodyWave, fit_body
 from grader.tasks.context import BODY, BODY_LIMIT_RAD, TaskContext
-from grader.tasks.definition import define
+from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure, path_figure
 from grader.tasks.reference_source import trace_for
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
+from grader.tasks.spec import TaskSpec
 from grader.world.recording import SWIM
 
 DESCRIPTION = (
@@ -29,6 +30,31 @@ DESCRIPTION = (
     "direction of travel (phase must decrease, so the wave runs head to tail), wavelength "
     "(the (2*pi/L)*i term), amplitude (SWIM_AMPL), envelope ((i/L+b)/(1+b)), and the whole "
     "waveform. In open water the wave must push the robot forward."
+)
+
+SPEC = TaskSpec(
+    id="swim_body_wave",
+    title="Swimming: body wave",
+    points=25,
+    weights={
+        "match": 1,
+        "frequency": 1,
+        "direction": 1,
+        "wavelength": 1,
+        "amplitude": 1,
+        "envelope": 1,
+        "swims_forward": 1,
+    },
+    tolerances={
+        "frequency_rel": (0.10, "relative error allowed on the wave frequency"),
+        "amplitude_rel": (0.20, "relative error allowed on the mean amplitude"),
+        "envelope_abs": (0.12, "max error of amplitude/mean amplitude on any joint"),
+        # half the step from 2*pi/L to 2*pi/(L+1) at L = 5 (72 -> 60 deg): midway
+        # between the right wavelength and the nearest wrong one
+        "lag_deg": (6.0, "error allowed on the mean neighbour phase lag (degrees)"),
+        "match_nrmse": (0.25, "RMS error against the reference / reference RMS"),
+        "min_swim_speed_bl_s": (0.10, "forward speed in swim_open_water (BL/s)"),
+    },
 )
 
 
@@ -243,7 +269,7 @@ def grade(ctx: TaskContext) -> TaskResult:
 
 
 
-DEFINITION = define("swim_body_wave", DESCRIPTION, grade, codes=(
+DEFINITION = TaskDefinition(SPEC, DESCRIPTION, grade, codes=(
     "wrong_frequency",
     "wave_reversed",
     "wrong_wavelength",

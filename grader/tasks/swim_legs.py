@@ -13,11 +13,12 @@ import math
 from grader.analysis.legs import circular_distance, leg_motion
 from grader.analysis.reference import align, reference_for
 from grader.tasks.context import ALL_MOTORS, LEGS, TaskContext
-from grader.tasks.definition import define
+from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure
 from grader.tasks.reference_source import trace_for
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
+from grader.tasks.spec import TaskSpec
 from grader.world.recording import MOTOR_NAMES, SWIM
 
 DESCRIPTION = (
@@ -25,6 +26,18 @@ DESCRIPTION = (
     "pointing backward (angle 0 modulo 2*pi) and turn them one full revolution per wave "
     "cycle, as phase - fmod(phase, 2*pi) does. Angles a whole turn apart are the same leg "
     "position: Python's % in place of math.fmod is accepted."
+)
+
+SPEC = TaskSpec(
+    id="swim_legs",
+    title="Swimming: legs",
+    points=10,
+    weights={"parked": 3, "angle": 5, "turns": 2},
+    tolerances={
+        "park_fraction": (0.9, "fraction of the time the leg must hold one angle"),
+        "park_angle_rad": (0.35, "distance from the backward angle (0 mod 2*pi)"),
+        "turns_per_cycle_tol": (0.25, "error allowed on full turns per wave cycle"),
+    },
 )
 
 
@@ -104,7 +117,7 @@ def grade(ctx: TaskContext) -> TaskResult:
     return card.result()
 
 
-DEFINITION = define("swim_legs", DESCRIPTION, grade, codes=(
+DEFINITION = TaskDefinition(SPEC, DESCRIPTION, grade, codes=(
     "legs_not_parked",
     "legs_wrong_angle",
     "legs_not_rotating",

@@ -9,17 +9,31 @@ import numpy as np
 from grader.analysis.reference import align, reference_for
 from grader.analysis.waveform import fit_body, wrap
 from grader.tasks.context import BODY, TaskContext
-from grader.tasks.definition import define
+from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure
 from grader.tasks.reference_source import trace_for
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
+from grader.tasks.spec import TaskSpec
 from grader.world.recording import MOTOR_NAMES, WALK
 
 DESCRIPTION = (
     "In walk mode (on the stand, GPS elevation above WATER_LEVEL, nothing in sight) the body "
     "commands must be a standing wave WALK_AMPL*sin(phase) (times the walking profile): all "
     "joints in phase (no (2*pi/L)*i term), amplitude WALK_AMPL, frequency FREQUENCY."
+)
+
+SPEC = TaskSpec(
+    id="walk_body",
+    title="Walking: body",
+    points=15,
+    weights={"match": 1, "frequency": 1, "in_phase": 1, "amplitude": 1},
+    tolerances={
+        "frequency_rel": (0.10, "relative error allowed on the frequency"),
+        "amplitude_rel": (0.20, "relative error allowed on each joint's amplitude"),
+        "phase_deg": (20.0, "phase error allowed between joints (degrees)"),
+        "match_nrmse": (0.25, "RMS error against the reference / reference RMS"),
+    },
 )
 
 
@@ -93,7 +107,7 @@ def grade(ctx: TaskContext) -> TaskResult:
     return card.result()
 
 
-DEFINITION = define("walk_body", DESCRIPTION, grade, codes=(
+DEFINITION = TaskDefinition(SPEC, DESCRIPTION, grade, codes=(
     "wrong_frequency",
     "travelling_wave_in_walk",
     "wrong_amplitude",

@@ -11,15 +11,17 @@ over.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from grader.analysis.legs import circular_distance, leg_motion, relative_phases
 from grader.tasks.context import LEGS, TaskContext
-from grader.tasks.definition import define
+from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure, path_figure
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
+from grader.tasks.spec import NUMBER, TaskOption, TaskSpec
 from grader.world.recording import MOTOR_NAMES, WALK
 
 DESCRIPTION = (
@@ -32,6 +34,65 @@ DESCRIPTION = (
     "six body joints are held straight by the stand-in fixture, so the legs are judged "
     "alone: walking with the handout's C-shaped body is chaotic (equal controllers would "
     "get different speeds), and the walking body is judged on the stand (walk_body)."
+)
+
+def _gaits(raw: dict[str, list[float]]) -> dict[str, tuple[float, ...]]:
+    return {name: tuple(float(x) for x in phases) for name, phases in raw.items()}
+
+
+def _known_gaits(required: tuple[str, ...], options: dict[str, Any]) -> str | None:
+    unknown = [g for g in required if g not in options["gaits"]]
+    if unknown:
+        return (f"required gait {', '.join(map(repr, unknown))} is not among the named gaits "
+                f"({', '.join(options['gaits'])}); name it under gaits")
+    return None
+
+
+#: leg phases relative to motor_leg_1, degrees, for legs 1..4 (FL, FR, HL, HR)
+NAMED_GAITS: dict[str, list[float]] = {
+    "trot": [0, 180, 180, 0],
+    "pace": [0, 180, 0, 180],
+    "bound": [0, 0, 180, 180],
+    "lateral_sequence_walk": [0, 180, 270, 90],
+    "diagonal_sequence_walk": [0, 180, 90, 270],
+}
+
+WALK_LEGS_OPTIONS: dict[str, TaskOption] = {
+    "gaits": TaskOption(
+        default=_gaits(NAMED_GAITS),
+        schema={"type": "object", "minProperties": 1, "additionalProperties": {
+            "type": "array", "minItems": 4, "maxItems": 4, "items": NUMBER}},
+        meaning="gait name -> leg phases relative to motor_leg_1 (degrees), to name a gait",
+        convert=_gaits),
+    "required_gaits": TaskOption(
+        default=(),
+        schema={"type": "array", "uniqueItems": True, "items": {"type": "string"}},
+        meaning="gaits the walking legs must use (names from gaits); empty: any gait with "
+                "a phase difference between the legs, as the handout asks",
+        convert=lambda v: tuple(str(x) for x in v),
+        check=_known_gaits),
+}
+
+SPEC = TaskSpec(
+    id="walk_legs",
+    title="Walking: legs",
+    points=20,
+    weights={
+        "rotating": 1,
+        "direction": 1,
+        "frequency": 1,
+        "gait": 1,
+        "walks_forward": 1,
+        "upright": 1,
+    },
+    tolerances={
+        "frequency_rel": (0.10, "relative error allowed on turns per second"),
+        "gait_phase_deg": (30.0, "error allowed on each leg's phase in the gait"),
+        "min_walk_speed_bl_s": (0.07, "forward speed in walk_flat, body held straight "
+                                "(BL/s; the reference's legs make about 0.14)"),
+        "min_up_z": (0.3, "lowest allowed up-axis z of any spine body (1 = upright)"),
+    },
+    options=WALK_LEGS_OPTIONS,
 )
 
 
@@ -181,7 +242,7 @@ def _gait(ctx: TaskContext, card: Scorecard, legs: np.ndarray, rotating: bool) -
             severity="info", measured={"leg_phase_deg": rel_deg.tolist(), "gait": name}))
 
 
-DEFINITION = define("walk_legs", DESCRIPTION, grade, codes=(
+DEFINITION = TaskDefinition(SPEC, DESCRIPTION, grade, codes=(
     "legs_not_rotating",
     "walks_backward",
     "wrong_frequency",

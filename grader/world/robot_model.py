@@ -13,6 +13,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+#: The eyes' range (m): each DistanceSensor's ``lookupTable [0 0 0, 0.7 0.7 0]`` maps a
+#: distance to itself up to 0.7 m and reads 0.7 beyond.
+EYE_RANGE = 0.7
 #: Body joints: +-65 deg (``minPosition``/``maxPosition`` of the proto).
 BODY_JOINT_LIMIT = 1.13446
 #: ``maxTorque`` of every motor in the proto.

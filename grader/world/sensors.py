@@ -33,8 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from grader.world.bullet import pb
+from grader.world.robot_model import EYE_RANGE
 
-EYE_RANGE = 0.7
 EYE_RAYS = 6
 EYE_APERTURE = 0.8
 EYE_GAUSSIAN_WIDTH = 1.0

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from grader.config import ConfigError, default_scenarios_dir, load_config, load_scenario
-from grader.config.task_specs import TASK_IDS
+from grader.tasks.registry import TASK_IDS
 
 
 def test_shipped_set_loads_with_the_handout_constants():
@@ -18,7 +18,7 @@ def test_shipped_set_loads_with_the_handout_constants():
         32, 1.4, 1.0, 0.6, 5, 1, 0.0)
     assert c.WALK_BODY_PROFILE == (1, 1, 1, 1, 1, 1)
     assert tuple(cfg.assignment.tasks) == TASK_IDS
-    assert cfg.assignment.max_score == 100
+    assert cfg.assignment.max_score() == 100
     points = {t: cfg.assignment.tasks[t].points for t in TASK_IDS}
     assert points == {"swim_body_wave": 25, "swim_legs": 10, "walk_body": 15, "walk_legs": 20,
                       "obstacle_avoidance": 20, "amphibious_course": 10}
@@ -111,7 +111,7 @@ def test_hidden_set_without_assignment_uses_the_default(tmp_path):
     cfg = load_config(d)
     assert sorted(cfg.scenarios) == ["bench_swim", "bench_swim_eyes", "bench_walk",
                                      "webots_world"]
-    assert cfg.assignment.max_score == 100
+    assert cfg.assignment.max_score() == 100
 
 
 def test_task_without_scenario_is_an_error(tmp_path):
@@ -153,7 +153,7 @@ def test_walk_wall_carries_no_points_by_default():
 
 
 def test_the_assignment_file_holds_only_overrides_and_the_defaults_are_the_specs():
-    from grader.config.task_specs import TASK_SPECS
+    from grader.tasks.registry import TASK_SPECS
 
     cfg = load_config()
     for tid, spec in TASK_SPECS.items():

@@ -16,9 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from grader.config.task_specs import TASK_IDS
 from grader.tasks.context import TaskContext
-from grader.tasks.registry import COMMON_CODES, DEFINITIONS, TASKS
+from grader.tasks.registry import COMMON_CODES, DEFINITIONS, TASK_IDS, TASKS
 from tests.tasks.synthetic import Student, bench_run
 from tests.tasks.synthetic_world import world_run
 

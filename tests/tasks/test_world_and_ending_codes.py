@@ -182,3 +182,36 @@ def test_a_wave_within_the_other_tolerances_is_not_called_slow(tmp_path):
     assert task.score == task.max_score, codes(task)
     need = load_config().assignment.tasks["swim_body_wave"].tolerances["min_swim_speed_bl_s"]
     assert task.metrics["swim_open_water_forward_speed_bl_s"] >= 1.5 * need
+
+
+@pytest.mark.parametrize("way", ["unknown language", "exits before its first step",
+                                 "batch probe"])
+def test_every_way_of_being_ungradable_gives_one_shape(tmp_path, way):
+    """One path for "not gradable": whichever way a submission cannot be graded, the
+    report is marked so (not a 0), every wanted task is an error with the one finding
+    that says why, and the maximum is the graded run's maximum."""
+    from grader.batch.worker import grade_with_probe
+
+    config = load_config(default_scenarios_dir())
+    wanted = ["swim_legs", "walk_body"]
+    if way == "unknown language":
+        source = tmp_path / "salamander.java"
+        source.write_text("class Salamander {}\n")
+        report = grade(source, task_ids=wanted, config=config)
+        code = "controller_error"
+    elif way == "exits before its first step":
+        report = grade(ENDINGS / "sys_exit_at_start.py", task_ids=wanted, config=config,
+                       limits=SHORT_LIMITS)
+        code = "controller_exited_early"
+    else:
+        report = grade_with_probe(ENDINGS / "sys_exit_at_start.py", config, wanted,
+                                  SHORT_LIMITS)
+        code = "controller_exited_early"
+    assert report.gradable is False and report.reason
+    assert report.score == 0
+    assert report.max_score == config.assignment.max_score(wanted) == 25
+    assert [t.id for t in report.tasks] == wanted
+    for task in report.tasks:
+        assert task.status == "error" and task.score == 0
+        assert [d.code for d in task.diagnostics] == [code]
+        assert task.diagnostics[0].message == report.reason
