@@ -8,6 +8,8 @@ obstacle on the left (eyeL_val small) must give a positive offset.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from grader.analysis.avoidance import EyeSegment, eye_segments, wave_frequency
@@ -107,51 +109,26 @@ def _eye_figure(run: ScenarioRun) -> Figure:
     )
 
 
-def grade(ctx: TaskContext) -> TaskResult:
-    card = Scorecard(ctx, DESCRIPTION)
-    tol = ctx.config.tolerances
-    segs: list[tuple[str, EyeSegment]] = []
-    for run in ctx.runs.values():
-        if run.scenario.is_bench and run.recording is not None and run.recording.n:
-            segs.extend(_segments(ctx, run))
-            if not ctx.eyes_clear(run):
-                card.figures.append(_eye_figure(run))
-    _world_runs(ctx, card)
-    clear = [(m, s) for m, s in segs if s.side == "none"]
-    sided = [(m, s) for m, s in segs if s.side != "none"]
-    card.metrics["bench_segments"] = [
-        {"mode": m, "eyeL_val": s.left, "eyeR_val": s.right,
-         "offset_rad": round(s.mean_offset, 4),
-         "joint_offsets_rad": [None if np.isnan(v) else round(float(v), 4) for v in s.offsets],
-         "measured_against": s.method} for m, s in segs]
-    bench = [r for r in ctx.runs.values() if r.scenario.is_bench and r.recording is not None
-             and r.recording.n]
-    no_motion = ctx.assignment.grading.no_motion_rad
-    if bench and all(float(np.max(np.std(r.recording.commanded[:, :6], axis=0))) < no_motion
-                     for r in bench):
-        return card.fail_all(Diagnostic(
-            "no_motion", "The body joints never move on the bench, whatever the eyes read: "
-            "write the body expressions with + spine_offset, and compute spine_offset from "
-            "eyeL_val and eyeR_val."))
-    if not sided:
-        return card.fail_all(Diagnostic(
-            "no_avoidance", "No bench run showed an obstacle to the eyes; this scenario set "
-            "cannot judge avoidance."))
-    minr = tol["min_response_rad"]
-    responding = [(m, s) for m, s in sided if abs(s.mean_offset) >= minr]
-    if not responding:
-        worst = max(sided, key=lambda ms: ms[1].nearness)[1]
-        return card.fail_all(Diagnostic(
-            "no_avoidance",
-            f"The body does not bend for obstacles: with eyeL_val = {worst.left:.2f} and "
-            f"eyeR_val = {worst.right:.2f} the offset is {worst.mean_offset:+.3f} rad. Compute "
-            "spine_offset from eyeL_val and eyeR_val and add it to every body target.",
-            measured={"offset_rad": round(worst.mean_offset, 4)},
-            expected={"min_offset_rad": minr}))
+@dataclass(frozen=True)
+class _Bench:
+    """The bench runs' eye segments, sorted for the components."""
 
-    # zero when nothing is in sight: the constant part of the commands, which can be
-    # told from the wave only when the wave moves; a wave that does not is graded in its
-    # own task, and this part earns what that task earned
+    #: (mode, segment) with nothing in sight
+    clear: list[tuple[str, EyeSegment]]
+    #: (mode, segment) with an obstacle on one side
+    sided: list[tuple[str, EyeSegment]]
+    #: the sided segments whose offset is a response at all
+    responding: list[tuple[str, EyeSegment]]
+    #: (mode, side) -> its sided segments
+    groups: dict[tuple[str, str], list[EyeSegment]]
+    tol: dict[str, float]
+
+
+def _zero_when_clear(ctx: TaskContext, card: Scorecard, b: _Bench) -> None:
+    """No bend when nothing is in sight: the constant part of the commands, which can be
+    told from the wave only when the wave moves; a wave that does not is graded in its
+    own task, and this part earns what that task earned."""
+    tol, clear = b.tol, b.clear
     open_reading = ctx.open_eye_reading()
     still = sorted({m for m, s in clear if s.method == "fit" and s.wave_hz <= 0})
     clear = [(m, s) for m, s in clear if m not in still]
@@ -163,21 +140,22 @@ def grade(ctx: TaskContext) -> TaskResult:
     worst_clear = max((float(np.nanmax(np.abs(s.offsets))) for _, s in clear), default=0.0)
     if judged:
         card.check("zero_when_clear", worst_clear <= tol["clear_offset_rad"], Diagnostic(
-        "offset_without_obstacle",
+            "offset_without_obstacle",
             f"With both eyes reading {open_reading:.2f} (nothing in sight) the body is bent by "
             f"up to {worst_clear:.3f} rad: spine_offset must be 0 then (eyeR_val - eyeL_val "
             "is).",
             measured={"offset_rad": round(worst_clear, 4)},
             expected={"max_offset_rad": tol["clear_offset_rad"]}))
 
-    # sign: away from the obstacle; and a response to the nearest obstacle of each mode
-    # and side (nearness is compared only among the scripted readings: no fixed distance)
+
+def _turns_away(card: Scorecard, b: _Bench) -> None:
+    """Away from the obstacle, and a response to the nearest obstacle of each mode and
+    side (nearness is compared only among the scripted readings: no fixed distance)."""
+    minr, responding, groups = b.tol["min_response_rad"], b.responding, b.groups
+
     def expected_sign(s: EyeSegment) -> float:
         return 1.0 if s.side == "left" else -1.0
 
-    groups: dict[tuple[str, str], list[EyeSegment]] = {}
-    for m, s in sided:
-        groups.setdefault((m, s.side), []).append(s)
     toward = [(m, s) for m, s in responding if np.sign(s.mean_offset) != expected_sign(s)]
     weak = [(m, max(g, key=lambda s: s.nearness)) for (m, _), g in sorted(groups.items())
             if abs(max(g, key=lambda s: s.nearness).mean_offset) < minr]
@@ -208,9 +186,13 @@ def grade(ctx: TaskContext) -> TaskResult:
         diag = None
     card.check("turns_away", not toward and not weak, diag)
 
-    # growth with nearness, per mode and side; on/off judged only where it responds
+
+def _grows_with_nearness(ctx: TaskContext, card: Scorecard, b: _Bench) -> None:
+    """A nearer obstacle, a larger bend; an on/off response is noted (or penalised)."""
+    minr, tol = b.tol["min_response_rad"], b.tol
+    # per mode and side; on/off judged only where it responds
     shrinking, flat = [], []
-    for (mode, side), group in sorted(groups.items()):
+    for (mode, side), group in sorted(b.groups.items()):
         group = sorted(group, key=lambda s: s.nearness)
         if len(group) < 2:
             continue
@@ -240,11 +222,14 @@ def grade(ctx: TaskContext) -> TaskResult:
             + (f" {penalty:g} points off." if penalty else " Advisory: no points off."),
             severity="warning" if penalty else "info"))
 
-    # on all joints
-    # judged on the weakest response per mode and side: the least clipped by the limits
+
+def _all_joints(card: Scorecard, b: _Bench) -> None:
+    """The offset on every body joint, judged on the weakest response per mode and side:
+    the least clipped by the joint limits."""
+    tol = b.tol
     partial_joints: set[int] = set()
     weakest: dict[tuple[str, str], EyeSegment] = {}
-    for m, s in responding:
+    for m, s in b.responding:
         key = (m, s.side)
         if key not in weakest or abs(s.mean_offset) < abs(weakest[key].mean_offset):
             weakest[key] = s
@@ -262,6 +247,65 @@ def grade(ctx: TaskContext) -> TaskResult:
         "target_angle[i], i = 0..5, in both the swimming and the walking expressions.",
         measured={"joints_without_offset": missing}))
 
+
+def _cannot_judge(ctx: TaskContext, card: Scorecard, b: _Bench) -> TaskResult | None:
+    """The whole task failed when the bench shows no avoidance to judge, else None."""
+    bench = [r for r in ctx.runs.values() if r.scenario.is_bench and r.recording is not None
+             and r.recording.n]
+    no_motion = ctx.assignment.grading.no_motion_rad
+    if bench and all(float(np.max(np.std(r.recording.commanded[:, :6], axis=0))) < no_motion
+                     for r in bench):
+        return card.fail_all(Diagnostic(
+            "no_motion", "The body joints never move on the bench, whatever the eyes read: "
+            "write the body expressions with + spine_offset, and compute spine_offset from "
+            "eyeL_val and eyeR_val."))
+    if not b.sided:
+        return card.fail_all(Diagnostic(
+            "no_avoidance", "No bench run showed an obstacle to the eyes; this scenario set "
+            "cannot judge avoidance."))
+    minr = b.tol["min_response_rad"]
+    if not b.responding:
+        worst = max(b.sided, key=lambda ms: ms[1].nearness)[1]
+        return card.fail_all(Diagnostic(
+            "no_avoidance",
+            f"The body does not bend for obstacles: with eyeL_val = {worst.left:.2f} and "
+            f"eyeR_val = {worst.right:.2f} the offset is {worst.mean_offset:+.3f} rad. Compute "
+            "spine_offset from eyeL_val and eyeR_val and add it to every body target.",
+            measured={"offset_rad": round(worst.mean_offset, 4)},
+            expected={"min_offset_rad": minr}))
+    return None
+
+
+def grade(ctx: TaskContext) -> TaskResult:
+    card = Scorecard(ctx, DESCRIPTION)
+    tol = ctx.config.tolerances
+    segs: list[tuple[str, EyeSegment]] = []
+    for run in ctx.runs.values():
+        if run.scenario.is_bench and run.recording is not None and run.recording.n:
+            segs.extend(_segments(ctx, run))
+            if not ctx.eyes_clear(run):
+                card.figures.append(_eye_figure(run))
+    _world_runs(ctx, card)
+    card.metrics["bench_segments"] = [
+        {"mode": m, "eyeL_val": s.left, "eyeR_val": s.right,
+         "offset_rad": round(s.mean_offset, 4),
+         "joint_offsets_rad": [None if np.isnan(v) else round(float(v), 4) for v in s.offsets],
+         "measured_against": s.method} for m, s in segs]
+    sided = [(m, s) for m, s in segs if s.side != "none"]
+    groups: dict[tuple[str, str], list[EyeSegment]] = {}
+    for m, s in sided:
+        groups.setdefault((m, s.side), []).append(s)
+    b = _Bench(clear=[(m, s) for m, s in segs if s.side == "none"], sided=sided,
+               responding=[(m, s) for m, s in sided
+                           if abs(s.mean_offset) >= tol["min_response_rad"]],
+               groups=groups, tol=tol)
+    failed = _cannot_judge(ctx, card, b)
+    if failed is not None:
+        return failed
+    _zero_when_clear(ctx, card, b)
+    _turns_away(card, b)
+    _grows_with_nearness(ctx, card, b)
+    _all_joints(card, b)
     return card.result()
 
 

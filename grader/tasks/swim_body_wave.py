@@ -8,16 +8,16 @@ one, a world run in open water for the forward speed). Every term of
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
-from grader.analysis.phase_step import explain
-from grader.analysis.reference import align, reference_for
-from grader.analysis.waveform import BodyWave, fit_body
-from grader.tasks.context import BODY, BODY_LIMIT_RAD, TaskContext
+from grader.analysis.phase_step import PhaseSlip, explain
+from grader.analysis.waveform import BodyWave
+from grader.tasks.body_fit import BodyFit, fit_bench
+from grader.tasks.context import BODY, BODY_LIMIT_RAD, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure, path_figure
-from grader.tasks.reference_source import trace_for
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
 from grader.tasks.spec import TaskSpec
@@ -91,22 +91,17 @@ def _closest_term(got: BodyWave, expected: BodyWave, tol: dict[str, float],
                else "") + ": look at the plot")
 
 
-def grade(ctx: TaskContext) -> TaskResult:
-    card = Scorecard(ctx, DESCRIPTION)
-    tol = ctx.config.tolerances
-    c = ctx.assignment.constants
-    bench = card.opening(SWIM, BODY, "The body joints target_angle[0..5] do not move in swim "
-                         "mode: write the swimming body wave "
-                         "SWIM_AMPL*((i/L+b)/(1+b))*sin((2*pi/L)*i + phase).")
-    if bench is None:
-        return card.result()
-    run, t, cmd = bench
-    body = cmd[:, BODY]
-    ref = reference_for(c, SWIM, trace_for(run))
-    ref_body = ref.at(t)[:, :6]
-    expected: BodyWave = fit_body(t, ref_body, ref.frequency)
-    got = fit_body(t, body)
-    aligned = align(ref, t, cmd, slice(0, 6))
+@dataclass(frozen=True)
+class _Wave(BodyFit):
+    """The fit, and why the frequency is off when a phase step explains it (else None)."""
+
+    slip: PhaseSlip | None = None
+
+
+def _measure(ctx: TaskContext, run: ScenarioRun, t: np.ndarray, cmd: np.ndarray,
+             card: Scorecard) -> _Wave:
+    fit = fit_bench(ctx, SWIM, run, t, cmd)
+    got, expected, tol, c = fit.got, fit.expected, fit.tol, fit.c
     card.metrics.update({
         "frequency_hz": round(got.frequency, 4),
         "expected_frequency_hz": round(expected.frequency, 4),
@@ -118,21 +113,25 @@ def grade(ctx: TaskContext) -> TaskResult:
         "wavelength_joints": round(got.wavelength_joints, 3) if math.isfinite(
             got.wavelength_joints) else None,
         "offsets_rad": np.round(got.offsets, 4).tolist(),
-        "nrmse": round(aligned.nrmse, 4),
-        "reference": ref.source,
+        "nrmse": round(fit.aligned.nrmse, 4),
+        "reference": fit.source,
     })
-    found: list[str] = []
-
-    # frequency: the phase update (or a factor on phase inside sin)
     f_err = abs(got.frequency - expected.frequency) / expected.frequency
     dt = float(np.median(np.diff(t))) if len(t) > 1 else c.CONTROL_STEP / 1000.0
     slip = (explain(got.frequency, expected.frequency, dt, tol["frequency_rel"])
             if f_err > tol["frequency_rel"] else None)
+    if slip:
+        card.metrics["phase_step_factor"] = round(slip.factor, 3)
+    return _Wave(**vars(fit), slip=slip)
+
+
+def _frequency(card: Scorecard, w: _Wave) -> str | None:
+    """The phase update (or a factor on phase inside sin)."""
+    got, expected, tol, slip = w.got, w.expected, w.tol, w.slip
+    f_err = abs(got.frequency - expected.frequency) / expected.frequency
     cause = (f": {slip.cause}" + (" (sampled every control step it even seems to run "
                                   "backward)" if slip.reverses else "")
              if slip else f", {got.frequency / expected.frequency:.2f} times FREQUENCY")
-    if slip:
-        card.metrics["phase_step_factor"] = round(slip.factor, 3)
     if card.check("frequency", f_err <= tol["frequency_rel"], Diagnostic(
             "wrong_frequency",
             f"The body wave beats at {got.frequency:.2f} Hz as sampled every control step; "
@@ -142,34 +141,47 @@ def grade(ctx: TaskContext) -> TaskResult:
             measured={"frequency_hz": round(got.frequency, 3)},
             expected={"frequency_hz": round(expected.frequency, 3),
                       "tolerance_rel": tol["frequency_rel"]})) is False:
-        found.append("wrong_frequency")
+        return "wrong_frequency"
+    return None
 
-    # direction: sign of the neighbour lag (seen the other way when sampling reverses it)
-    lag, exp_lag = got.mean_lag, expected.mean_lag
-    travelling = abs(lag) >= math.radians(5)
-    reversed_by_sampling = bool(slip and slip.reverses)
+
+def _travelling(w: _Wave) -> bool:
+    """Whether neighbouring joints lag at all (a wave that travels, either way)."""
+    return abs(w.got.mean_lag) >= math.radians(5)
+
+
+def _direction(card: Scorecard, w: _Wave) -> str | None:
+    """The sign of the neighbour lag (seen the other way when sampling reverses it)."""
+    lag, exp_lag = w.got.mean_lag, w.expected.mean_lag
+    reversed_by_sampling = bool(w.slip and w.slip.reverses)
     head_to_tail = (math.copysign(1, lag) == math.copysign(1, exp_lag)) != reversed_by_sampling
-    if not travelling:
+    if not _travelling(w):
         card.check("direction", False, Diagnostic(
             "wrong_wavelength",
             f"All body joints move in phase (mean lag {_deg(lag)} deg between neighbours): "
             "there is no travelling wave. Add the term (2*pi/L)*i inside sin(), with i the "
             "joint index.",
             measured={"mean_lag_deg": _deg(lag)}, expected={"mean_lag_deg": _deg(exp_lag)}))
-        found.append("wrong_wavelength")
-    elif not card.check("direction", head_to_tail, Diagnostic(
+        return "wrong_wavelength"
+    if not card.check("direction", head_to_tail, Diagnostic(
             "wave_reversed",
             "The wave travels from tail to head, which swims the robot backward: each joint "
             f"is {_deg(-lag)} deg ahead of the one before it instead of behind. The phase must "
             "decrease: phase -= FREQUENCY*2*pi*CONTROL_STEP/1000, and use sin((2*pi/L)*i + "
             "phase), not sin((2*pi/L)*i - phase).",
             measured={"mean_lag_deg": _deg(lag)}, expected={"mean_lag_deg": _deg(exp_lag)})):
-        found.append("wave_reversed")
+        return "wave_reversed"
+    return None
 
-    # wavelength: size of the lag
+
+def _wavelength(card: Scorecard, w: _Wave) -> str | None:
+    """The size of the neighbour lag: the (2*pi/L)*i term."""
+    lag, exp_lag, tol, c = w.got.mean_lag, w.expected.mean_lag, w.tol, w.c
+    if not _travelling(w):
+        card.check("wavelength", False)  # said by the direction's finding
+        return None
     lag_err = abs(abs(lag) - abs(exp_lag))
-    if travelling and not card.check("wavelength", lag_err <= math.radians(tol["lag_deg"]),
-                                     Diagnostic(
+    if not card.check("wavelength", lag_err <= math.radians(tol["lag_deg"]), Diagnostic(
             "wrong_wavelength",
             f"Neighbouring joints are {_deg(abs(lag))} deg apart, so the body holds "
             f"{5 * abs(lag) / (2 * math.pi):.2f} wavelengths from motor_1 to motor_6; expected "
@@ -178,23 +190,28 @@ def grade(ctx: TaskContext) -> TaskResult:
                else "") + ").",
             measured={"mean_lag_deg": _deg(abs(lag))},
             expected={"mean_lag_deg": _deg(abs(exp_lag)), "tolerance_deg": tol["lag_deg"]})):
-        found.append("wrong_wavelength")
-    elif not travelling:
-        card.check("wavelength", False)
+        return "wrong_wavelength"
+    return None
 
-    # amplitude: the mean over joints (SWIM_AMPL)
-    mean_a, exp_a = float(got.amplitudes.mean()), float(expected.amplitudes.mean())
-    if not card.check("amplitude", abs(mean_a - exp_a) <= tol["amplitude_rel"] * exp_a,
+
+def _amplitude(card: Scorecard, w: _Wave) -> str | None:
+    """The mean amplitude over the joints: SWIM_AMPL."""
+    mean_a, exp_a = float(w.got.amplitudes.mean()), float(w.expected.amplitudes.mean())
+    if not card.check("amplitude", abs(mean_a - exp_a) <= w.tol["amplitude_rel"] * exp_a,
                       Diagnostic(
             "wrong_amplitude",
             f"The body wave's mean amplitude is {mean_a:.3f} rad; expected {exp_a:.3f} rad "
-            f"(SWIM_AMPL = {c.SWIM_AMPL:g} times the envelope (i/L+b)/(1+b)).",
+            f"(SWIM_AMPL = {w.c.SWIM_AMPL:g} times the envelope (i/L+b)/(1+b)).",
             measured={"mean_amplitude_rad": round(mean_a, 4)},
             expected={"mean_amplitude_rad": round(exp_a, 4),
-                      "tolerance_rel": tol["amplitude_rel"]})):
-        found.append("wrong_amplitude")
+                      "tolerance_rel": w.tol["amplitude_rel"]})):
+        return "wrong_amplitude"
+    return None
 
-    # envelope: amplitude shape along the body
+
+def _envelope(card: Scorecard, w: _Wave) -> str | None:
+    """The amplitude's shape along the body: (i/L + b)/(1 + b)."""
+    got, expected, c = w.got, w.expected, w.c
     env, exp_env = got.envelope, expected.envelope
     env_err = float(np.max(np.abs(env - exp_env)))
     slope = float(np.polyfit(np.arange(6), got.amplitudes, 1)[0])
@@ -206,67 +223,87 @@ def grade(ctx: TaskContext) -> TaskResult:
     else:
         shape = "its shape along the body differs from the envelope"
     card.metrics["envelope"] = np.round(env, 3).tolist()
-    if not card.check("envelope", env_err <= tol["envelope_abs"], Diagnostic(
+    if not card.check("envelope", env_err <= w.tol["envelope_abs"], Diagnostic(
             "wrong_amplitude_envelope",
             f"Amplitude per joint is {np.round(got.amplitudes, 2).tolist()} rad; {shape}. "
             f"Expected {np.round(expected.amplitudes, 2).tolist()}: it must grow from head to "
             f"tail as (i/L + b)/(1 + b) with L = {c.L:g}, b = {c.b:g}.",
             measured={"amplitudes_rad": np.round(got.amplitudes, 4).tolist()},
             expected={"amplitudes_rad": np.round(expected.amplitudes, 4).tolist(),
-                      "tolerance": tol["envelope_abs"]})):
-        found.append("wrong_amplitude_envelope")
+                      "tolerance": w.tol["envelope_abs"]})):
+        return "wrong_amplitude_envelope"
+    return None
 
-    # the waveform as a whole
-    match_ok = aligned.nrmse <= tol["match_nrmse"]
-    card.check("match", match_ok, None if found else Diagnostic(
+
+def _match(card: Scorecard, w: _Wave, found: list[str]) -> None:
+    """The waveform as a whole; its own finding only when no term above explains it."""
+    aligned, tol = w.aligned, w.tol
+    card.check("match", aligned.nrmse <= tol["match_nrmse"], None if found else Diagnostic(
         "waveform_mismatch",
         f"The body commands differ from the reference wave by {aligned.nrmse:.0%} RMS "
         "(after aligning the start phase) although each term is within its tolerance: "
-        + _closest_term(got, expected, tol, clipped=bool(
-            np.any(np.abs(body) >= BODY_LIMIT_RAD - 1e-6))) + ".",
+        + _closest_term(w.got, w.expected, tol, clipped=bool(
+            np.any(np.abs(w.cmd[:, BODY]) >= BODY_LIMIT_RAD - 1e-6))) + ".",
         measured={"nrmse": round(aligned.nrmse, 4)}, expected={"nrmse_max": tol["match_nrmse"]}))
 
+
+def _swims_forward(ctx: TaskContext, card: Scorecard, world: ScenarioRun,
+                   found: list[str]) -> None:
+    """Closed loop: does the wave push the robot forward in open water?"""
+    tol = ctx.config.tolerances
+    speed = world.summary.get("forward_speed_bl_s")
+    if speed is None:
+        return
+    card.metrics[f"{world.name}_forward_speed_bl_s"] = round(float(speed), 4)
+    need = tol["min_swim_speed_bl_s"]
+    code = "swims_backward" if speed < 0 else "slow_swim"
+    wave_ok = card.components.get("direction", 0.0) >= 1.0
+    if speed < 0 and not wave_ok:
+        because = " (it goes backward: the wave runs tail to head on the stand too)."
+    elif found:
+        because = (" (see the terms above: " + ", ".join(dict.fromkeys(found)) + ").")
+    else:
+        because = (": the wave on the stand is right, so look at what differs in the water "
+                   "(the mode of your commands there, the spine offset).")
+    fig = path_figure(world)
+    if fig is not None:
+        card.figures.append(fig)
+    flips = ctx.mode_flips(world)
+    if flips and speed < need:
+        z = float(np.median(world.recording.gps[:, 2])) if world.recording else 0.0
+        card.metrics[f"{world.name}_command_mode_switches"] = flips
+        card.not_judged("swims_forward", (
+            f"In {world.name} your commands switch between walking and swimming {flips} "
+            f"times while the robot floats (head at about {z:+.3f} m): how fast it swims "
+            "there shows the mode switch, which amphibious_course judges, not the wave "
+            f"({speed:+.2f} body lengths/s; at least {need:.2f} expected)."), 0.0)
+        return
+    card.check("swims_forward", speed >= need, Diagnostic(
+        code,
+        f"In {world.name} the robot swims at {speed:+.2f} body lengths/s along its heading; "
+        f"at least {need:.2f} is expected" + because,
+        measured={"forward_speed_bl_s": round(float(speed), 3)},
+        expected={"min_forward_speed_bl_s": need}))
+
+
+def grade(ctx: TaskContext) -> TaskResult:
+    card = Scorecard(ctx, DESCRIPTION)
+    bench = card.opening(SWIM, BODY, "The body joints target_angle[0..5] do not move in swim "
+                         "mode: write the swimming body wave "
+                         "SWIM_AMPL*((i/L+b)/(1+b))*sin((2*pi/L)*i + phase).")
+    if bench is None:
+        return card.result()
+    run, t, cmd = bench
+    wave = _measure(ctx, run, t, cmd, card)
+    found = [code for code in (check(card, wave) for check in (
+        _frequency, _direction, _wavelength, _amplitude, _envelope)) if code is not None]
+    _match(card, wave, found)
     card.figures.append(joints_figure(
-        "Swim mode: body commands against the reference", t, cmd, aligned.reference,
-        list(range(6)), caption=f"{run.name}; reference: {ref.source}, start phase aligned."))
-
-    # closed loop: does the wave swim forward?
+        "Swim mode: body commands against the reference", t, cmd, wave.aligned.reference,
+        list(range(6)), caption=f"{run.name}; reference: {wave.source}, start phase aligned."))
     for world in ctx.world_runs():
-        speed = world.summary.get("forward_speed_bl_s")
-        if speed is None:
-            continue
-        card.metrics[f"{world.name}_forward_speed_bl_s"] = round(float(speed), 4)
-        need = tol["min_swim_speed_bl_s"]
-        code = "swims_backward" if speed < 0 else "slow_swim"
-        wave_ok = card.components.get("direction", 0.0) >= 1.0
-        if speed < 0 and not wave_ok:
-            because = " (it goes backward: the wave runs tail to head on the stand too)."
-        elif found:
-            because = (" (see the terms above: " + ", ".join(dict.fromkeys(found)) + ").")
-        else:
-            because = (": the wave on the stand is right, so look at what differs in the water "
-                       "(the mode of your commands there, the spine offset).")
-        fig = path_figure(world)
-        if fig is not None:
-            card.figures.append(fig)
-        flips = ctx.mode_flips(world)
-        if flips and speed < need:
-            z = float(np.median(world.recording.gps[:, 2])) if world.recording else 0.0
-            card.metrics[f"{world.name}_command_mode_switches"] = flips
-            card.not_judged("swims_forward", (
-                f"In {world.name} your commands switch between walking and swimming {flips} "
-                f"times while the robot floats (head at about {z:+.3f} m): how fast it swims "
-                "there shows the mode switch, which amphibious_course judges, not the wave "
-                f"({speed:+.2f} body lengths/s; at least {need:.2f} expected)."), 0.0)
-            continue
-        card.check("swims_forward", speed >= need, Diagnostic(
-            code,
-            f"In {world.name} the robot swims at {speed:+.2f} body lengths/s along its heading; "
-            f"at least {need:.2f} is expected" + because,
-            measured={"forward_speed_bl_s": round(float(speed), 3)},
-            expected={"min_forward_speed_bl_s": need}))
+        _swims_forward(ctx, card, world, found)
     return card.result()
-
 
 
 DEFINITION = TaskDefinition(SPEC, DESCRIPTION, grade, codes=(

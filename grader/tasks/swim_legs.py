@@ -9,8 +9,10 @@ modulo 2*pi, turns from the raw targets (see grader.analysis.legs).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from grader.analysis.legs import circular_distance, leg_motion
+from grader.analysis.legs import LegMotion, circular_distance, leg_motion
 from grader.analysis.reference import align, reference_for
 from grader.tasks.context import ALL_MOTORS, LEGS, TaskContext
 from grader.tasks.definition import TaskDefinition
@@ -20,6 +22,9 @@ from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
 from grader.tasks.spec import TaskSpec
 from grader.world.recording import MOTOR_NAMES, SWIM
+
+if TYPE_CHECKING:  # the configuration layer reads the tasks' specs: types only here
+    from grader.config.model import Constants
 
 DESCRIPTION = (
     "In swim mode (on the stand) the four leg targets target_angle[6..9] must hold the legs "
@@ -41,34 +46,24 @@ SPEC = TaskSpec(
 )
 
 
-def grade(ctx: TaskContext) -> TaskResult:
-    card = Scorecard(ctx, DESCRIPTION)
-    tol = ctx.config.tolerances
-    c = ctx.assignment.constants
-    # the legs may rightly stand still (held backward); nothing moving at all is no motion
-    bench = card.opening(SWIM, ALL_MOTORS, "Nothing moves in swim mode: the leg targets "
-                         "target_angle[6..9] must be phase - fmod(phase, 2*pi), and phase must "
-                         "change at every step (phase -= FREQUENCY*2*pi*CONTROL_STEP/1000).")
-    if bench is None:
-        return card.result()
-    run, t, cmd = bench
-    legs = cmd[:, LEGS]
-    motions = [leg_motion(t, legs[:, j]) for j in range(4)]
-    ref = reference_for(c, SWIM, trace_for(run))
-    ref_legs = leg_motion(t, ref.at(t)[:, 6])
-    # the reference's own rate, not its count of quick turns in this window of a few
-    # cycles: that count depends on where the phase starts, which is not graded
-    exp_turns = abs(ref.turns_per_cycle(6)) * ref.frequency / c.FREQUENCY if c.FREQUENCY else 1.0
-    card.metrics.update({
-        "hold_angle_rad": [round(m.hold_angle, 4) for m in motions],
-        "hold_fraction": [round(m.hold_fraction, 3) for m in motions],
-        "turns_per_s": [round(m.rate_rev_s, 4) for m in motions],
-        "quick_turns": [m.quick_turns for m in motions],
-    })
-    names = [MOTOR_NAMES[6 + j] for j in range(4)]
+@dataclass(frozen=True)
+class _Legs:
+    """What every component reads: each leg's motion and the reference's."""
 
+    motions: list[LegMotion]
+    reference: LegMotion
+    #: the reference's quick turns per wave cycle
+    exp_turns: float
+    names: list[str]
+    tol: dict[str, float]
+    c: Constants
+
+
+def _parked(card: Scorecard, w: _Legs) -> bool:
+    """Each leg holds one angle between quick turns."""
+    motions, names, tol = w.motions, w.names, w.tol
     unparked = [names[j] for j, m in enumerate(motions) if m.hold_fraction < tol["park_fraction"]]
-    parked_ok = card.check("parked", not unparked, Diagnostic(
+    return card.check("parked", not unparked, Diagnostic(
         "legs_not_parked",
         f"{', '.join(unparked)} do not stay in one position between quick turns (held "
         f"{min(m.hold_fraction for m in motions):.0%} of the time at most): the legs turn "
@@ -77,7 +72,11 @@ def grade(ctx: TaskContext) -> TaskResult:
         measured={"hold_fraction": [round(m.hold_fraction, 3) for m in motions]},
         expected={"min_hold_fraction": tol["park_fraction"]}))
 
-    target = ref_legs.hold_angle
+
+def _angle(card: Scorecard, w: _Legs, parked_ok: bool) -> None:
+    """The held angle points backward (judged only once the legs are parked)."""
+    motions, names, tol = w.motions, w.names, w.tol
+    target = w.reference.hold_angle
     off = [float(circular_distance(m.hold_angle, target)) for m in motions]
     wrong = [names[j] for j in range(4) if off[j] > tol["park_angle_rad"]]
     card.check("angle", parked_ok and not wrong, None if not parked_ok else Diagnostic(
@@ -89,6 +88,11 @@ def grade(ctx: TaskContext) -> TaskResult:
         measured={"hold_angle_deg": [round(math.degrees(m.hold_angle), 1) for m in motions]},
         expected={"hold_angle_deg": round(math.degrees(target), 1),
                   "tolerance_deg": round(math.degrees(tol["park_angle_rad"]), 1)}))
+
+
+def _turns(card: Scorecard, w: _Legs, parked_ok: bool) -> None:
+    """One quick full turn per wave cycle, or none at all (a turn ends where it began)."""
+    motions, names, tol, c, exp_turns = w.motions, w.names, w.tol, w.c, w.exp_turns
     turns = [abs(m.rate_rev_s) / c.FREQUENCY for m in motions]
     # a leg that holds still where the handout's makes a quick full turn is in the same
     # place (a turn ends where it began), e.g. with phase kept in [0, 2*pi) by %=
@@ -111,6 +115,35 @@ def grade(ctx: TaskContext) -> TaskResult:
             "[0, 2*pi), e.g. by phase %= 2*pi): a full turn ends where it began, so the legs "
             "are in the same place. Accepted.", severity="info",
             measured={"turns_per_cycle": [round(x, 3) for x in turns]}))
+
+
+def grade(ctx: TaskContext) -> TaskResult:
+    card = Scorecard(ctx, DESCRIPTION)
+    c = ctx.assignment.constants
+    # the legs may rightly stand still (held backward); nothing moving at all is no motion
+    bench = card.opening(SWIM, ALL_MOTORS, "Nothing moves in swim mode: the leg targets "
+                         "target_angle[6..9] must be phase - fmod(phase, 2*pi), and phase must "
+                         "change at every step (phase -= FREQUENCY*2*pi*CONTROL_STEP/1000).")
+    if bench is None:
+        return card.result()
+    run, t, cmd = bench
+    legs = cmd[:, LEGS]
+    motions = [leg_motion(t, legs[:, j]) for j in range(4)]
+    ref = reference_for(c, SWIM, trace_for(run))
+    # the reference's own rate, not its count of quick turns in this window of a few
+    # cycles: that count depends on where the phase starts, which is not graded
+    exp_turns = abs(ref.turns_per_cycle(6)) * ref.frequency / c.FREQUENCY if c.FREQUENCY else 1.0
+    card.metrics.update({
+        "hold_angle_rad": [round(m.hold_angle, 4) for m in motions],
+        "hold_fraction": [round(m.hold_fraction, 3) for m in motions],
+        "turns_per_s": [round(m.rate_rev_s, 4) for m in motions],
+        "quick_turns": [m.quick_turns for m in motions],
+    })
+    w = _Legs(motions, leg_motion(t, ref.at(t)[:, 6]), exp_turns,
+              [MOTOR_NAMES[6 + j] for j in range(4)], ctx.config.tolerances, c)
+    parked_ok = _parked(card, w)
+    _angle(card, w, parked_ok)
+    _turns(card, w, parked_ok)
     card.figures.append(joints_figure(
         "Swim mode: leg targets", t, cmd, align(ref, t, cmd, slice(0, 6)).reference,
         [6, 7, 8, 9], caption="Raw targets (rad); a step of 2*pi is one full turn."))

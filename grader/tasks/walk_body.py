@@ -6,12 +6,11 @@ import math
 
 import numpy as np
 
-from grader.analysis.reference import align, reference_for
-from grader.analysis.waveform import fit_body, wrap
-from grader.tasks.context import BODY, TaskContext
+from grader.analysis.waveform import wrap
+from grader.tasks.body_fit import BodyFit, fit_bench
+from grader.tasks.context import BODY, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure
-from grader.tasks.reference_source import trace_for
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
 from grader.tasks.spec import TaskSpec
@@ -37,39 +36,37 @@ SPEC = TaskSpec(
 )
 
 
-def grade(ctx: TaskContext) -> TaskResult:
-    card = Scorecard(ctx, DESCRIPTION)
-    tol = ctx.config.tolerances
-    c = ctx.assignment.constants
-    bench = card.opening(WALK, BODY, "The body joints do not move in walk mode: write "
-                         "target_angle[i] = WALK_AMPL*sin(phase) + spine_offset for i = 0..5.")
-    if bench is None:
-        return card.result()
-    run, t, cmd = bench
-    body = cmd[:, BODY]
-    ref = reference_for(c, WALK, trace_for(run))
-    expected = fit_body(t, ref.at(t)[:, :6], ref.frequency)
-    got = fit_body(t, body)
-    aligned = align(ref, t, cmd, slice(0, 6))
-    found = []
+def _measure(ctx: TaskContext, run: ScenarioRun, t: np.ndarray, cmd: np.ndarray,
+             card: Scorecard) -> BodyFit:
+    fit = fit_bench(ctx, WALK, run, t, cmd)
     card.metrics.update({
-        "frequency_hz": round(got.frequency, 4),
-        "amplitudes_rad": np.round(got.amplitudes, 4).tolist(),
-        "expected_amplitudes_rad": np.round(expected.amplitudes, 4).tolist(),
-        "nrmse": round(aligned.nrmse, 4),
-        "reference": ref.source,
+        "frequency_hz": round(fit.got.frequency, 4),
+        "amplitudes_rad": np.round(fit.got.amplitudes, 4).tolist(),
+        "expected_amplitudes_rad": np.round(fit.expected.amplitudes, 4).tolist(),
+        "nrmse": round(fit.aligned.nrmse, 4),
+        "reference": fit.source,
     })
+    return fit
+
+
+def _frequency(card: Scorecard, w: BodyFit) -> str | None:
+    """The phase update: one beat per cycle of phase, at FREQUENCY."""
+    got, expected = w.got, w.expected
     f_err = abs(got.frequency - expected.frequency) / expected.frequency
-    if not card.check("frequency", f_err <= tol["frequency_rel"], Diagnostic(
+    if not card.check("frequency", f_err <= w.tol["frequency_rel"], Diagnostic(
             "wrong_frequency",
             f"The walking body moves at {got.frequency:.2f} Hz; expected FREQUENCY = "
             f"{expected.frequency:.2f} Hz: use sin(phase), with phase updated by "
             "phase -= FREQUENCY*2*pi*CONTROL_STEP/1000.",
             measured={"frequency_hz": round(got.frequency, 3)},
             expected={"frequency_hz": round(expected.frequency, 3)})):
-        found.append("wrong_frequency")
+        return "wrong_frequency"
+    return None
 
-    # phases relative to the largest-moving expected joint
+
+def _in_phase(card: Scorecard, w: BodyFit) -> str | None:
+    """A standing wave: every joint's phase relative to the joint that moves most."""
+    got, expected, tol = w.got, w.expected, w.tol
     moving = [i for i in range(6) if expected.amplitudes[i] > 1e-6]
     k0 = max(moving, key=lambda i: expected.amplitudes[i])
     rel = np.asarray(wrap(got.phases - got.phases[k0]))
@@ -85,25 +82,49 @@ def grade(ctx: TaskContext) -> TaskResult:
             measured={"phase_deg": np.round(np.degrees(rel), 1).tolist()},
             expected={"phase_deg": np.round(np.degrees(exp_rel), 1).tolist(),
                       "tolerance_deg": tol["phase_deg"]})):
-        found.append("travelling_wave_in_walk")
+        return "travelling_wave_in_walk"
+    return None
 
+
+def _amplitude(card: Scorecard, w: BodyFit) -> str | None:
+    """Each joint's amplitude: WALK_AMPL times the walking profile."""
+    got, expected, c = w.got, w.expected, w.c
     a_err = np.abs(got.amplitudes - expected.amplitudes)
-    limit = tol["amplitude_rel"] * np.maximum(expected.amplitudes, c.WALK_AMPL * 0.25)
+    limit = w.tol["amplitude_rel"] * np.maximum(expected.amplitudes, c.WALK_AMPL * 0.25)
     if not card.check("amplitude", bool(np.all(a_err <= limit)), Diagnostic(
             "wrong_amplitude",
             f"Walking body amplitudes are {np.round(got.amplitudes, 3).tolist()} rad; expected "
             f"{np.round(expected.amplitudes, 3).tolist()} (WALK_AMPL = {c.WALK_AMPL:g}).",
             measured={"amplitudes_rad": np.round(got.amplitudes, 4).tolist()},
             expected={"amplitudes_rad": np.round(expected.amplitudes, 4).tolist()})):
-        found.append("wrong_amplitude")
-    card.check("match", aligned.nrmse <= tol["match_nrmse"], None if found else Diagnostic(
+        return "wrong_amplitude"
+    return None
+
+
+def _match(card: Scorecard, w: BodyFit, found: list[str]) -> None:
+    """The waveform as a whole; its own finding only when no part above explains it."""
+    nrmse, limit = w.aligned.nrmse, w.tol["match_nrmse"]
+    card.check("match", nrmse <= limit, None if found else Diagnostic(
         "waveform_mismatch",
-        f"The walking body commands differ from the reference by {aligned.nrmse:.0%} RMS "
+        f"The walking body commands differ from the reference by {nrmse:.0%} RMS "
         "although frequency, phases and amplitudes fit: see the plot.",
-        measured={"nrmse": round(aligned.nrmse, 4)}, expected={"nrmse_max": tol["match_nrmse"]}))
+        measured={"nrmse": round(nrmse, 4)}, expected={"nrmse_max": limit}))
+
+
+def grade(ctx: TaskContext) -> TaskResult:
+    card = Scorecard(ctx, DESCRIPTION)
+    bench = card.opening(WALK, BODY, "The body joints do not move in walk mode: write "
+                         "target_angle[i] = WALK_AMPL*sin(phase) + spine_offset for i = 0..5.")
+    if bench is None:
+        return card.result()
+    run, t, cmd = bench
+    fit = _measure(ctx, run, t, cmd, card)
+    found = [code for code in (check(card, fit) for check in (
+        _frequency, _in_phase, _amplitude)) if code is not None]
+    _match(card, fit, found)
     card.figures.append(joints_figure(
-        "Walk mode: body commands against the reference", t, cmd, aligned.reference,
-        list(range(6)), caption=f"{run.name}; reference: {ref.source}, start phase aligned."))
+        "Walk mode: body commands against the reference", t, cmd, fit.aligned.reference,
+        list(range(6)), caption=f"{run.name}; reference: {fit.source}, start phase aligned."))
     return card.result()
 
 

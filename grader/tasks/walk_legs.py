@@ -11,18 +11,22 @@ over.
 from __future__ import annotations
 
 import math
-from typing import Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from grader.analysis.legs import circular_distance, leg_motion, relative_phases
-from grader.tasks.context import LEGS, TaskContext
+from grader.analysis.legs import LegMotion, circular_distance, leg_motion, relative_phases
+from grader.tasks.context import LEGS, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure, path_figure
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
 from grader.tasks.spec import NUMBER, TaskOption, TaskSpec
 from grader.world.recording import MOTOR_NAMES, WALK
+
+if TYPE_CHECKING:  # the configuration layer reads the tasks' specs: types only here
+    from grader.config.model import Constants
 
 DESCRIPTION = (
     "In walk mode (on the stand) each leg target target_angle[6..9] must turn continuously "
@@ -96,22 +100,21 @@ SPEC = TaskSpec(
 )
 
 
-def grade(ctx: TaskContext) -> TaskResult:
-    card = Scorecard(ctx, DESCRIPTION)
-    tol = ctx.config.tolerances
-    c = ctx.assignment.constants
-    bench = card.opening(WALK, LEGS, "The leg targets target_angle[6..9] never change in "
-                         "walk mode: make them turn with phase, e.g. the trot [phase, phase+pi, "
-                         "phase+pi, phase].")
-    if bench is None:
-        return card.result()
-    _run, t, cmd = bench
-    legs = cmd[:, LEGS]
-    names = [MOTOR_NAMES[6 + j] for j in range(4)]
-    motions = [leg_motion(t, legs[:, j]) for j in range(4)]
-    rates = np.array([m.rate_rev_s for m in motions])
-    card.metrics["turns_per_s"] = np.round(rates, 4).tolist()
+@dataclass(frozen=True)
+class _Legs:
+    """What the bench components read: each leg's motion and its rate of turning."""
 
+    names: list[str]
+    motions: list[LegMotion]
+    #: turns per second of each leg's target (negative: decreasing, as phase does)
+    rates: np.ndarray
+    tol: dict[str, float]
+    c: Constants
+
+
+def _rotating(card: Scorecard, w: _Legs) -> bool:
+    """Every leg turns through full revolutions."""
+    names, motions, rates, c = w.names, w.motions, w.rates, w.c
     still = [names[j] for j in range(4) if abs(rates[j]) < 0.5 * c.FREQUENCY]
     # targets that turn but jump back by whole turns: a wrapped phase (phase %= 2*pi, or
     # fmod): the motors follow the raw target and wind the legs back a turn each time
@@ -122,13 +125,18 @@ def grade(ctx: TaskContext) -> TaskResult:
            "cycle. Let phase decrease without wrapping it" if wound_back else
            "a walking leg turns through full revolutions, so its target is phase itself (plus "
            "a constant), not sin(phase) or fmod(phase, 2*pi)")
-    rotating = card.check("rotating", not still, Diagnostic(
+    return card.check("rotating", not still, Diagnostic(
         "legs_not_rotating",
         f"{', '.join(still)} do not turn continuously ({np.round(rates, 2).tolist()} turns/s): "
         f"{why}.",
         measured={"turns_per_s": np.round(rates, 3).tolist()},
         expected={"turns_per_s": -c.FREQUENCY}))
 
+
+
+def _direction(card: Scorecard, w: _Legs, rotating: bool) -> None:
+    """The legs turn the walking way: their targets decrease as phase does."""
+    names, rates, c = w.names, w.rates, w.c
     backward = [names[j] for j in range(4) if rates[j] > 0.5 * c.FREQUENCY]
     card.check("direction", rotating and not backward, None if not rotating else Diagnostic(
         "walks_backward",
@@ -138,6 +146,11 @@ def grade(ctx: TaskContext) -> TaskResult:
         measured={"turns_per_s": np.round(rates, 3).tolist()},
         expected={"turns_per_s": -c.FREQUENCY}))
 
+
+
+def _frequency(card: Scorecard, w: _Legs, rotating: bool) -> None:
+    """One turn per cycle, at FREQUENCY."""
+    rates, c, tol = w.rates, w.c, w.tol
     f_err = np.abs(np.abs(rates) - c.FREQUENCY) / c.FREQUENCY
     card.check("frequency", rotating and bool(np.all(f_err <= tol["frequency_rel"])),
                None if not rotating else Diagnostic(
@@ -147,35 +160,66 @@ def grade(ctx: TaskContext) -> TaskResult:
         measured={"turns_per_s": np.round(np.abs(rates), 3).tolist()},
         expected={"turns_per_s": c.FREQUENCY, "tolerance_rel": tol["frequency_rel"]}))
 
+
+def _walks_forward(card: Scorecard, world: ScenarioRun, speed: float,
+                   tol: dict[str, float]) -> None:
+    """On flat land the robot walks forward at half the reference's speed or more."""
+    need = tol["min_walk_speed_bl_s"]
+    card.metrics[f"{world.name}_forward_speed_bl_s"] = round(float(speed), 4)
+    backward = speed <= -need / 2
+    body = (" (the body held straight: the legs alone walk it)"
+            if world.scenario.hold_body == "always" else "")
+    card.check("walks_forward", speed >= need, Diagnostic(
+        "walks_backward" if backward else "slow_walk",
+        f"In {world.name}{body} the robot walks at {speed:+.3f} body lengths/s along its "
+        f"heading; at least {need:g} is expected"
+        + (": it goes backward." if backward else "."),
+        measured={"forward_speed_bl_s": round(float(speed), 4)},
+        expected={"min_forward_speed_bl_s": need}))
+
+
+def _upright(card: Scorecard, world: ScenarioRun, tol: dict[str, float]) -> None:
+    """No spine body tips over."""
+    wrec = world.recording
+    if wrec is None or wrec.n == 0:
+        return
+    up = float(np.min(wrec.spine_up_z))
+    card.metrics[f"{world.name}_min_up_z"] = round(up, 4)
+    card.check("upright", up >= tol["min_up_z"], Diagnostic(
+        "tipped_over",
+        f"In {world.name} the robot tipped over (a body segment's up axis reached "
+        f"z = {up:.2f}; 1 is upright) at t = "
+        f"{float(wrec.t[int(np.argmin(wrec.spine_up_z.min(axis=1)))]):.1f} s.",
+        measured={"min_up_z": round(up, 3)}, expected={"min_up_z": tol["min_up_z"]}))
+
+
+def grade(ctx: TaskContext) -> TaskResult:
+    card = Scorecard(ctx, DESCRIPTION)
+    tol = ctx.config.tolerances
+    bench = card.opening(WALK, LEGS, "The leg targets target_angle[6..9] never change in "
+                         "walk mode: make them turn with phase, e.g. the trot [phase, phase+pi, "
+                         "phase+pi, phase].")
+    if bench is None:
+        return card.result()
+    _run, t, cmd = bench
+    legs = cmd[:, LEGS]
+    motions = [leg_motion(t, legs[:, j]) for j in range(4)]
+    w = _Legs([MOTOR_NAMES[6 + j] for j in range(4)], motions,
+              np.array([m.rate_rev_s for m in motions]), tol, ctx.assignment.constants)
+    card.metrics["turns_per_s"] = np.round(w.rates, 4).tolist()
+    rotating = _rotating(card, w)
+    _direction(card, w, rotating)
+    _frequency(card, w, rotating)
     _gait(ctx, card, legs, rotating)
     card.figures.append(joints_figure("Walk mode: leg targets", t, cmd, None, [6, 7, 8, 9],
                                       caption="Raw targets (rad); one turn is 2*pi."))
 
     for world in ctx.world_runs():
-        wrec = world.recording
         speed = world.summary.get("forward_speed_bl_s")
-        if speed is None or wrec is None or wrec.n == 0:
+        if speed is None or world.recording is None or world.recording.n == 0:
             continue
-        need = tol["min_walk_speed_bl_s"]
-        card.metrics[f"{world.name}_forward_speed_bl_s"] = round(float(speed), 4)
-        backward = speed <= -need / 2
-        body = (" (the body held straight: the legs alone walk it)"
-                if world.scenario.hold_body == "always" else "")
-        card.check("walks_forward", speed >= need, Diagnostic(
-            "walks_backward" if backward else "slow_walk",
-            f"In {world.name}{body} the robot walks at {speed:+.3f} body lengths/s along its "
-            f"heading; at least {need:g} is expected"
-            + (": it goes backward." if backward else "."),
-            measured={"forward_speed_bl_s": round(float(speed), 4)},
-            expected={"min_forward_speed_bl_s": need}))
-        up = float(np.min(wrec.spine_up_z))
-        card.metrics[f"{world.name}_min_up_z"] = round(up, 4)
-        card.check("upright", up >= tol["min_up_z"], Diagnostic(
-            "tipped_over",
-            f"In {world.name} the robot tipped over (a body segment's up axis reached "
-            f"z = {up:.2f}; 1 is upright) at t = "
-            f"{float(wrec.t[int(np.argmin(wrec.spine_up_z.min(axis=1)))]):.1f} s.",
-            measured={"min_up_z": round(up, 3)}, expected={"min_up_z": tol["min_up_z"]}))
+        _walks_forward(card, world, float(speed), tol)
+        _upright(card, world, tol)
         fig = path_figure(world)
         if fig is not None:
             card.figures.append(fig)
