@@ -1,4 +1,5 @@
-"""A small test class graded once per session: every task, short limits."""
+"""Two small test classes graded once per session with short limits: the reference and one
+mistake per task on every task, and every hostile case on one task."""
 
 from __future__ import annotations
 
@@ -29,14 +30,32 @@ FAST = Limits(wall_s=6, step_s=1, startup_s=2, cpu_s=8, memory_mb=512, file_size
               disk_mb=8, log_bytes=4000)
 
 
+#: the task the hostile cases are graded on: one bench scenario (6.5 s, long enough for
+#: every case's attack, the latest of which comes at 5 s), so that what is tested is how
+#: the batch survives each attack, not each attack in all eleven scenarios
+HOSTILE_TASKS = ["swim_legs"]
+
+
 def make_class(dest: Path) -> Path:
-    from tests.batch.hostile_cases import CASES, write_case
+    """The reference, a controller that holds still, one mistake per task and a file with
+    a syntax error: the class graded on every task."""
+    from tests.batch.hostile_cases import write_case
 
     dest.mkdir(parents=True)
     shutil.copy(REFERENCE, dest / "reference_solution.py")
     shutil.copy(CONTROLLERS / "endings" / "still.py", dest / "still.py")
     for name in MISTAKES:
         variants.write(name, dest)
+    write_case("syntax_error", dest)
+    return dest
+
+
+def make_hostile_class(dest: Path) -> Path:
+    """Every hostile case, and the controller that holds still to compare them with."""
+    from tests.batch.hostile_cases import CASES, write_case
+
+    dest.mkdir(parents=True)
+    shutil.copy(CONTROLLERS / "endings" / "still.py", dest / "still.py")
     for name in CASES:
         write_case(name, dest)
     return dest
@@ -45,3 +64,8 @@ def make_class(dest: Path) -> Path:
 @pytest.fixture(scope="session")
 def test_class(tmp_path_factory) -> Path:
     return make_class(tmp_path_factory.mktemp("class") / "submissions")
+
+
+@pytest.fixture(scope="session")
+def hostile_class(tmp_path_factory) -> Path:
+    return make_hostile_class(tmp_path_factory.mktemp("hostile") / "submissions")
