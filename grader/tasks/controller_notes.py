@@ -4,7 +4,9 @@ They change no score: a control step other than the template's 32 ms is graded o
 it did (every analysis works from the recording's time stamps) and is only pointed out,
 since the handout's formulas tie the phase increment to ``CONTROL_STEP``; a NaN command,
 which Webots ignores with an error message (the motor keeps its previous target), is a
-mistake worth knowing about even when the grade does not show it.
+mistake worth knowing about even when the grade does not show it; a target beyond a
+joint's limits, which Webots clamps with a ``too big requested position`` warning, is
+worth knowing too: the joint did not go where the controller asked.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from grader.tasks.result import Diagnostic
 
 TEMPLATE_STEP_MS = 32
 #: the codes of the notes below
-NOTE_CODES: tuple[str, ...] = ("control_step", "ignored_nan")
+NOTE_CODES: tuple[str, ...] = ("control_step", "ignored_nan", "clamped_position")
 
 
 def controller_notes(ctx: TaskContext) -> list[Diagnostic]:
@@ -22,6 +24,7 @@ def controller_notes(ctx: TaskContext) -> list[Diagnostic]:
     notes: list[Diagnostic] = []
     steps: dict[str, list[int]] = {}
     nans: dict[str, list[str]] = {}
+    clamped: dict[str, list[str]] = {}
     for name, run in sorted(ctx.runs.items()):
         taken = run.summary.get("control_steps_ms") or []
         if taken and taken != [TEMPLATE_STEP_MS]:
@@ -30,6 +33,10 @@ def controller_notes(ctx: TaskContext) -> list[Diagnostic]:
                    if n.startswith("ignored NaN")]
         if ignored:
             nans[name] = ignored
+        beyond = [n.split(": ", 1)[-1] for n in run.summary.get("controller_notes") or []
+                  if n.startswith("clamped position: ")]
+        if beyond:
+            clamped[name] = beyond
     if steps:
         name, taken = next(iter(steps.items()))
         shown = " and ".join(f"{ms} ms" for ms in taken[:4])
@@ -50,4 +57,14 @@ def controller_notes(ctx: TaskContext) -> list[Diagnostic]:
             f"target, as the grader did; a NaN usually comes from a division by zero or "
             f"from a sensor read before its first sample.",
             severity="warning", measured={"ignored": nans}))
+    if clamped:
+        name, beyond = next(iter(clamped.items()))
+        shown = "; ".join(beyond[:3]) + ("; ..." if len(beyond) > 3 else "")
+        notes.append(Diagnostic(
+            "clamped_position",
+            f"In {name} your controller asked for positions beyond the joints' limits "
+            f"({shown}). Webots clamps such a target to the limit and warns \"too big "
+            f"requested position\" on every step that sends it, as the grader did; the "
+            f"joint stopped at its limit, not where the controller asked.",
+            severity="info", measured={"clamped": clamped}))
     return notes

@@ -276,3 +276,70 @@ def test_an_eye_in_open_space_reads_exactly_its_max():
     readings = sim.reset()
     assert (readings.ds_left, readings.ds_right) == (0.7, 0.7)
     sim.close()
+
+
+# -- limits, keyboard, sampling: WbMotor.cpp, keyboard.c, WbSensor.cpp ------------------------
+
+def test_a_target_beyond_the_limits_is_clamped_with_webots_warning_bounded_and_noted():
+    """WbMotor.cpp ``setTargetPosition``: a finite target beyond [minPosition,
+    maxPosition] (when they differ) is clamped and warned ``too big requested position:
+    %1 > %2`` (``too low ... <``) each time a step sends it (motor.c sends the step's last
+    target; an infinite target is velocity control, never clamped). The grader shows the
+    first 10 of a run in the output and notes each motor's first for the report."""
+    episode = run_fake(API / "limits_keyboard_sampling.py", 0.5)
+    assert episode.status == "ok", episode.message
+    log = episode.log
+    assert "WARNING: motor_2: too low requested position: -3 < -1.13446" in log
+    assert log.count("WARNING: motor_1: too big requested position: 1.5 > 1.13446") == 9
+    assert "the next ones are not shown" in log
+    assert "motor_3" not in log and "motor_leg_1" not in log
+    assert dict(shown(log))["target"] == 1.5  # motor.c keeps what was asked
+    notes = [n for n in episode.controller_notes if n.startswith("clamped position: ")]
+    assert notes == [
+        "clamped position: motor_1.setPosition(1.5) at limits_keyboard_sampling.py line 25: "
+        "too big requested position: 1.5 > 1.13446",
+        "clamped position: motor_2.setPosition(-3) at limits_keyboard_sampling.py line 29: "
+        "too low requested position: -3 < -1.13446"]
+
+
+def test_the_keyboard_read_while_disabled_prints_webots_error_on_every_call():
+    """keyboard.c ``wb_keyboard_get_key``: ``if (keyboard.sampling_period <= 0)`` the
+    error, on every call (``getKeyCode`` is the same call in keyboard.py)."""
+    episode = run_fake(API / "limits_keyboard_sampling.py", 0.5)
+    error = ("Error: wb_keyboard_get_key() called for a disabled device! Please use: "
+             "wb_keyboard_enable().")
+    assert episode.log.count(error) == 3  # two before enable, one after disable
+
+
+def test_a_sampling_period_is_counted_in_basic_steps_from_enable():
+    """WbSensor.cpp: ``setRefreshRate`` starts the clock at the time of ``enable``;
+    ``needToRefresh`` at each basic step once ``elapsedTime() >= mRefreshRate``, then
+    ``updateTimer`` restarts it at that step. So 10 ms refreshes at 12, 24, 36 ... (the
+    next multiple of 4) and 40 ms at 40, 80, 120 whatever the controller's step; a step
+    delivers a new value when a refresh fell within it (8 ms steps here)."""
+    episode = run_fake(API / "limits_keyboard_sampling.py", 0.5)
+    seen = dict(shown(episode.log))
+    assert seen["periods"] == [10, 40]  # getSamplingPeriod: as it was asked
+    assert seen["fresh_eye"] == [16, 24, 40, 48, 64, 72, 88, 96]
+    assert seen["fresh_gps"] == [40, 80]
+
+
+def test_a_clamped_target_is_one_note_in_the_report_and_no_penalty():
+    """The API's ``clamped position`` notes become one ``clamped_position`` finding per
+    task (severity info: Webots clamps and warns, the grade is what the joint did)."""
+    from grader.config import load_config
+    from grader.tasks.context import ScenarioRun, TaskContext
+    from grader.tasks.controller_notes import controller_notes
+
+    config = load_config(None)
+    scenario = next(iter(config.scenarios.values()))
+    told = ["clamped position: motor_1.setPosition(1.5) at s.py line 9: too big requested "
+            "position: 1.5 > 1.13446", "ignored NaN: motor_2.setPosition(nan) at s.py line 3"]
+    run = ScenarioRun(scenario=scenario, status="ok", message="", recording=None,
+                      summary={"control_steps_ms": [32], "controller_notes": told})
+    task = next(iter(config.assignment.tasks.values()))
+    notes = controller_notes(TaskContext(config.assignment, task, {scenario.name: run}))
+    assert [(n.code, n.severity) for n in notes] == [("ignored_nan", "warning"),
+                                                    ("clamped_position", "info")]
+    assert "motor_1.setPosition(1.5) at s.py line 9" in notes[1].message
+    assert "too big requested position" in notes[1].message

@@ -9,14 +9,16 @@ Webots' own API does (``lib/controller/python/controller/*.py`` over the C libra
 - Time: ``getBasicTimeStep()`` is 4.0 (``basicTimeStep 4``); ``step(ms)`` lasts the first
   multiple of 4 ms at or after ``ms`` (see ``_grader_protocol``), ``step()`` one basic
   step, ``step(0)`` no time at all; -1 once the run is over.
-- Motors: position control (clamped to the limits by the simulator), velocity control
-  with ``setPosition(float('inf'))`` and ``setVelocity(v)``, the servo's speed capped at
-  the set velocity. NaN is ignored with Webots' error and the motor keeps its target (the
+- Motors: position control (a target beyond the limits is clamped with the simulator's
+  ``too big requested position`` warning, bounded, and told to the grader), velocity
+  control with ``setPosition(float('inf'))`` and ``setVelocity(v)``, the servo's speed
+  capped at the set velocity. NaN is ignored with Webots' error and the motor keeps its target (the
   grader lists it as a finding). Torque control and PID changes are not simulated: they
   raise :class:`NotAvailableInGrader`.
 - ``getDevice`` of an unknown name prints Webots' message and returns None.
-- Sensors: NaN before their first sample; a read of a disabled sensor prints Webots'
-  error on every call, as Webots does.
+- Sensors: NaN before their first sample, then refreshed every sampling period rounded
+  up to the 4 ms basic step, from the time ``enable`` was called (``WbSensor``); a read of
+  a disabled sensor (the keyboard too) prints Webots' error on every call, as Webots does.
 - Whatever the grader does not simulate (``Supervisor``, cameras, ...) raises
   :class:`NotAvailableInGrader` saying so, never an ImportError or AttributeError.
 
@@ -166,6 +168,10 @@ class Motor(Device):
         self._min = min_position
         self._max = max_position
         self._max_velocity = max_velocity
+        # WbMotor::setTargetPosition clamps only when minPosition != maxPosition
+        limited = min_position != max_position
+        self._low = min_position if limited else -math.inf
+        self._high = max_position if limited else math.inf
         self._target = 0.0
         self._velocities = velocities
         # motor.c: velocity = max_velocity when the motor is configured
@@ -174,9 +180,11 @@ class Motor(Device):
     def setPosition(self, position: float) -> None:
         """``wb_motor_set_position``: a NaN is ignored with an error (the target stays);
         an infinity is velocity control at the set velocity; a finite value beyond the
-        limits is clamped by the simulator (``WbMotor::setTargetPosition``)."""
-        # the common case first: a plain float that is not NaN
-        if type(position) is float and position == position:
+        limits is clamped by the simulator, which warns once per step that sends it
+        (``WbMotor::setTargetPosition``: see :func:`_warn_clamped`). ``getTargetPosition``
+        returns what was asked, as ``motor.c`` keeps it."""
+        # the common case first: a float within the limits (a NaN fails the comparison)
+        if type(position) is float and self._low <= position <= self._high:
             self._target = position
             return
         value = _real_number(position, f"Motor.setPosition() of {self._name!r}")
@@ -186,6 +194,8 @@ class Motor(Device):
             _note_nan(f"{self._name}.setPosition(nan) at {_student_location()}")
             return
         self._target = value
+        if not self._low <= value <= self._high and not math.isinf(value):
+            _request_beyond_limits(self)
 
     def getTargetPosition(self) -> float:
         return self._target
@@ -212,8 +222,8 @@ class Motor(Device):
                   f"in position control mode ({target:g}).", file=sys.stderr)
             return
         if abs(value) > self._max_velocity:
-            print(f"Warning: {self._name}: The requested velocity {value:g} exceeds "
-                  f"'maxVelocity' = {self._max_velocity:g}.", file=sys.stderr)
+            _simulator_warning(self._name, f"The requested velocity {value:g} exceeds "
+                               f"'maxVelocity' = {self._max_velocity:g}.")
         self._velocities[self._index] = value
 
     def getVelocity(self) -> float:
@@ -249,14 +259,6 @@ class Motor(Device):
     def getType(self) -> int:
         return Motor.ROTATIONAL
 
-    def __getattr__(self, name: str) -> object:
-        if name not in _MOTOR_NOT_SIMULATED:
-            raise AttributeError(f"'{type(self).__name__}' object has no attribute '{name}'")
-        _not_available(f"Motor.{name}() ({self._name})",
-                       "the grader's motors are Webots' default P servo at maxTorque, "
-                       "in position or velocity control only")
-
-
 #: motor.py calls the grader does not simulate (torque/force control, PID, feedback)
 _MOTOR_NOT_SIMULATED = frozenset((
     "setAcceleration", "setAvailableTorque", "setAvailableForce", "setControlPID",
@@ -266,14 +268,39 @@ _MOTOR_NOT_SIMULATED = frozenset((
 ))
 
 
+def _motor_not_simulated(name: str) -> object:
+    def call(self: Motor, *args: object, **kwargs: object) -> NoReturn:
+        _not_available(f"Motor.{name}() ({self._name})",
+                       "the grader's motors are Webots' default P servo at maxTorque, "
+                       "in position or velocity control only")
+
+    call.__name__ = name
+    return call
+
+
+# Methods, not a __getattr__: a class with __getattr__ pays for it on every attribute
+# read (CPython's slot hook), and setPosition is called ten times a step.
+for _call in _MOTOR_NOT_SIMULATED:
+    setattr(Motor, _call, _motor_not_simulated(_call))
+
+
 class _Sensor(Device):
-    """Sampling-period bookkeeping shared by the sensors (times in whole milliseconds)."""
+    """Sampling-period bookkeeping shared by the sensors (times in whole milliseconds).
+
+    As Webots' ``WbSensor``: ``enable(period)`` starts the clock at the time it is called;
+    the simulator refreshes the sensor at the first basic step (4 ms) at which ``period``
+    has elapsed since the last refresh, so a period that is not a multiple of 4 ms lasts
+    the next multiple (10 ms: every 12 ms); a step's end delivers the value if a refresh
+    fell within the step. (Webots samples at that basic step; the grader reads the world
+    at the step's end only, so the value is the step end's, the schedule Webots'.)
+    """
 
     _c_name = "sensor"
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
         self._period = 0
+        self._every = 0  # the period rounded up to the basic time step
         self._next_ms = 0
 
     def enable(self, samplingPeriod: int) -> None:
@@ -289,7 +316,8 @@ class _Sensor(Device):
             )
             return
         self._period = samplingPeriod
-        self._next_ms = _clock_ms[0] + samplingPeriod
+        self._every = -(-samplingPeriod // _BASIC_MS[0]) * _BASIC_MS[0]
+        self._next_ms = _clock_ms[0] + self._every
 
     def disable(self) -> None:
         self._period = 0
@@ -298,8 +326,10 @@ class _Sensor(Device):
         return self._period
 
     def _due(self, now_ms: int) -> bool:
+        """Whether a refresh fell in the step that ended at ``now_ms`` (and book it)."""
         if self._period > 0 and now_ms >= self._next_ms:
-            self._next_ms = now_ms + self._period
+            every = self._every
+            self._next_ms += ((now_ms - self._next_ms) // every + 1) * every
             return True
         return False
 
@@ -412,21 +442,84 @@ class Keyboard:
         return self._period
 
     def getKey(self) -> int:
+        """``wb_keyboard_get_key``: no key is ever pressed; read while disabled, Webots'
+        error on every call (``keyboard.c``)."""
+        if self._period <= 0:
+            print("Error: wb_keyboard_get_key() called for a disabled device! Please use: "
+                  "wb_keyboard_enable().", file=sys.stderr)
         return -1
 
     def getKeyCode(self) -> int:
-        return -1  # keyboard.py: the same wb_keyboard_get_key()
+        return self.getKey()  # keyboard.py: the same wb_keyboard_get_key()
 
 
 # module state shared by the devices of the one Robot
 _clock_ms = [0]
+_BASIC_MS = [_proto.BASIC_TIME_STEP_MS]
 _robot_notes: list[str] = []
 _nan_notes = [0]
 _MAX_NAN_NOTES = 5
+#: motors whose target was set beyond their limits since the last step, and where (the
+#: call site, kept until the motor's first warning is noted for the grader)
+_beyond_limits: dict[Motor, str] = {}
+#: non-empty when something must be done before the next step is sent (notes, warnings):
+#: the one test the step path pays for all of them
+_before_step: list[bool] = []
+#: Webots warns on every step that sends a target beyond the limits: a controller that
+#: does so on every step would fill its log, so the first few are shown, then one line
+_MAX_LIMIT_WARNINGS = 10
+_limit_warnings = [0]
+_limit_noted: set[str] = set()
 
 
-def _send_notes(link: _grader_link.Link) -> None:
-    link.send_text(_proto.NOTE, "; ".join(_robot_notes)[:2000])
+def _simulator_warning(device: str, text: str) -> None:
+    """A warning Webots' simulator prints in its console (``WbNode::warn`` through
+    ``WbLog::warning``: ``WARNING: <node>: <text>``); here in the controller's output."""
+    print(f"WARNING: {device}: {text}", file=sys.stderr)
+
+
+def _request_beyond_limits(motor: Motor) -> None:
+    """Remember a target beyond the limits for the next step (see :func:`_warn_clamped`)."""
+    _beyond_limits[motor] = "" if motor._name in _limit_noted else _student_location()
+    _before_step.append(True)
+
+
+def _warn_clamped() -> None:
+    """``WbMotor::setTargetPosition`` for the targets this step sends: clamped, with
+    "too big requested position: %g > %g" (or "too low ... <"), once per step and motor,
+    the first :data:`_MAX_LIMIT_WARNINGS` of the run shown; the first of each motor is a
+    note for the grader. A target set back within the limits before the step is not sent
+    beyond them, so not warned about (``motor.c`` sends the last target of the step)."""
+    for motor, where in _beyond_limits.items():
+        value = motor._target
+        if motor._low <= value <= motor._high or math.isinf(value):
+            continue
+        if value > motor._high:
+            text = f"too big requested position: {value:g} > {motor._high:g}"
+        else:
+            text = f"too low requested position: {value:g} < {motor._low:g}"
+        if motor._name not in _limit_noted:
+            _limit_noted.add(motor._name)
+            _robot_notes.append(f"clamped position: {motor._name}.setPosition({value:g}) "
+                                f"at {where}: {text}")
+        _limit_warnings[0] += 1
+        if _limit_warnings[0] > _MAX_LIMIT_WARNINGS:
+            continue
+        _simulator_warning(motor._name, text)
+        if _limit_warnings[0] == _MAX_LIMIT_WARNINGS:
+            print("(salamander-grader: Webots prints this warning on every step that sends "
+                  "a target beyond the joint's limits; the next ones are not shown)",
+                  file=sys.stderr)
+    _beyond_limits.clear()
+
+
+def _before_sending_step(link: _grader_link.Link) -> None:
+    """What waits for the next step: the simulator's warnings, then the notes."""
+    _before_step.clear()
+    if _beyond_limits:
+        _warn_clamped()
+    for note in _robot_notes:  # one frame each: the grader reads them one by one
+        link.send_text(_proto.NOTE, note[:2000])
     _robot_notes.clear()
 
 
@@ -435,6 +528,7 @@ def _note_nan(what: str) -> None:
     _nan_notes[0] += 1
     if _nan_notes[0] <= _MAX_NAN_NOTES:
         _robot_notes.append(f"ignored NaN: {what}")
+        _before_step.append(True)
 
 
 #: Robot methods of Webots' robot.py that the grader has no use for or cannot simulate
@@ -487,6 +581,7 @@ class Robot:
             )
         Robot.created = self
         self._link = link
+        _BASIC_MS[0] = int(link.basic_time_step_ms)
         self._time = 0.0
         self._velocities = [0.0] * _N
         self._motors = [
@@ -570,12 +665,6 @@ class Robot:
     def getMode(self) -> int:
         return Robot.MODE_SIMULATION
 
-    def __getattr__(self, name: str) -> object:
-        why = _ROBOT_NOT_SIMULATED.get(name)
-        if why is None:
-            raise AttributeError(f"'{type(self).__name__}' object has no attribute '{name}'")
-        _not_available(f"Robot.{name}()", why)
-
     # -- time ---------------------------------------------------------------------------
     def getBasicTimeStep(self) -> float:
         return float(self._link.basic_time_step_ms)
@@ -608,8 +697,8 @@ class Robot:
             duration = self._duration(duration)
             if duration == 0:  # an immediate request in Webots: no time passes
                 return -1 if link.over else 0
-        if _robot_notes:
-            _send_notes(link)
+        if _before_step:
+            _before_sending_step(link)
         # a negative int goes as robot.c sends it: as an unsigned 32-bit number
         readings = link.step(duration & 0xFFFFFFFF, [m._target for m in self._motors],
                              self._velocities)
@@ -623,8 +712,8 @@ class Robot:
         duration = self._duration(duration)
         if duration == 0:
             return -1 if link.over else 0
-        if _robot_notes:
-            _send_notes(link)
+        if _before_step:
+            _before_sending_step(link)
         self._pending_ms = duration
         sent = link.send_step(duration & 0xFFFFFFFF, [m._target for m in self._motors],
                               self._velocities)
@@ -657,6 +746,19 @@ class Robot:
             self._gps._values = [gx, gy, gz]
             self._gps._speed_vector = [vx, vy, vz]
         return delay
+
+
+def _robot_not_simulated(name: str, why: str) -> object:
+    def call(self: Robot, *args: object, **kwargs: object) -> NoReturn:
+        _not_available(f"Robot.{name}()", why)
+
+    call.__name__ = name
+    return call
+
+
+# methods, not a __getattr__, for the same reason as Motor's (step reads many attributes)
+for _call, _why in _ROBOT_NOT_SIMULATED.items():
+    setattr(Robot, _call, _robot_not_simulated(_call, _why))
 
 
 def _unavailable_class(name: str, why: str) -> type:
