@@ -70,7 +70,7 @@ def main() -> None:
         eyes[0].getValue()
         eyes[1].getValue()
         gps.getValues()
-        for motor, target in zip(motors, targets):
+        for motor, target in zip(motors, targets, strict=True):
             motor.setPosition(target)
     elapsed = time.perf_counter() - started
     print(f"{elapsed / args.steps * 1e6:.3f} us per step ({args.steps} steps, API in "

@@ -179,3 +179,92 @@ def test_nothing_a_c_controller_starts_outlives_the_run():
         except OSError:
             pass
     assert not survivors
+
+
+def collected(log: str) -> dict[str, list[object]]:
+    out: dict[str, list[object]] = {}
+    for line in log.splitlines():
+        if line.startswith("{"):
+            ((key, value),) = json.loads(line).items()
+            out.setdefault(key, []).append(value)
+    return out
+
+
+@pytest.fixture(scope="module")
+def api_rules() -> Episode:
+    """tests/controllers/c/api_rules.c, run once for the tests below (one compile)."""
+    return run("api_rules.c", 0.6)
+
+
+def test_the_c_time_base_is_webots_4_ms(api_rules):
+    """salamander.wbt ``basicTimeStep 4``; robot.c: ``wb_robot_step(0)`` is immediate;
+    WbControlledWorld.cpp: answered at the first 4 ms boundary past the request (30 ms
+    lasts 32, 1 ms lasts 4 and returns the 31 ms the previous step outlasted it)."""
+    assert api_rules.status == "ok", api_rules.message
+    facts = collected(api_rules.log)
+    assert facts["basic"] == [4]
+    assert facts["step"] == [[0, 0, 0], [16, 0, 16], [30, 0, 32], [1, 31, 4]]
+    assert facts["step_begin_end"] == [[0, 0]]
+
+
+def test_the_c_devices_answer_webots_values(api_rules):
+    """robot.c (proto order, out-of-bounds error), nodes.h (node types), distance_sensor.h
+    (the lookup table: rows of 3, Salamander.proto's), motor.c (getters)."""
+    facts = collected(api_rules.log)
+    assert facts["order"] == ["gps", "ds_left", "ds_right", "motor_leg_1", "motor_leg_2",
+                              "motor_1", "motor_2", "motor_3", "motor_leg_3", "motor_leg_4",
+                              "motor_4", "motor_5", "motor_6"]
+    assert facts["by_index_out"] == [0]
+    assert "Error: The index of wb_robot_get_device_by_index() is out of the bounds." \
+        in api_rules.log
+    # WB_NODE_DISTANCE_SENSOR, WB_NODE_GPS, WB_NODE_ROTATIONAL_MOTOR, WB_NODE_ROBOT in nodes.h
+    assert facts["node_types"] == [[41, 43, 56, 33]]
+    assert facts["eye"] == [[2, 0, 0, 0, 0.7, 0.7, 0, 0.8, 0, 0, 0.7]]
+    assert facts["motor"] == [[-1, 100, 100, 1, 0, 0, 1, 20, 20]]
+    assert facts["robot"] == [["Salamander", ""]]
+    assert facts["custom_data"] == ["kept"]
+
+
+def test_the_c_motor_messages_are_webots(api_rules):
+    """motor.c: a NaN velocity ignored, a negative one refused in position control;
+    WbMotor.cpp ``setVelocity``: the warning above maxVelocity (the cap is the grader's)."""
+    log = api_rules.log
+    assert "Error: wb_motor_set_velocity() called with an invalid 'velocity' argument.(NaN)" \
+        in log
+    assert ("Error: wb_motor_set_velocity() called with negative 'velocity' argument in "
+            "position control mode (0.3).") in log
+    assert "WARNING: motor_3: The requested velocity 25 exceeds 'maxVelocity' = 10." in log
+    assert collected(log)["velocity"] == [25]
+
+
+def test_a_c_target_beyond_the_limits_is_warned_bounded_and_noted(api_rules):
+    """WbMotor.cpp ``setTargetPosition``: clamped and warned on each step that sends it
+    (the step's last target, motor.c); the first 10 of a run shown, each motor's first
+    noted for the report; no limits on the legs, no clamp in velocity control."""
+    log = api_rules.log
+    assert "WARNING: motor_2: too low requested position: -3 < -1.13446" in log
+    assert log.count("WARNING: motor_1: too big requested position: 1.5 > 1.13446") == 9
+    assert "the next ones are not shown" in log
+    assert "motor_leg_1:" not in log and "motor_3: too" not in log
+    assert collected(log)["target"] == [1.5]
+    assert [n for n in api_rules.controller_notes if n.startswith("clamped position")] == [
+        "clamped position: wb_motor_set_position(motor_1, 1.5): too big requested position: "
+        "1.5 > 1.13446",
+        "clamped position: wb_motor_set_position(motor_2, -3): too low requested position: "
+        "-3 < -1.13446"]
+
+
+def test_c_sensors_follow_webots_sampling_and_disabled_errors(api_rules):
+    """WbSensor.cpp: refreshed at the first basic step at which the period has elapsed
+    since the last refresh, from ``enable`` (10 ms: every 12); keyboard.c and
+    distance_sensor.c: an error on every read of a disabled device."""
+    facts = collected(api_rules.log)
+    assert facts["periods"] == [[10, 40]]
+    assert facts["fresh_eye"] == [16, 24, 40, 48, 64, 72, 88, 96]
+    assert facts["fresh_gps"] == [40, 80]
+    assert facts["key"] == [-1]
+    log = api_rules.log
+    assert log.count("Error: wb_keyboard_get_key() called for a disabled device! Please use: "
+                     "wb_keyboard_enable().") == 3
+    assert log.count("Error: wb_distance_sensor_get_value() called for a disabled device! "
+                     "Please use: wb_distance_sensor_enable().") == 3

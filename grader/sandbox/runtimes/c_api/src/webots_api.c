@@ -4,8 +4,11 @@
  * without time passing, a step lasting the first multiple of 4 ms at or after its
  * duration (the grader rounds), an unknown device -> Webots' message and tag 0, a NaN
  * position or velocity ignored with Webots' message (and told to the grader: a finding),
- * INFINITY as velocity control, sensors NaN before their first sample and Webots' error
- * on every read of a disabled one. Our own code over the grader's pipes (grader_wire.c);
+ * INFINITY as velocity control, a finite target beyond the limits clamped by the grader
+ * with the simulator's "too big requested position" warning (bounded, and told to the
+ * grader), sensors NaN before their first sample, refreshed every sampling period rounded
+ * up to the basic step from the time of enable (WbSensor), and Webots' error on every
+ * read of a disabled one (the keyboard too). Our own code over the grader's pipes (grader_wire.c);
  * it shares no code with Webots. */
 
 #include <math.h>
@@ -36,8 +39,13 @@ static const WbDeviceTag PROTO_ORDER[N_DEVICES] = {13, 11, 12, 7, 8, 1, 2, 3, 9,
 #define MAX_NAN_NOTES 5
 #define MAX_TORQUE 100.0 /* Salamander.proto: maxTorque 100 on every motor */
 
+/* Webots prints "too big requested position" on every step that sends a target beyond
+ * the limits: the first few of a run are shown, then one line (as controller.py) */
+#define MAX_LIMIT_WARNINGS 10
+
 typedef struct {
   int period_ms; /* 0: disabled */
+  int every_ms;  /* the period rounded up to the basic time step (WbSensor) */
   long long next_ms;
 } Sampling;
 
@@ -55,6 +63,10 @@ static int keyboard_period = 0;
 static long long last_step_ms = 0;
 static int pending_ms = 0; /* a wb_robot_step_begin() awaiting its wb_robot_step_end() */
 static int nan_notes = 0;
+static int beyond_limits[GRADER_N_MOTORS]; /* set beyond the limits since the last step */
+static int any_beyond_limits = 0;
+static int limit_noted[GRADER_N_MOTORS];
+static int limit_warnings = 0;
 
 static void note_nan(const char *what, int motor) {
   if (++nan_notes > MAX_NAN_NOTES)
@@ -107,10 +119,12 @@ static int motor_index(WbDeviceTag tag, const char *function) {
   return -1;
 }
 
+/* Whether a refresh fell in the step that ended now (WbSensor: at the first basic step at
+ * which the period has elapsed since the last refresh), and book it. */
 static int refresh_due(int tag) {
   Sampling *s = &sampling[tag];
   if (s->period_ms > 0 && now_ms >= s->next_ms) {
-    s->next_ms = now_ms + s->period_ms;
+    s->next_ms += ((now_ms - s->next_ms) / s->every_ms + 1) * s->every_ms;
     return 1;
   }
   return 0;
@@ -138,12 +152,53 @@ static int arrived(int duration) {
   return delay > 0 ? (int)delay : 0;
 }
 
+static int beyond(int i, double value) {
+  return hello.min_position[i] != hello.max_position[i] && !isinf(value) &&
+         (value > hello.max_position[i] || value < hello.min_position[i]);
+}
+
+/* WbMotor::setTargetPosition for the targets this step sends: clamped (by the grader),
+ * warned once per step and motor, the first MAX_LIMIT_WARNINGS of the run shown; the first
+ * of each motor is told to the grader. A target set back within the limits before the
+ * step is not sent beyond them (motor.c sends the step's last target). */
+static void warn_clamped(void) {
+  any_beyond_limits = 0;
+  for (int i = 0; i < GRADER_N_MOTORS; i++) {
+    if (!beyond_limits[i])
+      continue;
+    beyond_limits[i] = 0;
+    double value = targets[i];
+    if (!beyond(i, value))
+      continue;
+    char text[160];
+    if (value > hello.max_position[i])
+      snprintf(text, sizeof text, "too big requested position: %g > %g", value, hello.max_position[i]);
+    else
+      snprintf(text, sizeof text, "too low requested position: %g < %g", value, hello.min_position[i]);
+    if (!limit_noted[i]) {
+      limit_noted[i] = 1;
+      char note[300];
+      int n = snprintf(note, sizeof note, "clamped position: wb_motor_set_position(%s, %g): %s",
+                       DEVICE_NAMES[i], value, text);
+      grader_wire_text(GRADER_TEXT_NOTE, note, n > 0 ? (size_t)n : 0);
+    }
+    if (++limit_warnings > MAX_LIMIT_WARNINGS)
+      continue;
+    fprintf(stderr, "WARNING: %s: %s\n", DEVICE_NAMES[i], text); /* WbNode::warn, WbLog */
+    if (limit_warnings == MAX_LIMIT_WARNINGS)
+      fprintf(stderr, "(salamander-grader: Webots prints this warning on every step that sends a "
+                      "target beyond the joint's limits; the next ones are not shown)\n");
+  }
+}
+
 int wb_robot_step_begin(int duration) {
   if (!check_init("wb_robot_step_begin"))
     return -1;
   if (duration == 0) /* an immediate request in Webots: no time passes */
     return grader_wire_over() ? -1 : 0;
   fflush(stdout);
+  if (any_beyond_limits)
+    warn_clamped();
   /* a negative duration goes as Webots' library sends it: an unsigned 32-bit number */
   if (grader_wire_send_step(targets, velocities, (unsigned int)duration) != 0)
     return -1;
@@ -189,8 +244,14 @@ const char *wb_robot_get_model() {
   return "";
 }
 
+static char custom_data[4096];
+
 const char *wb_robot_get_custom_data() {
-  return "";
+  return custom_data;
+}
+
+void wb_robot_set_custom_data(const char *data) {
+  snprintf(custom_data, sizeof custom_data, "%s", data ? data : "");
 }
 
 WbRobotMode wb_robot_get_mode() {
@@ -274,6 +335,10 @@ void wb_motor_set_position(WbDeviceTag tag, double position) {
     return;
   }
   targets[i] = position; /* INFINITY: velocity control; beyond the limits: clamped */
+  if (beyond(i, position)) {
+    beyond_limits[i] = 1;
+    any_beyond_limits = 1;
+  }
 }
 
 void wb_motor_set_velocity(WbDeviceTag tag, double velocity) {
@@ -291,7 +356,7 @@ void wb_motor_set_velocity(WbDeviceTag tag, double velocity) {
     return;
   }
   if (fabs(velocity) > hello.max_velocity[i]) /* the simulator caps it (WbMotor::setVelocity) */
-    fprintf(stderr, "Warning: %s: The requested velocity %g exceeds 'maxVelocity' = %g.\n",
+    fprintf(stderr, "WARNING: %s: The requested velocity %g exceeds 'maxVelocity' = %g.\n",
             DEVICE_NAMES[i], velocity, hello.max_velocity[i]);
   velocities[i] = velocity;
 }
@@ -365,8 +430,10 @@ static void enable(WbDeviceTag tag, int period, const char *function) {
     fprintf(stderr, "Error: %s() called with negative sampling period.\n", function);
     return;
   }
+  int basic = hello.basic_time_step_ms >= 1.0 ? (int)hello.basic_time_step_ms : 4;
   sampling[tag].period_ms = period;
-  sampling[tag].next_ms = now_ms + period;
+  sampling[tag].every_ms = (period + basic - 1) / basic * basic;
+  sampling[tag].next_ms = now_ms + sampling[tag].every_ms;
 }
 
 void wb_distance_sensor_enable(WbDeviceTag tag, int sampling_period) {
@@ -403,6 +470,18 @@ double wb_distance_sensor_get_min_value(WbDeviceTag tag) {
 
 double wb_distance_sensor_get_aperture(WbDeviceTag tag) {
   return sensor_tag(tag, TAG_DS_LEFT, TAG_DS_RIGHT, "wb_distance_sensor_get_aperture") ? 0.8 : NAN;
+}
+
+/* Salamander.proto: each eye's lookupTable [0 0 0, 0.7 0.7 0]: 2 rows of 3 */
+static const double EYE_LOOKUP_TABLE[6] = {0.0, 0.0, 0.0, 0.7, 0.7, 0.0};
+
+int wb_distance_sensor_get_lookup_table_size(WbDeviceTag tag) {
+  return sensor_tag(tag, TAG_DS_LEFT, TAG_DS_RIGHT, "wb_distance_sensor_get_lookup_table_size") ? 2 : 0;
+}
+
+const double *wb_distance_sensor_get_lookup_table(WbDeviceTag tag) {
+  return sensor_tag(tag, TAG_DS_LEFT, TAG_DS_RIGHT, "wb_distance_sensor_get_lookup_table") ? EYE_LOOKUP_TABLE
+                                                                                           : NULL;
 }
 
 WbDistanceSensorType wb_distance_sensor_get_type(WbDeviceTag tag) {
@@ -457,7 +536,7 @@ WbGpsCoordinateSystem wb_gps_get_coordinate_system(WbDeviceTag tag) {
 
 /* -- keyboard: nobody types during grading ---------------------------------------------- */
 void wb_keyboard_enable(int sampling_period) {
-  keyboard_period = sampling_period < 0 ? 0 : sampling_period;
+  keyboard_period = sampling_period; /* keyboard.c stores it as given */
 }
 
 void wb_keyboard_disable() {
@@ -469,6 +548,9 @@ int wb_keyboard_get_sampling_period() {
 }
 
 int wb_keyboard_get_key() {
+  if (keyboard_period <= 0) /* keyboard.c, on every call */
+    fprintf(stderr, "Error: wb_keyboard_get_key() called for a disabled device! Please use: "
+                    "wb_keyboard_enable().\n");
   return -1;
 }
 
