@@ -268,3 +268,24 @@ def test_c_sensors_follow_webots_sampling_and_disabled_errors(api_rules):
                      "wb_keyboard_enable().") == 3
     assert log.count("Error: wb_distance_sensor_get_value() called for a disabled device! "
                      "Please use: wb_distance_sensor_enable().") == 3
+
+
+@pytest.mark.parametrize(("include", "call", "said"), [
+    ("motor.h", "wb_motor_set_torque(wb_robot_get_device(\"motor_1\"), 1.0)",
+     "wb_motor_set_torque is not available in the grader"),
+    ("camera.h", "wb_camera_enable(wb_robot_get_device(\"camera\"), 32)",
+     "wb_camera_enable is not available in the grader"),
+    ("supervisor.h", "wb_supervisor_simulation_reset()",
+     "webots/supervisor.h: no such header; the grader provides the salamander's devices only"),
+])
+def test_what_the_grader_cannot_simulate_says_so_in_c(tmp_path, include, call, said):
+    """Torque control, cameras and the Supervisor (motor.h, camera.h, supervisor.h in
+    Webots' include/controller/c/webots): the build names the call, not a bare linker
+    error."""
+    path = tmp_path / "controller.c"
+    path.write_text(f"#include <webots/robot.h>\n#include <webots/{include}>\n"
+                    f"int main() {{\n  wb_robot_init();\n  {call};\n  return 0;\n}}\n")
+    episode = run_in_simulation(path, lambda: FakeSimulation(0.2), world="fake",
+                                duration_s=0.2, limits=FAST)
+    assert episode.status == "error"
+    assert said in episode.message, episode.message

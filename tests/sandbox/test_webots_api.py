@@ -96,6 +96,45 @@ def test_the_reference_at_16_ms_gets_full_marks_with_a_note(tmp_path):
     assert [d.code for d in task.diagnostics] == ["control_step"]
 
 
+LOOP = "while robot.step(CONTROL_STEP) != -1:\n"
+MIXED_LOOP = ("k = 0\nwhile robot.step(32 if k % 2 == 0 else 64) != -1:\n"
+              "    step_ms = 32 if k % 2 == 0 else 64\n    k += 1\n")
+PHASE = "phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP / 1000.0"
+
+
+@pytest.mark.parametrize(("name", "edit", "full", "hz"), [
+    # 32 and 64 ms in turn, the phase advanced by the step just taken: right in Webots
+    ("mixed_right", lambda s: s.replace(LOOP, MIXED_LOOP).replace(
+        PHASE, PHASE.replace("CONTROL_STEP", "step_ms")), True, 1.4),
+    # the same steps with the phase term written for 32 ms: 2 x 32 ms of phase per 96 ms
+    ("mixed_phase_32", lambda s: s.replace(LOOP, MIXED_LOOP), False, 1.4 * 64 / 96),
+    # 16 ms steps with the phase term written for 32 ms: twice FREQUENCY
+    ("at_16_phase_32", lambda s: s.replace("\nCONTROL_STEP = 32", "\nCONTROL_STEP = 16")
+     .replace(PHASE, PHASE.replace("CONTROL_STEP", "32")), False, 2.8),
+])
+def test_the_grade_follows_the_steps_the_controller_took(tmp_path, name, edit, full, hz):
+    """WbControlledWorld.cpp answers each ``robot.step(d)`` d ms later (d a multiple of
+    4): time is what the controller stepped. The recording's time stamps are those steps,
+    so the wave is judged at the frequency it really had: full marks when the phase
+    follows the steps taken, ``wrong_frequency`` at the frequency it beat when it does
+    not; either way a ``control_step`` note names the steps."""
+    from grader.grading import grade
+
+    root = Path(__file__).resolve().parents[2]
+    source = (root / "reference" / "salamander_reference.py").read_text()
+    assert LOOP in source and PHASE in source
+    path = tmp_path / f"{name}.py"
+    path.write_text(edit(source))
+    (task,) = grade(path, task_ids=["swim_body_wave"], jobs=1).tasks
+    codes = [d.code for d in task.diagnostics]
+    assert "control_step" in codes
+    assert task.metrics["frequency_hz"] == pytest.approx(hz, rel=0.02)
+    if full:
+        assert task.score == task.max_score, [d.message for d in task.diagnostics]
+    else:
+        assert "wrong_frequency" in codes and task.score < 0.5 * task.max_score
+
+
 def test_a_16_ms_controller_is_noted_and_graded_on_its_time_stamps():
     """The template's 32 ms stays the default; a 16 ms step is a note, not a penalty."""
     from grader.config import load_config
