@@ -65,11 +65,14 @@ def test_the_c_api_answers_as_webots_does():
 
 
 def test_a_nan_target_is_ignored_with_webots_message():
+    """motor.c ``wb_motor_set_position``: ``if (isnan(position))`` the error and return
+    (the previous target stays); the grader notes it (``ignored_nan``)."""
     episode = run("nan_position.c")
     assert episode.status == "ok", episode.message
     assert "wb_motor_set_position() called with an invalid 'position' argument (NaN)" \
         in episode.log
     assert np.all(episode.recording.commanded[1:, 1] == 0.5)  # the previous target stays
+    assert episode.controller_notes[0] == "ignored NaN: wb_motor_set_position(motor_2, NAN)"
 
 
 def test_a_segmentation_fault_names_sigsegv_and_the_line():
@@ -192,8 +195,18 @@ def collected(log: str) -> dict[str, list[object]]:
 
 @pytest.fixture(scope="module")
 def api_rules() -> Episode:
-    """tests/controllers/c/api_rules.c, run once for the tests below (one compile)."""
-    return run("api_rules.c", 0.6)
+    """tests/controllers/c/api_rules.c, run once for the tests below (one compile); the
+    fake world it ran in is kept as ``episode.sim`` (what each step was sent)."""
+    made: list[FakeSimulation] = []
+
+    def make() -> FakeSimulation:
+        made.append(FakeSimulation(0.6))
+        return made[0]
+
+    episode = run_in_simulation(C / "api_rules.c", make, world="fake", duration_s=0.6,
+                                limits=FAST)
+    episode.sim = made[0]  # type: ignore[attr-defined]
+    return episode
 
 
 def test_the_c_time_base_is_webots_4_ms(api_rules):
@@ -235,6 +248,10 @@ def test_the_c_motor_messages_are_webots(api_rules):
             "position control mode (0.3).") in log
     assert "WARNING: motor_3: The requested velocity 25 exceeds 'maxVelocity' = 10." in log
     assert collected(log)["velocity"] == [25]
+    # sent as set (the grader's world caps it at maxVelocity, as the Python tests measure);
+    # the others at their maxVelocity, as motor.c configures them
+    last_velocities = api_rules.sim.steps[-1][1]
+    assert last_velocities == (10.0, 10.0, 25.0, 10.0, 10.0, 10.0, 20.0, 20.0, 20.0, 20.0)
 
 
 def test_a_c_target_beyond_the_limits_is_warned_bounded_and_noted(api_rules):
@@ -247,6 +264,8 @@ def test_a_c_target_beyond_the_limits_is_warned_bounded_and_noted(api_rules):
     assert "the next ones are not shown" in log
     assert "motor_leg_1:" not in log and "motor_3: too" not in log
     assert collected(log)["target"] == [1.5]
+    commanded = api_rules.recording.commanded  # sent as asked: the world clamps it
+    assert commanded[-1, 0] == 1.5 and np.isinf(commanded[-1, 1])  # motor_2: velocity control
     assert [n for n in api_rules.controller_notes if n.startswith("clamped position")] == [
         "clamped position: wb_motor_set_position(motor_1, 1.5): too big requested position: "
         "1.5 > 1.13446",

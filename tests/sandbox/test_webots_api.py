@@ -262,6 +262,7 @@ def test_devices_and_their_values_are_webots():
     assert seen["keys"] == [-1, -1]  # keyboard.py: getKeyCode is wb_keyboard_get_key too
     # gps.c: NaN until the first sample; then the head's velocity (fake world: (1, 2, 0))
     assert all(math.isnan(v) for v in seen["gps_speed_before"])
+    # robot.py stepBegin/stepEnd over robot.c wb_robot_step_begin/_end: one 32 ms step
     assert seen["step_begin"] == 0 and seen["step_end"] == 0
     assert seen["time_after_begin_end"] == pytest.approx(0.032)
     assert seen["gps_speed"][0] == pytest.approx(math.sqrt(5.0))
@@ -269,6 +270,9 @@ def test_devices_and_their_values_are_webots():
 
 
 def test_what_the_grader_cannot_simulate_says_so():
+    """Webots has them (motor.py ``setTorque``/``setControlPID``, robot.py ``getMouse``/
+    ``batterySensorEnable``, supervisor.py, camera.py); the grader does not simulate them,
+    and says so with NotAvailableInGrader, never an AttributeError or ImportError."""
     episode = run_fake(API / "devices.py", 0.5)
     seen = dict(shown(episode.log))
     assert seen["unavailable"] == ["Motor.setTorque() (motor_leg_2) is not available in "
@@ -303,8 +307,9 @@ def test_an_unknown_device_is_none_and_the_report_lists_the_devices():
 # -- exact values: WbLookUpTable (the eyes' table clamps) --------------------------------------
 
 def test_an_eye_in_open_space_reads_exactly_its_max():
-    """Salamander.proto's lookupTable [0 0 0, 0.7 0.7 0]; Webots' lookup clamps to its
-    last row, so nothing in sight reads 0.7 exactly, never 0.7000000000000001."""
+    """Salamander.proto's lookupTable [0 0 0, 0.7 0.7 0]; WbLookupTable.cpp ``lookup``
+    returns the last row's output for ``value >= mInputs[last]`` (the first's below the
+    first), so nothing in sight reads 0.7 exactly, never 0.7000000000000001."""
     from grader.world.sensors import through_lookup_table
     from grader.world.simulation import Simulation
 

@@ -45,7 +45,11 @@ grader -> child
                  ``getSpeed`` is its length
         Every sensor is read at every step; sampling periods, ``enable``/``disable``,
         NaN before the first sample and derived values (GPS speed) are the child's
-        business, as Webots' libController keeps them.
+        business, as Webots' libController keeps them. The child follows Webots'
+        ``WbSensor`` schedule (a refresh at the first basic step at which the period has
+        elapsed since the last one, from ``enable``); the value is the step end's, where
+        Webots samples at the basic step of the refresh (the same when the period is a
+        multiple of the control step, as the handout's ``enable(CONTROL_STEP)``).
     ``OVER`` (80 bytes, ``TO_CHILD`` layout, tag 2, the last time, zeros): the run has
         ended; ``wb_robot_step`` returns -1 from now on, without advancing.
 
@@ -74,9 +78,13 @@ child -> grader
         add words to the grader's message; the grader decides the run's status from what
         it observes, never from what the child claims. ``NOTE`` texts the grader reads:
         ``ignored NaN: <motor>.setPosition(nan) at <file> line <n>`` (one per ignored NaN
-        command, the first 5; a finding in the report) and ``Device "<name>" was not
+        command, the first 5; a finding in the report), ``clamped position: <call> at
+        <file> line <n>: too big requested position: <asked> > <limit>`` (or ``too low``;
+        the first step that sent each motor beyond its limits: a note in the report; the
+        C child names the call without the line) and ``Device "<name>" was not
         found on robot "Salamander" (at <file> line <n>; its devices: motor_1, ...)``
         (added to the message if a ``'NoneType' object has no attribute`` error follows).
+        One note per frame.
 """
 
 from __future__ import annotations
