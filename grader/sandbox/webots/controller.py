@@ -481,7 +481,8 @@ def _simulator_warning(device: str, text: str) -> None:
 def _request_beyond_limits(motor: Motor) -> None:
     """Remember a target beyond the limits for the next step (see :func:`_warn_clamped`)."""
     _beyond_limits[motor] = "" if motor._name in _limit_noted else _student_location()
-    _before_step.append(True)
+    if not _before_step:  # (a flag: a loop of calls within one step must not grow it)
+        _before_step.append(True)
 
 
 def _warn_clamped() -> None:
