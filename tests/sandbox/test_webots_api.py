@@ -56,7 +56,8 @@ def test_time_base_is_webots_4_ms():
 
 
 def test_each_row_is_stamped_with_the_step_the_controller_took():
-    """A controller mixing 32 and 64 ms gets one row per step, at the time it took it."""
+    """A controller mixing 32 and 64 ms gets one row per step, at the time it took it
+    (WbControlledWorld.cpp answers each request ``deltaTimeRequested`` ms later)."""
     episode = run_fake(API / "mixed_steps.py", 1.0)
     assert episode.status == "ok", episode.message
     rec = episode.recording
