@@ -388,3 +388,24 @@ def test_a_clamped_target_is_one_note_in_the_report_and_no_penalty():
                                                     ("clamped_position", "info")]
     assert "motor_1.setPosition(1.5) at s.py line 9" in notes[1].message
     assert "too big requested position" in notes[1].message
+
+
+def test_a_target_beyond_the_limits_reaches_the_report_as_one_note(tmp_path):
+    """The reference without its clamp and with its swimming amplitude at 1.3 rad asks the
+    body joints for more than 1.13446: Webots clamps and warns (WbMotor.cpp); the report
+    carries one ``clamped_position`` note (the warnings themselves: the tests above)."""
+    from grader.grading import grade
+
+    root = Path(__file__).resolve().parents[2]
+    source = (root / "reference" / "salamander_reference.py").read_text()
+    clamp = "            angle = min(max(angle, low), high)\n"
+    assert clamp in source and "\nSWIM_AMPL = 1.0" in source
+    path = tmp_path / "unclamped.py"
+    path.write_text(source.replace(clamp, "            pass\n")
+                    .replace("\nSWIM_AMPL = 1.0", "\nSWIM_AMPL = 1.3"))
+    report = grade(path, task_ids=["swim_body_wave"], jobs=1)
+    (task,) = report.tasks
+    notes = [d for d in task.diagnostics if d.code == "clamped_position"]
+    assert len(notes) == 1 and notes[0].severity == "info"
+    assert "unclamped.py line" in notes[0].message
+    assert "too big requested position" in notes[0].message
