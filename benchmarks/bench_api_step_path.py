@@ -35,7 +35,7 @@ class InstantLink:
         self.max_velocities = (10.0,) * 6 + (20.0,) * 4
         self._ms = 0
 
-    def step(self, duration_ms, targets, velocities):
+    def step(self, duration_ms, targets, velocities, offsets=(0, 0, 0)):
         self._ms += -(-duration_ms // 4) * 4
         t = self._ms / 1000.0
         return (t, 0.7, 0.7, t, 0.0, -0.1, 1.0, 0.0, 0.0)

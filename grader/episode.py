@@ -43,7 +43,8 @@ class SimulationLike(Protocol):
     def reset(self) -> Any: ...
 
     def step(self, targets: np.ndarray, physics_steps: int = ...,
-             velocities: Sequence[float] | None = None) -> Any: ...
+             velocities: Sequence[float] | None = None,
+             sample_offsets: Sequence[int] = ...) -> Any: ...
 
     def close(self) -> None: ...
 
@@ -156,7 +157,8 @@ def run_in_simulation(
                     break
                 targets[:] = reply.targets
                 # one row per step the controller took, however long (any multiple of 4 ms)
-                readings = sim.step(targets, reply.physics_steps, reply.velocities)
+                readings = sim.step(targets, reply.physics_steps, reply.velocities,
+                                    reply.sample_offsets)
                 controller.send_readings(readings.time, readings.ds_left,
                                          readings.ds_right, readings.gps,
                                          readings.gps_velocity)

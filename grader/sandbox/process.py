@@ -83,6 +83,9 @@ class Command:
     targets: tuple[float, ...]
     velocities: tuple[float, ...]
     duration_ms: int
+    #: basic steps before the end at which ds_left, ds_right and the GPS are sampled
+    #: (their last refresh in this step, as Webots' WbSensor has it; 0: at the end)
+    sample_offsets: tuple[int, ...] = proto.NO_SAMPLE_OFFSETS
 
     @property
     def physics_steps(self) -> int:
@@ -418,7 +421,7 @@ class ControllerProcess:
                     return self._violation("a step sent before the simulator's readings of the "
                                            "previous one were read")
                 duration_ms = payload[0]
-                commands = payload[1:]
+                commands = payload[1 : 1 + 2 * _N]
                 total = sum(commands)
                 if total != total:  # a NaN, or inf - inf: look closer (rare)
                     bad = invalid_target(commands)
@@ -430,7 +433,10 @@ class ControllerProcess:
                 if duration_ms < 1:
                     return self._violation("a step of 0 ms (robot.step(0) is answered "
                                            "by the controller library itself)")
-                return Command(targets, velocities, duration_ms)
+                command = Command(targets, velocities, duration_ms, payload[1 + 2 * _N :])
+                if max(command.sample_offsets) >= command.physics_steps:
+                    return self._violation("a sensor sample before the step began")
+                return command
             if tag == -1:
                 self.controller_wall_s += time.perf_counter() - started
                 return self._violation(str(payload))

@@ -171,7 +171,8 @@ class Simulation:
 
     # -- stepping -----------------------------------------------------------------------
     def step(self, targets: np.ndarray, physics_steps: int = SUBSTEPS,
-             velocities: Sequence[float] | None = None) -> SensorReadings:
+             velocities: Sequence[float] | None = None,
+             sample_offsets: Sequence[int] = (0, 0, 0)) -> SensorReadings:
         """Apply ``targets`` for one control step of ``physics_steps`` 4 ms steps.
 
         ``targets``: 10 floats, target_angle order, never NaN; +-inf is velocity control
@@ -179,6 +180,9 @@ class Simulation:
         ``setVelocity`` (rad/s; None: each motor's maximum), capped at the motor's
         maximum as Webots caps them. A step longer than what is left of the run is not
         taken: the run is over (``done``) and the last readings come back.
+        ``sample_offsets``: for ds_left, ds_right and the GPS, how many physics steps
+        before the end their values are read (Webots' ``WbSensor`` samples at the basic
+        step of a refresh; 0: at the end). The recording keeps the end of the step.
         """
         if self.done:
             raise RuntimeError("the run is over")
@@ -202,15 +206,15 @@ class Simulation:
         robot.drive(applied, velocities)
         robot.tune_solver()
         servo = robot.needs_servo_steps  # a body joint in velocity control
-        c, water = self.client, self.water
         state = self._state  # as the last step (or reset) left it: driving moves nothing
-        for _ in range(n):
-            if servo:
-                robot.servo_step()
-            if water is not None:
-                water.apply(state)
-                state = None
-            pb.stepSimulation(c)
+        samples: dict[int, SensorReadings] = {}
+        done = 0
+        if any(sample_offsets):  # a sensor sampled inside the step (rare): stop there too
+            for at in sorted({n - k for k in sample_offsets if k}):
+                self._advance(at - done, servo, state)
+                state, done = None, at
+                samples[at] = self._sample_at(self._physics_k + at)
+        self._advance(n - done, servo, state)
         self._physics_k += n
         self.time = self._physics_k * PHYSICS_STEP_MS / 1000.0
         if self.gui:  # a window is for watching: no faster than real time
@@ -221,8 +225,31 @@ class Simulation:
         readings = self._read_sensors(head, quat)
         self._record(commanded, applied, readings, head, quat)
         self._k += 1
+        if samples:
+            left, right, gps = (samples.get(n - k, readings) for k in sample_offsets)
+            readings = SensorReadings(readings.time, left.ds_left, right.ds_right, gps.gps,
+                                      gps.gps_velocity)
         self._last_readings = readings
         return readings
+
+    def _advance(self, k: int, servo: bool, state: BodyState | None) -> None:
+        """``k`` physics steps: the servo's and the water's forces, then the step."""
+        robot, water, c = self.robot, self.water, self.client
+        for _ in range(k):
+            if servo:
+                robot.servo_step()
+            if water is not None:
+                water.apply(state)
+                state = None
+            pb.stepSimulation(c)
+
+    def _sample_at(self, physics_k: int) -> SensorReadings:
+        """The sensors as they read after physics step ``physics_k`` (within a step)."""
+        end_time, self.time = self.time, physics_k * PHYSICS_STEP_MS / 1000.0
+        try:
+            return self._read_sensors()
+        finally:
+            self.time = end_time
 
     def _head_frame(self) -> tuple[np.ndarray, np.ndarray]:
         """The head's pose, from the robot's state read now (kept for the recording and

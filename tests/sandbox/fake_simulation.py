@@ -61,7 +61,8 @@ class FakeSimulation:
         return readings_at(0.0)
 
     def step(self, targets: np.ndarray, physics_steps: int = 8,
-             velocities: tuple[float, ...] | None = None) -> Readings:
+             velocities: tuple[float, ...] | None = None,
+             sample_offsets: tuple[int, ...] = (0, 0, 0)) -> Readings:
         assert not self.done
         assert targets.shape == (N_MOTORS,)
         assert 1 <= physics_steps <= self.physics_steps_left
@@ -77,6 +78,10 @@ class FakeSimulation:
         rec.eyes[k] = (r.ds_left, r.ds_right)
         rec.n = k + 1
         self._k += 1
+        if any(sample_offsets):  # each sensor as it read that many basic steps earlier
+            dt = self.physics_step_ms / 1000.0
+            left, right, gps = (readings_at(t - n * dt) for n in sample_offsets)
+            r = Readings(t, left.ds_left, right.ds_right, gps.gps, gps.gps_velocity)
         return r
 
     def close(self) -> None:

@@ -280,6 +280,7 @@ def test_c_sensors_follow_webots_sampling_and_disabled_errors(api_rules):
     facts = collected(api_rules.log)
     assert facts["periods"] == [[10, 40]]
     assert facts["fresh_eye"] == [16, 24, 40, 48, 64, 72, 88, 96]
+    assert facts["eye_sampled_at"] == [12, 24, 36, 48, 60, 72, 84, 96]  # at the refresh
     assert facts["fresh_gps"] == [40, 80]
     assert facts["key"] == [-1]
     log = api_rules.log

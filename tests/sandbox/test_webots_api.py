@@ -361,11 +361,13 @@ def test_a_sampling_period_is_counted_in_basic_steps_from_enable():
     ``needToRefresh`` at each basic step once ``elapsedTime() >= mRefreshRate``, then
     ``updateTimer`` restarts it at that step. So 10 ms refreshes at 12, 24, 36 ... (the
     next multiple of 4) and 40 ms at 40, 80, 120 whatever the controller's step; a step
-    delivers a new value when a refresh fell within it (8 ms steps here)."""
+    delivers a new value when a refresh fell within it (8 ms steps here), the value the
+    sensor had at that refresh (WbDistanceSensor.cpp ``computeValue`` at the refresh)."""
     episode = run_fake(API / "limits_keyboard_sampling.py", 0.5)
     seen = dict(shown(episode.log))
     assert seen["periods"] == [10, 40]  # getSamplingPeriod: as it was asked
     assert seen["fresh_eye"] == [16, 24, 40, 48, 64, 72, 88, 96]
+    assert seen["eye_sampled_at"] == [12, 24, 36, 48, 60, 72, 84, 96]
     assert seen["fresh_gps"] == [40, 80]
 
 
@@ -409,3 +411,36 @@ def test_a_target_beyond_the_limits_reaches_the_report_as_one_note(tmp_path):
     assert len(notes) == 1 and notes[0].severity == "info"
     assert "unclamped.py line" in notes[0].message
     assert "too big requested position" in notes[0].message
+
+
+def test_a_sensor_sampled_inside_a_step_reads_the_world_at_that_basic_step():
+    """WbSensor.cpp samples at the basic step of the refresh: the grader's world, asked
+    to read a sensor k basic steps before a step's end, reads what a step k basic steps
+    shorter would have read, and the step's end (and recording) stays what it would have
+    been without the sample (bitwise: reading does not move the world)."""
+    from grader.world.simulation import Simulation
+
+    targets = np.array([0.4, -0.3, 0.2, -0.1, 0.3, -0.2] + [0.5] * 4)
+    sims = [Simulation("walk_flat", duration_s=0.2) for _ in range(4)]
+    for sim in sims:
+        sim.reset()
+    sampled = sims[0].step(targets, 8, None, (2, 0, 5))
+    plain = sims[1].step(targets, 8)
+    six = sims[2].step(targets, 6)
+    three = sims[3].step(targets, 3)
+    assert sampled.time == plain.time == 0.032
+    assert sampled.ds_left == six.ds_left and sampled.ds_right == plain.ds_right
+    assert sampled.gps == three.gps and sampled.gps_velocity == three.gps_velocity
+    assert sampled.gps != plain.gps
+    a, b = sims[0].recording.trimmed(), sims[1].recording.trimmed()
+    assert np.array_equal(a.gps, b.gps) and np.array_equal(a.measured, b.measured)
+    for sim in sims:
+        sim.close()
+
+
+def test_a_sample_offset_outside_its_step_breaks_the_protocol():
+    """The grader checks what the child says: an offset must fall inside its step."""
+    episode = run_fake(API / "bad_sample_offset.py", 0.5)
+    assert episode.status == "invalid_command"
+    assert "a sensor sample before the step began" in episode.message
+    assert episode.recording.n == 1

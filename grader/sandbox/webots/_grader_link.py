@@ -60,22 +60,23 @@ class Link:
         self.max_positions = fields[3 + n : 3 + 2 * n]
         self.max_velocities = fields[3 + 2 * n :]
 
-    def step(self, duration_ms: int, targets: list[float],
-             velocities: list[float]) -> tuple[float, ...] | None:
+    def step(self, duration_ms: int, targets: list[float], velocities: list[float],
+             offsets: tuple[int, int, int] = proto.NO_SAMPLE_OFFSETS
+             ) -> tuple[float, ...] | None:
         """Ask for a step of ``duration_ms`` (1 .. 2**32-1) with these 10 targets and 10
-        velocities. Returns the readings at the end of the step, or None when the run is
-        over."""
-        if not self.send_step(duration_ms, targets, velocities):
+        velocities (and the sensors' sample offsets, see ``_grader_protocol``). Returns
+        the readings, or None when the run is over."""
+        if not self.send_step(duration_ms, targets, velocities, offsets):
             return None
         return self.read_readings()
 
-    def send_step(self, duration_ms: int, targets: list[float],
-                  velocities: list[float]) -> bool:
+    def send_step(self, duration_ms: int, targets: list[float], velocities: list[float],
+                  offsets: tuple[int, int, int] = proto.NO_SAMPLE_OFFSETS) -> bool:
         """The STEP frame alone (``stepBegin``); False when the run is over."""
         if self.over:
             return False
         proto.STEP_FRAME.pack_into(self._step_buf, 0, proto.STEP, duration_ms, *targets,
-                                   *velocities)
+                                   *velocities, *offsets)
         try:
             self._write_all(self._step_buf)
         except BrokenPipeError:

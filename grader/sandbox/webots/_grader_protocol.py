@@ -47,14 +47,14 @@ grader -> child
         NaN before the first sample and derived values (GPS speed) are the child's
         business, as Webots' libController keeps them. The child follows Webots'
         ``WbSensor`` schedule (a refresh at the first basic step at which the period has
-        elapsed since the last one, from ``enable``); the value is the step end's, where
-        Webots samples at the basic step of the refresh (the same when the period is a
-        multiple of the control step, as the handout's ``enable(CONTROL_STEP)``).
+        elapsed since the last one, from ``enable``) and, when a sensor's last refresh
+        in the step falls before its end, says so in the STEP frame (below): that
+        sensor's values are then the world's at that basic step, as Webots samples them.
     ``OVER`` (80 bytes, ``TO_CHILD`` layout, tag 2, the last time, zeros): the run has
         ended; ``wb_robot_step`` returns -1 from now on, without advancing.
 
 child -> grader
-    ``STEP`` (168 bytes, ``STEP_FRAME``): sent by every ``wb_robot_step(duration > 0)``
+    ``STEP`` (174 bytes, ``STEP_FRAME``): sent by every ``wb_robot_step(duration > 0)``
         0   B    tag ``STEP`` (1), then 3 pad bytes
         4   I    duration asked for, ms (1 .. 2**32-1; see the time base above)
         8   10d  target of each motor (``MOTOR_NAMES`` order), rad. A finite value is
@@ -71,6 +71,11 @@ child -> grader
                  the motor's max velocity, as Webots' ``WbMotor::setVelocity`` does (the
                  child prints Webots' warning). NaN is never sent (``motor.c`` ignores a
                  NaN velocity with an error message).
+        168 3H   sample offsets of ds_left, ds_right and the GPS: how many basic steps
+                 before the end of this step the sensor's last refresh in it falls (0: at
+                 the end, or no refresh in this step: the common case). Each must be less
+                 than the step's basic steps; the grader reads that sensor's values at
+                 that basic step.
         The control mode is therefore implied by the target (finite: position, infinite:
         velocity); torque control does not exist in the grader.
     ``NOTE``, ``ERROR``, ``EXIT``: ``TEXT_HEADER`` (8 bytes: tag B, 3 pad, byte count I),
@@ -103,9 +108,11 @@ TO_CHILD = struct.Struct("<B7x9d")
 READINGS = 1
 OVER = 2
 
-# child -> grader: tag, 3 pad bytes, duration (ms), 10 targets, 10 velocities.  Text frames
-# reuse the first 8 bytes (tag, count = byte length of the text that follows).
-STEP_FRAME = struct.Struct("<B3xI10d10d")
+# child -> grader: tag, 3 pad bytes, duration (ms), 10 targets, 10 velocities, 3 sample
+# offsets.  Text frames reuse the first 8 bytes (tag, count = byte length of the text).
+STEP_FRAME = struct.Struct("<B3xI10d10d3H")
+#: the sample offsets of a step whose refreshes (if any) fall at its end
+NO_SAMPLE_OFFSETS = (0, 0, 0)
 TEXT_HEADER = struct.Struct("<B3xI")
 STEP = 1
 NOTE = 2

@@ -291,8 +291,8 @@ class _Sensor(Device):
     the simulator refreshes the sensor at the first basic step (4 ms) at which ``period``
     has elapsed since the last refresh, so a period that is not a multiple of 4 ms lasts
     the next multiple (10 ms: every 12 ms); a step's end delivers the value if a refresh
-    fell within the step. (Webots samples at that basic step; the grader reads the world
-    at the step's end only, so the value is the step end's, the schedule Webots'.)
+    fell within the step, sampled at the basic step of the last such refresh (the STEP
+    frame tells the grader which: :meth:`_offset`).
     """
 
     _c_name = "sensor"
@@ -324,6 +324,13 @@ class _Sensor(Device):
 
     def getSamplingPeriod(self) -> int:
         return self._period
+
+    def _offset(self, end_ms: int) -> int:
+        """Basic steps before ``end_ms`` (the end of the step about to be sent) at which
+        this sensor's last refresh in that step falls; 0 at the end, or if none."""
+        if self._period > 0 and end_ms >= self._next_ms:
+            return min((end_ms - self._next_ms) % self._every // _BASIC_MS[0], 0xFFFF)
+        return 0
 
     def _due(self, now_ms: int) -> bool:
         """Whether a refresh fell in the step that ended at ``now_ms`` (and book it)."""
@@ -701,8 +708,9 @@ class Robot:
         if _before_step:
             _before_sending_step(link)
         # a negative int goes as robot.c sends it: as an unsigned 32-bit number
-        readings = link.step(duration & 0xFFFFFFFF, [m._target for m in self._motors],
-                             self._velocities)
+        asked = duration & 0xFFFFFFFF
+        readings = link.step(asked, [m._target for m in self._motors], self._velocities,
+                             self._sample_offsets(asked))
         return self._arrived(readings, duration)
 
     def stepBegin(self, duration: int | None = None) -> int:
@@ -716,9 +724,17 @@ class Robot:
         if _before_step:
             _before_sending_step(link)
         self._pending_ms = duration
-        sent = link.send_step(duration & 0xFFFFFFFF, [m._target for m in self._motors],
-                              self._velocities)
+        asked = duration & 0xFFFFFFFF
+        sent = link.send_step(asked, [m._target for m in self._motors], self._velocities,
+                              self._sample_offsets(asked))
         return 0 if sent else -1
+
+    def _sample_offsets(self, asked: int) -> tuple[int, int, int]:
+        """The sensors' sample offsets for a step of ``asked`` ms (``_grader_protocol``)."""
+        basic = _BASIC_MS[0]
+        end = _clock_ms[0] + -(-asked // basic) * basic
+        left, right = self._eyes
+        return left._offset(end), right._offset(end), self._gps._offset(end)
 
     def stepEnd(self) -> int:
         """``wb_robot_step_end``: wait for the step begun by :meth:`stepBegin`."""

@@ -19,7 +19,7 @@ keyboard.getKey()  # enabled: no error
 eye.enable(10)  # refreshed every 12 ms (the next multiple of 4), from t = 0
 gps.enable(40)  # every 40 ms: not a multiple of the 8 ms steps below
 print(json.dumps({"periods": [eye.getSamplingPeriod(), gps.getSamplingPeriod()]}))
-fresh_eye, fresh_gps = [], []
+fresh_eye, fresh_gps, eye_sampled_at = [], [], []
 last_eye = last_gps = None
 for k in range(12):
     body.setPosition(1.5)  # beyond 1.13446: clamped, warned on every step
@@ -32,11 +32,13 @@ for k in range(12):
     if eye.getValue() == eye.getValue() != last_eye:  # (NaN until the first sample)
         fresh_eye.append(now)
         last_eye = eye.getValue()
+        eye_sampled_at.append(round((0.7 - last_eye) * 100_000))  # the fake eye: 0.7 - t/100
     if gps.getValues()[0] == gps.getValues()[0] != last_gps:
         fresh_gps.append(now)
         last_gps = gps.getValues()[0]
 print(json.dumps({"fresh_eye": fresh_eye}))
 print(json.dumps({"fresh_gps": fresh_gps}))
+print(json.dumps({"eye_sampled_at": eye_sampled_at}))
 print(json.dumps({"target": body.getTargetPosition()}))
 keyboard.disable()
 keyboard.getKey()

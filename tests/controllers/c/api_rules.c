@@ -81,8 +81,11 @@ int main() {
     wb_robot_step(8);
     long long now = (long long)(wb_robot_get_time() * 1000.0 + 0.5) - start;
     double v = wb_distance_sensor_get_value(eye), g = wb_gps_get_values(gps)[0];
-    if (!isnan(v) && v != last_eye)
+    if (!isnan(v) && v != last_eye) {
       printf("{\"fresh_eye\": %lld}\n", now);
+      /* the fake eye reads 0.7 - t / 100: when it was sampled, from the start */
+      printf("{\"eye_sampled_at\": %lld}\n", llround((0.7 - v) * 100000.0) - start);
+    }
     if (!isnan(g) && g != last_gps)
       printf("{\"fresh_gps\": %lld}\n", now);
     last_eye = v;

@@ -19,7 +19,8 @@ for fd in range(3, 64):
                 writers.append(fd)
     except OSError:
         pass
-frame = proto.STEP_FRAME.pack(proto.STEP, 32, *([0.0] * proto.N_MOTORS * 2))
+frame = proto.STEP_FRAME.pack(proto.STEP, 32, *([0.0] * proto.N_MOTORS * 2),
+                              *proto.NO_SAMPLE_OFFSETS)
 while True:
     for fd in writers:
         os.write(fd, frame)

@@ -6,7 +6,8 @@
  *                             10 max velocities                                (260 bytes)
  *   TO_CHILD  <B7x9d          tag (1 readings, 2 over), time, ds_left, ds_right,
  *                             gps x y z, gps vx vy vz                           (80 bytes)
- *   STEP      <B3xI10d10d     tag 1, duration (ms), 10 targets, 10 velocities  (168 bytes)
+ *   STEP      <B3xI10d10d3H   tag 1, duration (ms), 10 targets, 10 velocities,
+ *                             3 sample offsets (basic steps before the end)   (174 bytes)
  *   TEXT      <B3xI + text    tag (2 note, 3 error, 4 exit), byte count, UTF-8 text
  *
  * Little-endian, fixed offsets, one write per frame (all below PIPE_BUF: atomic). */
@@ -22,7 +23,7 @@
 #define N GRADER_N_MOTORS
 #define HELLO_SIZE (4 + 8 + 8 + 8 * 3 * N)
 #define TO_CHILD_SIZE (8 + 9 * 8)
-#define STEP_SIZE (8 + 8 * 2 * N)
+#define STEP_SIZE (8 + 8 * 2 * N + 3 * 2)
 #define TEXT_MAX 16384
 
 static int fd_in = -1, fd_out = -1;
@@ -79,7 +80,7 @@ int grader_wire_open(GraderHello *hello) {
 }
 
 int grader_wire_send_step(const double targets[N], const double velocities[N],
-                          unsigned int duration_ms) {
+                          unsigned int duration_ms, const unsigned short offsets[3]) {
   if (over)
     return 1;
   unsigned char buf[STEP_SIZE];
@@ -88,6 +89,7 @@ int grader_wire_send_step(const double targets[N], const double velocities[N],
   memcpy(buf + 4, &duration_ms, 4);
   memcpy(buf + 8, targets, 8 * N);
   memcpy(buf + 8 + 8 * N, velocities, 8 * N);
+  memcpy(buf + 8 + 16 * N, offsets, 3 * 2);
   if (write_all(buf, sizeof buf) != 0) {
     over = 1;
     return 1;

@@ -32,9 +32,12 @@ enum { GRADER_TEXT_NOTE = 2, GRADER_TEXT_ERROR = 3, GRADER_TEXT_EXIT = 4 };
 int grader_wire_open(GraderHello *hello);
 
 /* Send the targets and velocities for the next `duration_ms` (1 .. 2^32-1; a step of 0
- * never crosses the pipe). 0: sent; 1: the run is over (or the grader has gone). */
+ * never crosses the pipe), and the basic steps before its end at which ds_left, ds_right
+ * and the GPS are sampled (0: at the end). 0: sent; 1: the run is over (or the grader
+ * has gone). */
 int grader_wire_send_step(const double targets[GRADER_N_MOTORS],
-                          const double velocities[GRADER_N_MOTORS], unsigned int duration_ms);
+                          const double velocities[GRADER_N_MOTORS], unsigned int duration_ms,
+                          const unsigned short offsets[3]);
 
 /* Wait for the readings at the end of the step sent. 0: readings in `out`; 1: over. */
 int grader_wire_read_readings(GraderReadings *out);

@@ -130,6 +130,20 @@ static int refresh_due(int tag) {
   return 0;
 }
 
+/* For the step about to be sent: how many basic steps before its end each sensor's last
+ * refresh in it falls (WbSensor samples at that basic step; 0: at the end, or none). */
+static void sample_offsets(unsigned int duration, unsigned short offsets[3]) {
+  static const int tags[3] = {TAG_DS_LEFT, TAG_DS_RIGHT, TAG_GPS};
+  long long basic = hello.basic_time_step_ms >= 1.0 ? (long long)hello.basic_time_step_ms : 4;
+  long long end = now_ms + ((long long)duration + basic - 1) / basic * basic;
+  for (int i = 0; i < 3; i++) {
+    const Sampling *s = &sampling[tags[i]];
+    offsets[i] = 0;
+    if (s->period_ms > 0 && end >= s->next_ms)
+      offsets[i] = (unsigned short)(((end - s->next_ms) % s->every_ms) / basic);
+  }
+}
+
 /* The readings at the end of a step: the clock and the sensors that are due. Returns
  * what Webots returns: by how much the previous step outlasted this duration, >= 0. */
 static int arrived(int duration) {
@@ -200,7 +214,10 @@ int wb_robot_step_begin(int duration) {
   if (any_beyond_limits)
     warn_clamped();
   /* a negative duration goes as Webots' library sends it: an unsigned 32-bit number */
-  if (grader_wire_send_step(targets, velocities, (unsigned int)duration) != 0)
+  unsigned int asked = (unsigned int)duration;
+  unsigned short offsets[3];
+  sample_offsets(asked, offsets);
+  if (grader_wire_send_step(targets, velocities, asked, offsets) != 0)
     return -1;
   pending_ms = duration;
   return 0;
