@@ -56,7 +56,8 @@ def test_time_base_is_webots_4_ms():
 
 
 def test_each_row_is_stamped_with_the_step_the_controller_took():
-    """A controller mixing 32 and 64 ms gets one row per step, at the time it took it."""
+    """A controller mixing 32 and 64 ms gets one row per step, at the time it took it
+    (WbControlledWorld.cpp answers each request ``deltaTimeRequested`` ms later)."""
     episode = run_fake(API / "mixed_steps.py", 1.0)
     assert episode.status == "ok", episode.message
     rec = episode.recording
@@ -94,6 +95,45 @@ def test_the_reference_at_16_ms_gets_full_marks_with_a_note(tmp_path):
     (task,) = report.tasks
     assert task.score == task.max_score, [d.message for d in task.diagnostics]
     assert [d.code for d in task.diagnostics] == ["control_step"]
+
+
+LOOP = "while robot.step(CONTROL_STEP) != -1:\n"
+MIXED_LOOP = ("k = 0\nwhile robot.step(32 if k % 2 == 0 else 64) != -1:\n"
+              "    step_ms = 32 if k % 2 == 0 else 64\n    k += 1\n")
+PHASE = "phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP / 1000.0"
+
+
+@pytest.mark.parametrize(("name", "edit", "full", "hz"), [
+    # 32 and 64 ms in turn, the phase advanced by the step just taken: right in Webots
+    ("mixed_right", lambda s: s.replace(LOOP, MIXED_LOOP).replace(
+        PHASE, PHASE.replace("CONTROL_STEP", "step_ms")), True, 1.4),
+    # the same steps with the phase term written for 32 ms: 2 x 32 ms of phase per 96 ms
+    ("mixed_phase_32", lambda s: s.replace(LOOP, MIXED_LOOP), False, 1.4 * 64 / 96),
+    # 16 ms steps with the phase term written for 32 ms: twice FREQUENCY
+    ("at_16_phase_32", lambda s: s.replace("\nCONTROL_STEP = 32", "\nCONTROL_STEP = 16")
+     .replace(PHASE, PHASE.replace("CONTROL_STEP", "32")), False, 2.8),
+])
+def test_the_grade_follows_the_steps_the_controller_took(tmp_path, name, edit, full, hz):
+    """WbControlledWorld.cpp answers each ``robot.step(d)`` d ms later (d a multiple of
+    4): time is what the controller stepped. The recording's time stamps are those steps,
+    so the wave is judged at the frequency it really had: full marks when the phase
+    follows the steps taken, ``wrong_frequency`` at the frequency it beat when it does
+    not; either way a ``control_step`` note names the steps."""
+    from grader.grading import grade
+
+    root = Path(__file__).resolve().parents[2]
+    source = (root / "reference" / "salamander_reference.py").read_text()
+    assert LOOP in source and PHASE in source
+    path = tmp_path / f"{name}.py"
+    path.write_text(edit(source))
+    (task,) = grade(path, task_ids=["swim_body_wave"], jobs=1).tasks
+    codes = [d.code for d in task.diagnostics]
+    assert "control_step" in codes
+    assert task.metrics["frequency_hz"] == pytest.approx(hz, rel=0.02)
+    if full:
+        assert task.score == task.max_score, [d.message for d in task.diagnostics]
+    else:
+        assert "wrong_frequency" in codes and task.score < 0.5 * task.max_score
 
 
 def test_a_16_ms_controller_is_noted_and_graded_on_its_time_stamps():
@@ -223,6 +263,7 @@ def test_devices_and_their_values_are_webots():
     assert seen["keys"] == [-1, -1]  # keyboard.py: getKeyCode is wb_keyboard_get_key too
     # gps.c: NaN until the first sample; then the head's velocity (fake world: (1, 2, 0))
     assert all(math.isnan(v) for v in seen["gps_speed_before"])
+    # robot.py stepBegin/stepEnd over robot.c wb_robot_step_begin/_end: one 32 ms step
     assert seen["step_begin"] == 0 and seen["step_end"] == 0
     assert seen["time_after_begin_end"] == pytest.approx(0.032)
     assert seen["gps_speed"][0] == pytest.approx(math.sqrt(5.0))
@@ -230,6 +271,9 @@ def test_devices_and_their_values_are_webots():
 
 
 def test_what_the_grader_cannot_simulate_says_so():
+    """Webots has them (motor.py ``setTorque``/``setControlPID``, robot.py ``getMouse``/
+    ``batterySensorEnable``, supervisor.py, camera.py); the grader does not simulate them,
+    and says so with NotAvailableInGrader, never an AttributeError or ImportError."""
     episode = run_fake(API / "devices.py", 0.5)
     seen = dict(shown(episode.log))
     assert seen["unavailable"] == ["Motor.setTorque() (motor_leg_2) is not available in "
@@ -264,8 +308,9 @@ def test_an_unknown_device_is_none_and_the_report_lists_the_devices():
 # -- exact values: WbLookUpTable (the eyes' table clamps) --------------------------------------
 
 def test_an_eye_in_open_space_reads_exactly_its_max():
-    """Salamander.proto's lookupTable [0 0 0, 0.7 0.7 0]; Webots' lookup clamps to its
-    last row, so nothing in sight reads 0.7 exactly, never 0.7000000000000001."""
+    """Salamander.proto's lookupTable [0 0 0, 0.7 0.7 0]; WbLookupTable.cpp ``lookup``
+    returns the last row's output for ``value >= mInputs[last]`` (the first's below the
+    first), so nothing in sight reads 0.7 exactly, never 0.7000000000000001."""
     from grader.world.sensors import through_lookup_table
     from grader.world.simulation import Simulation
 
@@ -276,3 +321,126 @@ def test_an_eye_in_open_space_reads_exactly_its_max():
     readings = sim.reset()
     assert (readings.ds_left, readings.ds_right) == (0.7, 0.7)
     sim.close()
+
+
+# -- limits, keyboard, sampling: WbMotor.cpp, keyboard.c, WbSensor.cpp ------------------------
+
+def test_a_target_beyond_the_limits_is_clamped_with_webots_warning_bounded_and_noted():
+    """WbMotor.cpp ``setTargetPosition``: a finite target beyond [minPosition,
+    maxPosition] (when they differ) is clamped and warned ``too big requested position:
+    %1 > %2`` (``too low ... <``) each time a step sends it (motor.c sends the step's last
+    target; an infinite target is velocity control, never clamped). The grader shows the
+    first 10 of a run in the output and notes each motor's first for the report."""
+    episode = run_fake(API / "limits_keyboard_sampling.py", 0.5)
+    assert episode.status == "ok", episode.message
+    log = episode.log
+    assert "WARNING: motor_2: too low requested position: -3 < -1.13446" in log
+    assert log.count("WARNING: motor_1: too big requested position: 1.5 > 1.13446") == 9
+    assert "the next ones are not shown" in log
+    assert "motor_3" not in log and "motor_leg_1" not in log
+    assert dict(shown(log))["target"] == 1.5  # motor.c keeps what was asked
+    notes = [n for n in episode.controller_notes if n.startswith("clamped position: ")]
+    assert notes == [
+        "clamped position: motor_1.setPosition(1.5) at limits_keyboard_sampling.py line 25: "
+        "too big requested position: 1.5 > 1.13446",
+        "clamped position: motor_2.setPosition(-3) at limits_keyboard_sampling.py line 29: "
+        "too low requested position: -3 < -1.13446"]
+
+
+def test_the_keyboard_read_while_disabled_prints_webots_error_on_every_call():
+    """keyboard.c ``wb_keyboard_get_key``: ``if (keyboard.sampling_period <= 0)`` the
+    error, on every call (``getKeyCode`` is the same call in keyboard.py)."""
+    episode = run_fake(API / "limits_keyboard_sampling.py", 0.5)
+    error = ("Error: wb_keyboard_get_key() called for a disabled device! Please use: "
+             "wb_keyboard_enable().")
+    assert episode.log.count(error) == 3  # two before enable, one after disable
+
+
+def test_a_sampling_period_is_counted_in_basic_steps_from_enable():
+    """WbSensor.cpp: ``setRefreshRate`` starts the clock at the time of ``enable``;
+    ``needToRefresh`` at each basic step once ``elapsedTime() >= mRefreshRate``, then
+    ``updateTimer`` restarts it at that step. So 10 ms refreshes at 12, 24, 36 ... (the
+    next multiple of 4) and 40 ms at 40, 80, 120 whatever the controller's step; a step
+    delivers a new value when a refresh fell within it (8 ms steps here), the value the
+    sensor had at that refresh (WbDistanceSensor.cpp ``computeValue`` at the refresh)."""
+    episode = run_fake(API / "limits_keyboard_sampling.py", 0.5)
+    seen = dict(shown(episode.log))
+    assert seen["periods"] == [10, 40]  # getSamplingPeriod: as it was asked
+    assert seen["fresh_eye"] == [16, 24, 40, 48, 64, 72, 88, 96]
+    assert seen["eye_sampled_at"] == [12, 24, 36, 48, 60, 72, 84, 96]
+    assert seen["fresh_gps"] == [40, 80]
+
+
+def test_a_clamped_target_is_one_note_in_the_report_and_no_penalty():
+    """The API's ``clamped position`` notes become one ``clamped_position`` finding per
+    task (severity info: Webots clamps and warns, the grade is what the joint did)."""
+    from grader.config import load_config
+    from grader.tasks.context import ScenarioRun, TaskContext
+    from grader.tasks.controller_notes import controller_notes
+
+    config = load_config(None)
+    scenario = next(iter(config.scenarios.values()))
+    told = ["clamped position: motor_1.setPosition(1.5) at s.py line 9: too big requested "
+            "position: 1.5 > 1.13446", "ignored NaN: motor_2.setPosition(nan) at s.py line 3"]
+    run = ScenarioRun(scenario=scenario, status="ok", message="", recording=None,
+                      summary={"control_steps_ms": [32], "controller_notes": told})
+    task = next(iter(config.assignment.tasks.values()))
+    notes = controller_notes(TaskContext(config.assignment, task, {scenario.name: run}))
+    assert [(n.code, n.severity) for n in notes] == [("ignored_nan", "warning"),
+                                                    ("clamped_position", "info")]
+    assert "motor_1.setPosition(1.5) at s.py line 9" in notes[1].message
+    assert "too big requested position" in notes[1].message
+
+
+def test_a_target_beyond_the_limits_reaches_the_report_as_one_note(tmp_path):
+    """The reference without its clamp and with its swimming amplitude at 1.3 rad asks the
+    body joints for more than 1.13446: Webots clamps and warns (WbMotor.cpp); the report
+    carries one ``clamped_position`` note (the warnings themselves: the tests above)."""
+    from grader.grading import grade
+
+    root = Path(__file__).resolve().parents[2]
+    source = (root / "reference" / "salamander_reference.py").read_text()
+    clamp = "            angle = min(max(angle, low), high)\n"
+    assert clamp in source and "\nSWIM_AMPL = 1.0" in source
+    path = tmp_path / "unclamped.py"
+    path.write_text(source.replace(clamp, "            pass\n")
+                    .replace("\nSWIM_AMPL = 1.0", "\nSWIM_AMPL = 1.3"))
+    report = grade(path, task_ids=["swim_body_wave"], jobs=1)
+    (task,) = report.tasks
+    notes = [d for d in task.diagnostics if d.code == "clamped_position"]
+    assert len(notes) == 1 and notes[0].severity == "info"
+    assert "unclamped.py line" in notes[0].message
+    assert "too big requested position" in notes[0].message
+
+
+def test_a_sensor_sampled_inside_a_step_reads_the_world_at_that_basic_step():
+    """WbSensor.cpp samples at the basic step of the refresh: the grader's world, asked
+    to read a sensor k basic steps before a step's end, reads what a step k basic steps
+    shorter would have read, and the step's end (and recording) stays what it would have
+    been without the sample (bitwise: reading does not move the world)."""
+    from grader.world.simulation import Simulation
+
+    targets = np.array([0.4, -0.3, 0.2, -0.1, 0.3, -0.2] + [0.5] * 4)
+    sims = [Simulation("walk_flat", duration_s=0.2) for _ in range(4)]
+    for sim in sims:
+        sim.reset()
+    sampled = sims[0].step(targets, 8, None, (2, 0, 5))
+    plain = sims[1].step(targets, 8)
+    six = sims[2].step(targets, 6)
+    three = sims[3].step(targets, 3)
+    assert sampled.time == plain.time == 0.032
+    assert sampled.ds_left == six.ds_left and sampled.ds_right == plain.ds_right
+    assert sampled.gps == three.gps and sampled.gps_velocity == three.gps_velocity
+    assert sampled.gps != plain.gps
+    a, b = sims[0].recording.trimmed(), sims[1].recording.trimmed()
+    assert np.array_equal(a.gps, b.gps) and np.array_equal(a.measured, b.measured)
+    for sim in sims:
+        sim.close()
+
+
+def test_a_sample_offset_outside_its_step_breaks_the_protocol():
+    """The grader checks what the child says: an offset must fall inside its step."""
+    episode = run_fake(API / "bad_sample_offset.py", 0.5)
+    assert episode.status == "invalid_command"
+    assert "a sensor sample before the step began" in episode.message
+    assert episode.recording.n == 1
