@@ -1,6 +1,6 @@
 """Benchmark of the world alone: the full loop against bare PyBullet stepping.
 
-    python benchmarks/bench_world.py [--seconds 20] [--profile]
+    python benchmarks/bench_world.py [--seconds 20] [--profile] [--only full|bare]
 
 Runs ``swim_open_water`` for ``--seconds`` simulated seconds with the handout's
 swimming wave, in-process (no controller process), two ways: the full loop (water
@@ -8,6 +8,9 @@ forces, eyes, recording), and bare PyBullet stepping of the same robot in the sa
 world (motors driven, no water, no sensors, no recording). Prints real-time factors,
 their ratio and the peak memory of the process. Pin it to one core with
 ``taskset -c 0`` for the one-core figure.
+
+``--only full`` (or ``bare``) runs that loop alone, once: for timing the whole process
+from outside (two checkouts side by side, or the full loop against bare stepping).
 
 ``--profile`` prints instead where a control step's time goes (the README's breakdown):
 each part of the loop timed on its own (a clock read around every call of it), the
@@ -199,9 +202,15 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--profile", action="store_true",
                         help="print where a control step's time goes, part by part")
+    parser.add_argument("--only", choices=("full", "bare"),
+                        help="run that loop alone, once, and print its real-time factor")
     args = parser.parse_args()
     if args.profile:
         profile(args.seconds, args.repeats)
+        return
+    if args.only:
+        loop = full_loop if args.only == "full" else bare_stepping
+        print(f"{args.only}: {loop(args.seconds):.1f} x real time")
         return
     full = max(full_loop(args.seconds) for _ in range(args.repeats))
     bare = max(bare_stepping(args.seconds) for _ in range(args.repeats))

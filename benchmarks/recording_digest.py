@@ -2,11 +2,22 @@
 
     python benchmarks/recording_digest.py            # this checkout
     PYTHONPATH=/path/to/other/checkout python benchmarks/recording_digest.py
+    python benchmarks/recording_digest.py --save DIR  # also keep the recordings
+    python benchmarks/recording_digest.py --compare DIR_A DIR_B
+    python benchmarks/recording_digest.py --nudge --save DIR  # the yardstick, see below
 
 Drives each world in-process with the handout's formulas (the eyes steering, so the
 sensors feed back into the motion) and prints one SHA-256 per run over every array of
 its recording, bit for bit. A speed-up that is to leave the physics unchanged must
 print the same lines as the code before it; run both and compare (``diff``).
+A change that is to leave the physics unchanged up to floating-point rounding (the same
+formulas evaluated in another order) prints other digests; ``--save`` on both checkouts
+and ``--compare`` then print, per run and array, the largest difference against the
+largest value, which must stay at rounding's scale. Where the motion is sensitive (the
+shore, contacts under way) rounding grows: ``--nudge`` moves every start by one ulp of a metre
+along x (2.2e-16 m), and the same checkout's recordings with and without it show how far
+a difference in the last bit carries in each run; a change that only rounds differently
+stays within that.
 The runs cover swimming (every geometry wet), land (no water), the hand-over from land
 to water (geometries partly wet, some dry), a wall (contacts, the eyes seeing it) and
 the bench (a fixed base, scripted sensors).
@@ -17,6 +28,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -76,11 +88,48 @@ def digest(rec: Recording) -> str:
     return h.hexdigest()[:24]
 
 
+def _file(folder: Path, name: str) -> Path:
+    return folder / (name.replace(" ", "_") + ".npz")
+
+
+def compare(a: Path, b: Path) -> None:
+    """Per run, the largest difference of each array of B's recording from A's, and the
+    largest magnitude in A's (so that the difference reads against its scale)."""
+    for name in runs():
+        ra, rb = Recording.load(_file(a, name)), Recording.load(_file(b, name))
+        worst = []
+        for array in ARRAYS:
+            xa = getattr(ra, array)[: ra.n].astype(float)
+            xb = getattr(rb, array)[: rb.n].astype(float)
+            if xa.shape != xb.shape:
+                worst.append(f"{array}: {xa.shape} against {xb.shape}")
+                continue
+            diff = float(np.max(np.abs(xa - xb))) if xa.size else 0.0
+            if diff:
+                worst.append(f"{array} {diff:.1e} of {float(np.max(np.abs(xa))):.2g}")
+        print(f"{name:34s} " + ("identical" if not worst else "; ".join(worst)))
+
+
 def main() -> None:
-    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--save", type=Path, help="also write each run's recording here")
+    parser.add_argument("--nudge", action="store_true",
+                        help="start every run one ulp of a metre further along x")
+    parser.add_argument("--compare", type=Path, nargs=2, metavar=("DIR_A", "DIR_B"),
+                        help="compare the recordings two --save runs wrote")
+    args = parser.parse_args()
+    if args.compare:
+        compare(*args.compare)
+        return
     for name, sim in runs().items():
+        if args.nudge:
+            x = sim.spec.start[0]
+            sim.spec = sim.spec.with_start(x=x + math.ulp(max(abs(x), 1.0)))
         rec = drive(sim)
         print(f"{name:34s} {rec.n:5d} rows  {digest(rec)}")
+        if args.save:
+            args.save.mkdir(parents=True, exist_ok=True)
+            rec.save(_file(args.save, name))
 
 
 if __name__ == "__main__":

@@ -44,7 +44,7 @@ import math
 from collections import deque
 from dataclasses import dataclass
 from functools import partial
-from itertools import chain, repeat, starmap
+from itertools import starmap
 
 import numpy as np
 
@@ -56,8 +56,7 @@ from grader.world.robot_urdf import foot_position, tibia_direction
 #: Webots counts a partly immersed cylinder's projected areas only within 0.001 rad of
 #: upright (``sin theta < 0.001`` in ``immersion_revolution_data.cpp``)
 _UPRIGHT_COS = math.sqrt(1.0 - 0.001**2)
-_exhaust = partial(deque, maxlen=0)
-_chain = chain.from_iterable  # runs an iterator to its end, keeps nothing
+_exhaust = partial(deque, maxlen=0)  # runs an iterator to its end, keeps nothing
 GRAVITY = 9.81
 #: Physics steps between two computations of the water's forces (held in between).
 UPDATE_EVERY = 2
@@ -209,28 +208,30 @@ class Water:
         assert np.all(el.coeff_wet[:self._first_limb] == 0)
         assert np.all(el.viscous[self._n_spine:] == 0)  # the limbs have none
         rho = fluid.density
-        rows = self._row.tolist()
-        #: per link (each once, in the order of its geometries): its row, and per
-        #: geometry its half-extents, -rho c_i A_i, whether its projected areas always
-        #: count (not a cylinder), buoyancy when immersed, heave damping, -rho c_x A_wet
-        geometry = list(zip(*el.half_extent.T.tolist(), *(-(el.coeff_area * rho)).T.tolist(),
-                            (el.upright_rule == 0).tolist(), (el.volume * rho * GRAVITY).tolist(),
-                            (fluid.heave_damping * rho * el.waterplane).tolist(),
-                            (-(el.coeff_wet * rho)).tolist(), strict=True))
-        self._by_link: list[tuple[int, list[tuple]]] = []
-        for e, row in enumerate(rows):
-            if not self._by_link or self._by_link[-1][0] != row:
-                self._by_link.append((row, []))
-            self._by_link[-1][1].append(geometry[e])
-        assert len({row for row, _ in self._by_link}) == len(self._by_link)
-        #: per spine body: -mu k, its box's and cylinder's area ratios, its link's row
         spine = self._n_spine
-        self._viscous = list(zip((-(el.viscous[0:spine:2] * fluid.viscosity)).tolist(),
-                                 el.area_depth[0:spine:2].tolist(),
-                                 el.area_base[0:spine:2].tolist(),
-                                 el.area_depth[1:spine:2].tolist(),
-                                 el.area_base[1:spine:2].tolist(), rows[0:spine:2],
-                                 strict=True))
+        assert np.all(el.coeff_area[spine:] == 0)  # the limbs have no projected areas
+        assert np.all(el.waterplane[spine:] == 0)  # nor heave damping
+        assert np.array_equal(self._row[0:spine:2], np.arange(len(m.SPINE)))
+        assert np.array_equal(self._row[1:spine:2], np.arange(len(m.SPINE)))
+        # per geometry: its centre from its link's centre of mass and its half-extents
+        # (link frame), -rho c_i A_i, whether its projected areas always count (not a
+        # cylinder), buoyancy when immersed, heave damping, its immersed-area ratio's
+        # terms; per limb: -rho c_x A_wet
+        geometry = list(zip(*self._d_col[:, :, 0].T.tolist(), *el.half_extent.T.tolist(),
+                            *(-(el.coeff_area * rho)).T.tolist(), (el.upright_rule == 0).tolist(),
+                            (el.volume * rho * GRAVITY).tolist(),
+                            (fluid.heave_damping * rho * el.waterplane).tolist(),
+                            el.area_depth.tolist(), el.area_base.tolist(), strict=True))
+        neg_viscous = (-(el.viscous[0:spine:2] * fluid.viscosity)).tolist()
+        #: per spine body: its row in :attr:`links`, its link, its two geometries (box,
+        #: cylinder), -mu k of its viscous torque
+        self._spine: list[tuple] = [
+            (i, self._spine_links[i], (geometry[2 * i], geometry[2 * i + 1]), neg_viscous[i])
+            for i in range(len(m.SPINE))]
+        #: per limb (one geometry): its row, its link, then as a geometry, and -rho c_x A_wet
+        self._limbs: list[tuple] = [
+            (int(self._row[e]), self._links_e[e], *geometry[e][0:6], geometry[e][10],
+             -float(el.coeff_wet[e] * rho)) for e in range(spine, len(self._links_e))]
         self._base_to_head = pb.invertTransform(*base_inertial)
         self._level = fluid.level
         self._tick = -1
@@ -270,89 +271,79 @@ class Water:
         _exhaust(starmap(pb.applyExternalTorque, self._torque_calls))
 
     def _compute(self, state: BodyState | None = None) -> None:
-        """The forces, torques and points of every wet geometry, as call arguments.
+        """The force, point and torque of every wet geometry, as call arguments.
 
-        Numpy does the three matrix products only (BLAS computes them with fused
-        multiply-adds, which plain Python cannot reproduce bit for bit); the rest is
-        plain floats, element by element, the same operations in the same order as
-        the vectorised formulas in the module docstring, because on 22 elements a
-        numpy call costs more than the arithmetic it does.
+        The formulas of the module docstring, geometry by geometry in plain floats: on
+        22 geometries a numpy call costs about what its arithmetic costs in Python, and
+        converting PyBullet's tuples into arrays and the results back into lists costs
+        more than the arithmetic (measured: the same formulas as numpy arrays over all
+        geometries at once take 1.5 times as long). A dry geometry is skipped: it has no
+        force, and adds nothing to its body's immersed area.
         """
         c, b = self.client, self.body_id
         if state is None:
             state = read_body_state(c, b, self._base_to_head, self._children)
-        links_states = state.of_links(self._children)
         gm = pb.getMatrixFromQuaternion
-        parts = [state.base_lin, gm(state.head_quat)]  # per link: v, then R by rows
-        for s in links_states:
-            parts += (s[6], gm(s[5]))
-        per_link = np.fromiter(_chain(parts), float, 12 * self._n_links)
-        per_link = per_link.reshape(self._n_links, 12)
-        rot_link = per_link[:, 3:12].reshape(-1, 3, 3)
-        v_body = (per_link[:, None, 0:3] @ rot_link)[:, 0, :].tolist()  # R^T v, body frame
-        up = rot_link[:, 2, :].tolist()  # world z in each body's frame
-        rot = rot_link[self._row]  # each geometry's
-        offset = (rot @ self._d_col)[:, :, 0].tolist()  # R d: from the centre of mass
-        coms = [state.base_pos, *[s[0] for s in links_states]]
-        vels = [state.base_lin, *[s[6] for s in links_states]]
-        level = self._level
-        fracs, points, f_body, lift, drag = [], [], [], [], []
-        offsets = iter(offset)
-        for row, geometries in self._by_link:  # each link once, its geometries in order
-            ux, uy, uz = up[row]
-            aux, auy, auz = abs(ux), abs(uy), abs(uz)
-            upright = auz > _UPRIGHT_COS
-            cx, cy, cz = coms[row]
-            vx, vy, vz = v_body[row]
-            avx, avy, avz = abs(vx), abs(vy), abs(vz)
-            wx, wy, wz = vels[row]
-            for hx, hy, hhz, ax, ay, az, always, buoy, heave, neg_cw_rho in geometries:
-                hz = aux * hx + auy * hy + auz * hhz  # vertical half-extent
-                ox, oy, oz = next(offsets)
-                pz = cz + oz
-                frac = (level - pz + hz) / (hz + hz)  # immersed fraction, as numpy's
-                frac = frac if frac >= 0.0 else 0.0  # np.maximum(x, 0)
-                frac = frac if frac <= 1.0 else 1.0  # np.minimum(x, 1)
-                wet = 1.0 if frac > 0.0 else frac  # np.ceil on [0, 1]
-                # projected areas: x and y scale with the depth, z is whole once wet; a
-                # cylinder's count only fully immersed or within 0.001 rad of upright
-                counted = 1.0 if (always or frac >= 1.0 or upright) else 0.0
-                cf, cw = counted * frac, counted * wet
-                f_body += (ax * vx * avx * cf, ay * vy * avy * cf, az * vz * avz * cw)
-                fracs.append(frac)
+        # per link: its centre of mass, velocity, angular velocity and rotation matrix
+        frames = [(state.base_pos, state.base_lin, state.base_ang, gm(state.head_quat))]
+        frames += [(s[0], s[6], s[7], gm(s[5])) for s in state.of_links(self._children)]
+        level, world = self._level, pb.WORLD_FRAME
+        force_calls: list[tuple] = []
+        torque_calls: list[tuple] = []
+        add_force = force_calls.append
+        for row, link, geometries, neg_viscous in self._spine:
+            (cx, cy, cz), (vx, vy, vz), omega, r = frames[row]
+            r00, r01, r02, r10, r11, r12, r20, r21, r22 = r
+            # the body's velocity in its own frame (R^T v), squared with its sign
+            ux = r00 * vx + r10 * vy + r20 * vz
+            uy = r01 * vx + r11 * vy + r21 * vz
+            uz = r02 * vx + r12 * vy + r22 * vz
+            qx, qy, qz = ux * abs(ux), uy * abs(uy), uz * abs(uz)
+            a0, a1, a2 = abs(r20), abs(r21), abs(r22)  # world z in the body frame
+            upright = a2 > _UPRIGHT_COS
+            ratio = 0.0  # immersed area over the whole, both geometries
+            for (dx, dy, dz, hx, hy, hhz, ax, ay, az, always, buoy, heave, depth,
+                 base) in geometries:
+                hz = a0 * hx + a1 * hy + a2 * hhz  # vertical half-extent
+                pz = cz + (r20 * dx + r21 * dy + r22 * dz)
+                frac = (level - pz + hz) / (hz + hz)  # immersed fraction
+                if frac <= 0.0:
+                    continue
+                if frac >= 1.0:
+                    frac, counted = 1.0, True
+                else:  # a cylinder's areas count only within 0.001 rad of upright
+                    counted = always or upright
+                ratio += depth * frac + base
+                lift = frac * (buoy - heave * vz)
+                if counted:  # x and y scale with the depth, z is whole once wet
+                    bx, by, bz = ax * qx * frac, ay * qy * frac, az * qz
+                    force = [r00 * bx + r01 * by + r02 * bz, r10 * bx + r11 * by + r12 * bz,
+                             r20 * bx + r21 * by + r22 * bz + lift]
+                else:
+                    force = [0.0, 0.0, lift]
                 # at the centre of the immersed part: the slab below the surface
-                points.append([cx + ox, cy + oy, pz - (1.0 - frac) * hz])
-                lift.append(frac * (buoy - heave * wz))
-                if neg_cw_rho:  # "immersed area" (the legs): -c A |v| v, isotropic
-                    k = neg_cw_rho * frac * math.sqrt(wx * wx + wy * wy + wz * wz)
-                    drag.append((k * wx, k * wy, k * wz))
-        f_world = np.fromiter(f_body, float, len(f_body)).reshape(-1, 3, 1)
-        forces = (rot @ f_world)[:, :, 0].tolist()
-        for force, fz in zip(forces, lift, strict=True):
-            force[2] += fz
-        for force, (dx, dy, dz) in zip(forces[self._first_limb:], drag, strict=True):
-            force[0] += dx  # (the projected drag of a leg is zero: its coefficients are)
-            force[1] += dy
-            force[2] += dz
-        # viscous torque, per body: its two geometries share k and omega; the ratio of
-        # the immersed area to the whole, ``area_depth * frac + area_base * wet``
-        torques, wet_body = [], []
-        for i, (nv, depth_box, base_box, depth_cyl, base_cyl, row) in enumerate(self._viscous):
-            f_box, f_cyl = fracs[2 * i], fracs[2 * i + 1]
-            ratio = ((depth_box * f_box + base_box * (1.0 if f_box > 0.0 else f_box))
-                     + (depth_cyl * f_cyl + base_cyl * (1.0 if f_cyl > 0.0 else f_cyl)))
-            wx, wy, wz = (state.base_ang if row == 0 else links_states[row - 1][7])
-            k = nv * ratio
-            torques.append([k * wx, k * wy, k * wz])
-            wet_body.append(ratio)
-        links, world = self._links_e, pb.WORLD_FRAME
-        if min(fracs) > 0.0:  # swimming: everything is wet
-            self._force_calls = list(zip(repeat(b), links, forces, points, repeat(world),
-                                         repeat(c)))
-            self._torque_calls = list(zip(repeat(b), self._spine_links, torques,
-                                          repeat(world), repeat(c)))
-        else:
-            self._force_calls = [(b, links[e], forces[e], points[e], world, c)
-                                 for e, f in enumerate(fracs) if f > 0.0]
-            self._torque_calls = [(b, link, torques[i], world, c)
-                                  for i, link in enumerate(self._spine_links) if wet_body[i] > 0.0]
+                add_force((b, link, force, [cx + (r00 * dx + r01 * dy + r02 * dz),
+                                            cy + (r10 * dx + r11 * dy + r12 * dz),
+                                            pz - (1.0 - frac) * hz], world, c))
+            if ratio > 0.0:
+                k = neg_viscous * ratio
+                wx, wy, wz = omega
+                torque_calls.append((b, link, [k * wx, k * wy, k * wz], world, c))
+        for row, link, dx, dy, dz, hx, hy, hhz, buoy, neg_wet in self._limbs:
+            (cx, cy, cz), (vx, vy, vz), _, r = frames[row]
+            r00, r01, r02, r10, r11, r12, r20, r21, r22 = r
+            hz = abs(r20) * hx + abs(r21) * hy + abs(r22) * hhz
+            pz = cz + (r20 * dx + r21 * dy + r22 * dz)
+            frac = (level - pz + hz) / (hz + hz)
+            if frac <= 0.0:
+                continue
+            if frac > 1.0:
+                frac = 1.0
+            # "immersed area": -rho c A_wet |v| v, isotropic
+            k = neg_wet * frac * math.sqrt(vx * vx + vy * vy + vz * vz)
+            add_force((b, link, [k * vx, k * vy, k * vz + frac * buoy],
+                       [cx + (r00 * dx + r01 * dy + r02 * dz),
+                        cy + (r10 * dx + r11 * dy + r12 * dz), pz - (1.0 - frac) * hz],
+                       world, c))
+        self._force_calls = force_calls
+        self._torque_calls = torque_calls

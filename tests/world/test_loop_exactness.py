@@ -1,17 +1,17 @@
-"""The loop's speed-ups change no bit of the physics.
+"""The loop's speed-ups change nothing in the physics beyond rounding.
 
-The water's forces are computed element by element in plain floats around numpy's
-matrix products, and the robot's state read after a control step is shared by the
-eyes, the recording and the water's next computation. Both must give exactly what the
-straightforward formulation gives: the vectorised formulas of ``grader.world.water``'s
-docstring, and fresh reads of PyBullet (``benchmarks/recording_digest.py`` compares
-whole recordings of two checkouts).
+The water's forces are computed geometry by geometry in plain floats, and the robot's
+state read after a control step is shared by the eyes, the recording and the water's
+next computation. The water must give what the straightforward formulation gives, the
+formulas of ``grader.world.water``'s docstring as numpy arrays over all geometries at
+once, up to rounding (1e-12: the same operations in another order); sharing the state
+must give exactly what fresh reads of PyBullet give (``benchmarks/recording_digest.py``
+compares whole recordings of two checkouts).
 """
 
 from __future__ import annotations
 
 import math
-import struct
 
 import numpy as np
 import pytest
@@ -70,10 +70,19 @@ def vectorised_forces(water: Water) -> tuple[list, list]:
     return forces, torques
 
 
-def bits(calls: list) -> list:
-    """Every number of every call as its bytes (so that -0.0 and 0.0 differ too)."""
-    return [tuple(struct.pack("3d", *x) if isinstance(x, list) else x for x in call)
-            for call in calls]
+#: how far the loop's numbers may be from the reference's: rounding, on forces of a few
+#: newtons and points a few metres from the origin
+ROUNDING = 1e-12
+
+
+def assert_same_calls(got: list, expected: list) -> None:
+    """The same calls, to the same links in the same order, with the same vectors up to
+    :data:`ROUNDING` each."""
+    assert [call[0] for call in got] == [call[0] for call in expected]
+    for call, reference in zip(got, expected, strict=True):
+        for vector, reference_vector in zip(call[1:], reference[1:], strict=True):
+            assert np.abs(np.subtract(vector, reference_vector)).max() <= ROUNDING, (
+                call, reference)
 
 
 def swim(sim: Simulation, seconds: float) -> None:
@@ -85,7 +94,7 @@ def swim(sim: Simulation, seconds: float) -> None:
 
 
 @pytest.mark.parametrize("world", ["swim_open_water", "shore"])
-def test_the_water_gives_the_vectorised_formulas_bit_for_bit(world) -> None:
+def test_the_water_gives_the_vectorised_formulas_up_to_rounding(world) -> None:
     """Afloat (every geometry wet) and on the shore (some wet, some dry, partly wet)."""
     spec = (get_world(world) if world != "shore" else
             get_world("webots_world").with_start(x=-1.0, y=0.5, z=0.006, yaw=math.pi / 2))
@@ -98,8 +107,8 @@ def test_the_water_gives_the_vectorised_formulas_bit_for_bit(world) -> None:
         swim(sim, 0.3)
         water.compute_now()
         forces, torques = vectorised_forces(water)
-        assert bits([(link, f, p) for _, link, f, p, _, _ in water._force_calls]) == bits(forces)
-        assert bits([(link, t) for _, link, t, _, _ in water._torque_calls]) == bits(torques)
+        assert_same_calls([(link, f, p) for _, link, f, p, _, _ in water._force_calls], forces)
+        assert_same_calls([(link, t) for _, link, t, _, _ in water._torque_calls], torques)
         seen_dry |= len(forces) < len(water.elements.link)
     sim.close()
     assert seen_dry == (world == "shore")
