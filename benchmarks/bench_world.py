@@ -5,9 +5,11 @@
 Runs ``swim_open_water`` for ``--seconds`` simulated seconds with the handout's
 swimming wave, in-process (no controller process), two ways: the full loop (water
 forces, eyes, recording), and bare PyBullet stepping of the same robot in the same
-world (motors driven, no water, no sensors, no recording). Prints real-time factors,
-their ratio and the peak memory of the process. Pin it to one core with
-``taskset -c 0`` for the one-core figure.
+world (motors driven, no water, no sensors, no recording), in turn (full, bare, full,
+bare, ...). Prints the best real-time factors, the median over the pairs of the full
+loop's time against bare stepping's (wall clock, and the process's CPU time, which a
+machine shared with other work inflates less), and the peak memory of the
+process. Pin it to one core with ``taskset -c 0`` for the one-core figure.
 
 ``--only full`` (or ``bare``) runs that loop alone, once: for timing the whole process
 from outside (two checkouts side by side, or the full loop against bare stepping).
@@ -31,6 +33,9 @@ import numpy as np
 from grader.world.bullet import pb
 from grader.world.simulation import CONTROL_STEP, SUBSTEPS, Simulation
 
+#: the CPU seconds of each loop run, in order
+LOOP_CPU: list[float] = []
+
 
 def wave(phase: float) -> np.ndarray:
     t = np.empty(10)
@@ -41,13 +46,15 @@ def wave(phase: float) -> np.ndarray:
 
 
 def full_loop(seconds: float) -> float:
+    """The real-time factor of the full loop (its CPU seconds in :data:`LOOP_CPU`)."""
     sim = Simulation("swim_open_water", duration_s=seconds)
     sim.reset()
-    phase, start = 0.0, time.perf_counter()
+    phase, start, cpu = 0.0, time.perf_counter(), time.process_time()
     while not sim.done:
         phase -= 1.4 * 2 * math.pi * CONTROL_STEP
         sim.step(wave(phase))
     wall = time.perf_counter() - start
+    LOOP_CPU.append(time.process_time() - cpu)
     sim.close()
     return seconds / wall
 
@@ -56,13 +63,14 @@ def bare_stepping(seconds: float) -> float:
     sim = Simulation("swim_open_water", duration_s=seconds)
     sim.reset()
     body, client = sim.robot, sim.client
-    phase, start = 0.0, time.perf_counter()
+    phase, start, cpu = 0.0, time.perf_counter(), time.process_time()
     for _ in range(sim.n_steps):
         phase -= 1.4 * 2 * math.pi * CONTROL_STEP
         body.drive(wave(phase))
         for _ in range(SUBSTEPS):
             pb.stepSimulation(physicsClientId=client)
     wall = time.perf_counter() - start
+    LOOP_CPU.append(time.process_time() - cpu)
     sim.close()
     return seconds / wall
 
@@ -199,7 +207,7 @@ def profile(seconds: float, repeats: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=20.0)
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--profile", action="store_true",
                         help="print where a control step's time goes, part by part")
     parser.add_argument("--only", choices=("full", "bare"),
@@ -212,13 +220,19 @@ def main() -> None:
         loop = full_loop if args.only == "full" else bare_stepping
         print(f"{args.only}: {loop(args.seconds):.1f} x real time")
         return
-    full = max(full_loop(args.seconds) for _ in range(args.repeats))
-    bare = max(bare_stepping(args.seconds) for _ in range(args.repeats))
+    full, bare, wall_ratios, cpu_ratios = [], [], [], []
+    for _ in range(args.repeats):  # in turn, so that a drift of the machine's speed pairs
+        full.append(full_loop(args.seconds))
+        bare.append(bare_stepping(args.seconds))
+        wall_ratios.append(bare[-1] / full[-1])
+        cpu_ratios.append(LOOP_CPU[-2] / LOOP_CPU[-1])
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"swim_open_water, {args.seconds:g} s simulated, best of {args.repeats}")
-    print(f"  full loop (water, eyes, recording): {full:6.1f} x real time")
-    print(f"  bare PyBullet stepping:             {bare:6.1f} x real time")
-    print(f"  full loop costs {bare / full:.2f} x bare stepping")
+    print(f"swim_open_water, {args.seconds:g} s simulated, {args.repeats} pairs of runs")
+    print(f"  full loop (water, eyes, recording): {max(full):6.1f} x real time (best)")
+    print(f"  bare PyBullet stepping:             {max(bare):6.1f} x real time (best)")
+    print(f"  full loop costs {np.median(wall_ratios):.2f} x bare stepping (median of the "
+          f"pairs; {min(wall_ratios):.2f}-{max(wall_ratios):.2f}), CPU time "
+          f"{np.median(cpu_ratios):.2f} x ({min(cpu_ratios):.2f}-{max(cpu_ratios):.2f})")
     print(f"  peak memory of this process: {peak_mb:.0f} MB")
 
 
