@@ -122,8 +122,11 @@ class SensorScript:
 class Eyes:
     """Both distance sensors; :meth:`read` returns (left, right) in metres."""
 
-    def __init__(self, client: int) -> None:
+    def __init__(self, client: int, robot: int | None = None) -> None:
+        """``robot``: the body the eyes are on, if the rays may be skipped when nothing
+        else is near them (see :meth:`read`)."""
         self.client = client
+        self.robot = robot
         directions = ray_directions()
         self._weights = ray_weights(directions).tolist()
         starts, ends = [], []
@@ -135,6 +138,8 @@ class Eyes:
                 ends.append(tuple(np.asarray(pos) + EYE_RANGE * (turn @ d)))
         #: ray ends in the head frame, as rows of one (3, 24) matrix: starts then ends
         self._local = np.array(starts + ends).T
+        #: what the eyes read when no ray hits anything
+        self._open_space = self._readings([EYE_RANGE] * (2 * EYE_RAYS))
 
     def read(self, head_pos: np.ndarray, head_rot: np.ndarray) -> tuple[float, float]:
         """Cast the rays from the head at ``head_pos`` with rotation matrix ``head_rot``.
@@ -143,14 +148,27 @@ class Eyes:
         by PyBullet's ``parentObjectUniqueId``, which costs three times as much.
         """
         world = (head_rot @ self._local).T + head_pos
+        if self.robot is not None:
+            # A ray can only hit what overlaps its bounding box in the broadphase, which
+            # one query answers for all 12 at a tenth of their cost: with nothing but
+            # the robot near, every ray misses (in open water, nearly always).
+            near = pb.getOverlappingObjects(world.min(axis=0).tolist(),
+                                            world.max(axis=0).tolist(),
+                                            physicsClientId=self.client)
+            if not near or all(body == self.robot for body, _ in near):
+                return self._open_space
         n = len(world) // 2
         points = world.tolist()
         # (numThreads=1: the same rays, cast inline; PyBullet's default costs 15 % more)
         hits = pb.rayTestBatch(points[:n], points[n:], numThreads=1,
                                collisionFilterMask=ENVIRONMENT_GROUP, physicsClientId=self.client)
+        return self._readings([EYE_RANGE * (h[2] if h[0] >= 0 else 1.0) for h in hits])
+
+    def _readings(self, dist: list[float]) -> tuple[float, float]:
+        """(left, right) from the 12 rays' distances: each eye's weighted mean, through
+        its lookup table."""
         w = self._weights
         k = EYE_RAYS
-        dist = [EYE_RANGE * (h[2] if h[0] >= 0 else 1.0) for h in hits]
         left = sum(wi * d for wi, d in zip(w, dist[:k], strict=True))
         right = sum(wi * d for wi, d in zip(w, dist[k:], strict=True))
         return through_lookup_table(left), through_lookup_table(right)

@@ -116,7 +116,7 @@ class Simulation:
         rid = self.robot.id
         for link in self.robot.all_links:
             pb.setCollisionFilterGroupMask(rid, link, ROBOT_GROUP, 0xFFFF, physicsClientId=c)
-        self.eyes = Eyes(c)
+        self.eyes = Eyes(c, robot=rid)
         self.water = (Water(c, rid, self.robot.link_index, self.robot.base_inertial,
                             self.spec.fluid)
                       if self.spec.fluid is not None else None)

@@ -132,3 +132,34 @@ def test_sharing_the_state_read_after_a_step_changes_nothing(monkeypatch) -> Non
     for name in ("measured", "base_pos", "base_quat", "com_pos", "spine", "spine_up_z",
                  "eyes", "gps"):
         assert np.array_equal(getattr(shared.recording, name), getattr(fresh.recording, name))
+
+
+def test_skipping_the_rays_when_nothing_is_near_reads_what_the_rays_read(monkeypatch) -> None:
+    """The eyes cast no rays when the broadphase has nothing but the robot near them:
+    from heads all over the pool of ``webots_world``, by its walls and in open water,
+    turned and tilted, they read exactly what casting every ray reads (and both ways are
+    taken, the walls seen from some)."""
+    sim = Simulation("webots_world", duration_s=1.0)
+    sim.reset()
+    cast = []
+    ray_test = pb.rayTestBatch
+    monkeypatch.setattr(pb, "rayTestBatch", lambda *a, **k: cast.append(1) or ray_test(*a, **k))
+    skipped, seen, heads = 0, 0, 0
+    for x in np.linspace(-3.9, 3.9, 9):
+        for y in np.linspace(3.0, 5.95, 7):  # the pool, its far wall at y = 6
+            for yaw in np.linspace(-math.pi, math.pi, 6, endpoint=False):
+                for pitch in (-0.3, 0.0, 0.3):
+                    rot = np.array(pb.getMatrixFromQuaternion(
+                        pb.getQuaternionFromEuler((0.0, pitch, yaw)))).reshape(3, 3)
+                    head = np.array([x, y, 0.03])
+                    before = len(cast)
+                    sim.eyes.robot = sim.robot.id
+                    skipping = sim.eyes.read(head, rot)
+                    skipped += len(cast) == before
+                    sim.eyes.robot = None
+                    assert skipping == sim.eyes.read(head, rot), (head, yaw, pitch)
+                    seen += min(skipping) < 0.7
+                    heads += 1
+    sim.close()
+    assert 0 < skipped < heads
+    assert seen > 0
