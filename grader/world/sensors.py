@@ -124,7 +124,7 @@ class Eyes:
 
     def __init__(self, client: int, robot: int | None = None) -> None:
         """``robot``: the body the eyes are on, if the rays may be skipped when nothing
-        else is near them (see :meth:`read`)."""
+        else is near them (see :meth:`read_pose`)."""
         self.client = client
         self.robot = robot
         directions = ray_directions()
@@ -141,22 +141,36 @@ class Eyes:
         #: what the eyes read when no ray hits anything
         self._open_space = self._readings([EYE_RANGE] * (2 * EYE_RAYS))
 
+    def read_pose(self, head_pos: tuple[float, ...],
+                  head_quat: tuple[float, ...]) -> tuple[float, float]:
+        """:meth:`read` from the head's position and orientation (x, y, z, w), casting no
+        ray when the broadphase has nothing but the robot in the rays' bounding box.
+
+        A ray can only hit what overlaps its bounding box in the broadphase; one query
+        for the box that holds all 12 rays costs a tenth of casting them, and with
+        nothing but the robot in it every ray misses (in open water, nearly always):
+        the eyes read open space, the same numbers the rays give.
+        """
+        rot = np.array(pb.getMatrixFromQuaternion(head_quat)).reshape(3, 3)
+        world = (rot @ self._local).T + head_pos
+        if self.robot is not None:
+            near = pb.getOverlappingObjects(world.min(axis=0).tolist(),
+                                            world.max(axis=0).tolist(),
+                                            physicsClientId=self.client)
+            if not near or all(body == self.robot for body, _ in near):
+                return self._open_space
+        return self._cast(world)
+
     def read(self, head_pos: np.ndarray, head_rot: np.ndarray) -> tuple[float, float]:
         """Cast the rays from the head at ``head_pos`` with rotation matrix ``head_rot``.
 
         The rays are moved into the world here (one small matrix product) rather than
         by PyBullet's ``parentObjectUniqueId``, which costs three times as much.
         """
-        world = (head_rot @ self._local).T + head_pos
-        if self.robot is not None:
-            # A ray can only hit what overlaps its bounding box in the broadphase, which
-            # one query answers for all 12 at a tenth of their cost: with nothing but
-            # the robot near, every ray misses (in open water, nearly always).
-            near = pb.getOverlappingObjects(world.min(axis=0).tolist(),
-                                            world.max(axis=0).tolist(),
-                                            physicsClientId=self.client)
-            if not near or all(body == self.robot for body, _ in near):
-                return self._open_space
+        return self._cast((head_rot @ self._local).T + head_pos)
+
+    def _cast(self, world: np.ndarray) -> tuple[float, float]:
+        """Cast the rays between the (24, 3) world points: the 12 starts, then the ends."""
         n = len(world) // 2
         points = world.tolist()
         # (numThreads=1: the same rays, cast inline; PyBullet's default costs 15 % more)

@@ -16,7 +16,6 @@ import math
 import os
 import time
 from collections.abc import Sequence
-from itertools import chain
 
 import numpy as np
 
@@ -32,8 +31,6 @@ from grader.world.robot import MAX_VELOCITIES, MOTOR_LIMITS, SalamanderBody, cla
 from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
 from grader.world.water import Water
 from grader.world.worlds import WorldSpec, get_world
-
-_chain = chain.from_iterable
 
 PHYSICS_STEP_MS = 4
 PHYSICS_STEP = PHYSICS_STEP_MS / 1000.0
@@ -128,7 +125,7 @@ class Simulation:
         self._spine_rows = [children.index(i) for i in self.robot.spine_links if i >= 0]
         self._masses = np.array([pb.getDynamicsInfo(rid, i, physicsClientId=c)[0]
                                  for i in self.robot.all_links])
-        self._mass_share = self._masses / self._masses.sum()
+        self._mass_shares = (self._masses / self._masses.sum()).tolist()
         rec = Recording(capacity=self.n_steps)  # a row per 32 ms step; grows if need be
         rec.control_step_s = CONTROL_STEP
         rec.world = self.spec.name
@@ -195,6 +192,8 @@ class Simulation:
         spinning = np.isinf(commanded)
         if spinning.any():  # velocity control is not clamped (WbMotor::setTargetPosition)
             applied[spinning] = commanded[spinning]
+        else:
+            spinning = None
         if self.hold_body == "always" or (self.hold_body == "walking"
                                           and self.mode_rule.mode == WALK):
             applied[:6] = 0.0
@@ -219,30 +218,27 @@ class Simulation:
                 time.sleep(ahead)
         head, quat = self._head_frame()
         readings = self._read_sensors(head, quat)
-        self._record(commanded, applied, readings, head, quat)
+        self._record(commanded, applied, spinning, readings, head, quat)
         self._k += 1
         self._last_readings = readings
         return readings
 
-    def _head_frame(self) -> tuple[np.ndarray, np.ndarray]:
+    def _head_frame(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
         """The head's pose, from the robot's state read now (kept for the recording and
         the water's next computation)."""
         self._state = state = read_body_state(self.client, self.robot.id, self._to_head,
                                              self._children)
-        return np.array(state.head_pos), np.array(state.head_quat)
+        return state.head_pos, state.head_quat
 
-    def _head_rotation(self, quat: np.ndarray) -> np.ndarray:
-        return np.array(pb.getMatrixFromQuaternion(quat.tolist())).reshape(3, 3)
-
-    def _read_sensors(self, head: np.ndarray | None = None,
-                      quat: np.ndarray | None = None) -> SensorReadings:
+    def _read_sensors(self, head: tuple[float, ...] | None = None,
+                      quat: tuple[float, ...] | None = None) -> SensorReadings:
         if head is None or quat is None:
             head, quat = self._head_frame()
         script = self.sensor_script
         if script is not None and script.eyes is not None:
             left, right = script.eyes(self.time)
         else:
-            left, right = self.eyes.read(head, self._head_rotation(quat))
+            left, right = self.eyes.read_pose(head, quat)
         if script is not None and script.gps is not None:
             gps = tuple(float(v) for v in script.gps(self.time))
             # the scripted path's velocity over the last basic time step
@@ -250,12 +246,12 @@ class Simulation:
             gps_velocity = tuple((a - float(b)) / PHYSICS_STEP for a, b in zip(gps, before,
                                                                                 strict=True))
         else:
-            gps = (float(head[0]), float(head[1]), float(head[2]))
+            gps = head
             gps_velocity = self._head_velocity(head)
         return SensorReadings(self.time, float(left), float(right), gps,  # type: ignore[arg-type]
                               gps_velocity)  # type: ignore[arg-type]
 
-    def _head_velocity(self, head: np.ndarray) -> tuple[float, float, float]:
+    def _head_velocity(self, head: tuple[float, ...]) -> tuple[float, float, float]:
         """World velocity of the head's frame origin, where the GPS is: what Webots'
         ``WbGps`` reports as the speed vector (``dBodyGetPointVel`` of the head body)."""
         state = self._state  # read with the head's frame, after the step
@@ -265,8 +261,10 @@ class Simulation:
                 lin[1] + ang[2] * r[0] - ang[0] * r[2],
                 lin[2] + ang[0] * r[1] - ang[1] * r[0])
 
-    def _record(self, commanded: np.ndarray, applied: np.ndarray, readings: SensorReadings,
-                head: np.ndarray, quat: np.ndarray) -> None:
+    def _record(self, commanded: np.ndarray, applied: np.ndarray, spinning: np.ndarray | None,
+                readings: SensorReadings, head: tuple[float, ...],
+                quat: tuple[float, ...]) -> None:
+        """One row of the recording; ``spinning``: the motors in velocity control, if any."""
         rec, k, c, rid = self.recording, self._k, self.client, self.robot.id
         if k >= rec.capacity:
             rec.grow(min(2 * rec.capacity + 16, self.n_physics_steps))
@@ -274,15 +272,11 @@ class Simulation:
         lin, ang = state.base_lin, state.base_ang
         all_states = state.states
         states = [all_states[i] for i in self._spine_rows]
-        # (fromiter over one flat sequence: a list of tuples costs more to convert)
-        coms = np.fromiter(_chain([state.base_pos, *[s[0] for s in all_states]]), float,
-                           3 * len(all_states) + 3).reshape(-1, 3)
         rec.t[k] = self.time
         rec.commanded[k] = commanded
         rec.applied[k] = applied
         rec.measured[k] = self.robot.joint_angles()
-        spinning = np.isinf(commanded)
-        if spinning.any():
+        if spinning is not None:
             # velocity control has no target: record the angle the motor was driven to,
             # so that the analysis sees the motion it made (and the mode, to tell)
             rec.velocity_control[k] = spinning
@@ -292,7 +286,15 @@ class Simulation:
         rec.base_quat[k] = quat
         rec.base_lin_vel[k] = lin
         rec.base_ang_vel[k] = ang
-        rec.com_pos[k] = self._mass_share @ coms
+        # the robot's centre of mass: its bodies' mass-weighted mean (in plain floats, 13
+        # bodies: cheaper than making them an array)
+        x = y = z = 0.0
+        for share, p in zip(self._mass_shares, (state.base_pos, *[s[0] for s in all_states]),
+                            strict=True):
+            x += share * p[0]
+            y += share * p[1]
+            z += share * p[2]
+        rec.com_pos[k] = (x, y, z)
         spine = rec.spine[k].reshape(-1)  # (a view of the row)
         spine[:3] = head
         spine[3:] = [v for s in states for v in s[4]]

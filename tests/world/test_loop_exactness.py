@@ -141,6 +141,8 @@ def test_skipping_the_rays_when_nothing_is_near_reads_what_the_rays_read(monkeyp
     taken, the walls seen from some)."""
     sim = Simulation("webots_world", duration_s=1.0)
     sim.reset()
+    eyes = sim.eyes
+    assert eyes.robot == sim.robot.id
     cast = []
     ray_test = pb.rayTestBatch
     monkeypatch.setattr(pb, "rayTestBatch", lambda *a, **k: cast.append(1) or ray_test(*a, **k))
@@ -149,16 +151,14 @@ def test_skipping_the_rays_when_nothing_is_near_reads_what_the_rays_read(monkeyp
         for y in np.linspace(3.0, 5.95, 7):  # the pool, its far wall at y = 6
             for yaw in np.linspace(-math.pi, math.pi, 6, endpoint=False):
                 for pitch in (-0.3, 0.0, 0.3):
-                    rot = np.array(pb.getMatrixFromQuaternion(
-                        pb.getQuaternionFromEuler((0.0, pitch, yaw)))).reshape(3, 3)
-                    head = np.array([x, y, 0.03])
+                    quat = pb.getQuaternionFromEuler((0.0, pitch, yaw))
+                    rot = np.array(pb.getMatrixFromQuaternion(quat)).reshape(3, 3)
+                    head = (float(x), float(y), 0.03)
                     before = len(cast)
-                    sim.eyes.robot = sim.robot.id
-                    skipping = sim.eyes.read(head, rot)
+                    reading = eyes.read_pose(head, quat)
                     skipped += len(cast) == before
-                    sim.eyes.robot = None
-                    assert skipping == sim.eyes.read(head, rot), (head, yaw, pitch)
-                    seen += min(skipping) < 0.7
+                    assert reading == eyes.read(np.array(head), rot), (head, yaw, pitch)
+                    seen += min(reading) < 0.7
                     heads += 1
     sim.close()
     assert 0 < skipped < heads
