@@ -12,7 +12,9 @@
    machine: the grader pairs itself with its child on one core once the child is up).
 
 Items 1 and 2 are pinned to one CPU core (the child inherits it), as the acceptance asks.
-Run: ``python benchmarks/bench_controller_process.py``.
+Run: ``python benchmarks/bench_controller_process.py``. ``--once`` runs item 2's episode
+alone, once, and prints its real-time factor: for timing whole processes from outside
+(two checkouts side by side; pin the process to one core with ``taskset -c 0``).
 """
 
 from __future__ import annotations
@@ -94,7 +96,14 @@ def main() -> None:
     parser.add_argument("--short", type=float, default=6.0,
                         help="the scenario's own length (s)")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--once", action="store_true",
+                        help="one episode of --duration through run_episode, nothing else")
     args = parser.parse_args()
+    if args.once:
+        episode = run_episode(REFERENCE, "swim_open_water", args.duration)
+        assert episode.status == "ok", episode.message
+        print(f"{episode.recording.duration_s / episode.wall_time_s:.1f}x real time")
+        return
     every_core = os.sched_getaffinity(0)
     free = {d: best_wall(d, args.repeat) for d in (args.duration, args.short)}
     os.sched_setaffinity(0, {min(every_core)})
