@@ -75,13 +75,15 @@ def bare_stepping(seconds: float) -> float:
     return seconds / wall
 
 
-#: the parts of a control step timed by --profile: (label, owner, attribute)
+#: the parts of a control step timed by --profile: (label, owner, attribute; of "a|b", the
+#: first the checkout has)
 PROFILED = (
     ("PyBullet stepping (8 stepSimulation)", "pb", "stepSimulation"),
     ("water: the forces computed (every 8 ms)", "Water", "_compute"),
     ("water: the forces applied (every 4 ms)", "Water", "_reapply"),
     ("the robot's state read after a step (shared)", "simulation", "read_body_state"),
-    ("eyes (12 rays)", "Eyes", "read"),
+    # (an older checkout has no read_pose: its eyes cast the 12 rays in read)
+    ("eyes (one overlap query; the 12 rays if anything is near)", "Eyes", "read_pose|read"),
     ("recording a row", "Simulation", "_record"),
     ("motor commands", "SalamanderBody", "drive"),
 )
@@ -161,7 +163,9 @@ def profile(seconds: float, repeats: int) -> None:
     owners = {"pb": pb, "Water": water.Water, "Eyes": sensors.Eyes, "simulation": simulation,
               "Simulation": simulation.Simulation, "SalamanderBody": robot.SalamanderBody}
     # (a part this checkout does not have, e.g. an older one's, is left out)
-    profiled = [(label, o, a) for label, o, a in PROFILED if hasattr(owners[o], a)]
+    profiled = [(label, o, next(a for a in attrs.split("|") if hasattr(owners[o], a)))
+                for label, o, attrs in PROFILED
+                if any(hasattr(owners[o], a) for a in attrs.split("|"))]
     world = np.concatenate([
         _per_step(owners, tuple((o, a) for _, o, a in profiled), simulation.Simulation, "step",
                   lambda: full_loop(seconds)) for _ in range(repeats)])

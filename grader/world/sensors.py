@@ -140,26 +140,37 @@ class Eyes:
         self._local = np.array(starts + ends).T
         #: what the eyes read when no ray hits anything
         self._open_space = self._readings([EYE_RANGE] * (2 * EYE_RAYS))
+        #: the box around the rays in the head frame: its centre and half-extents
+        low, high = self._local.min(axis=1), self._local.max(axis=1)
+        self._box = (((low + high) / 2).tolist(), ((high - low) / 2).tolist())
 
     def read_pose(self, head_pos: tuple[float, ...],
                   head_quat: tuple[float, ...]) -> tuple[float, float]:
         """:meth:`read` from the head's position and orientation (x, y, z, w), casting no
-        ray when the broadphase has nothing but the robot in the rays' bounding box.
+        ray when the broadphase has nothing but the robot in a box around the rays.
 
-        A ray can only hit what overlaps its bounding box in the broadphase; one query
-        for the box that holds all 12 rays costs a tenth of casting them, and with
-        nothing but the robot in it every ray misses (in open water, nearly always):
-        the eyes read open space, the same numbers the rays give.
+        A ray can only hit what overlaps its bounding box in the broadphase. The box
+        that holds all 12 rays in the head's frame, turned with the head (its world
+        bounding box: a few products in plain floats), holds them in the world too; one
+        query for it costs a tenth of casting the rays, and with nothing but the robot
+        in it every ray misses (in open water, nearly always): the eyes read open space,
+        the same numbers the rays give.
         """
-        rot = np.array(pb.getMatrixFromQuaternion(head_quat)).reshape(3, 3)
-        world = (rot @ self._local).T + head_pos
+        r = pb.getMatrixFromQuaternion(head_quat)
         if self.robot is not None:
-            near = pb.getOverlappingObjects(world.min(axis=0).tolist(),
-                                            world.max(axis=0).tolist(),
+            (cx, cy, cz), (hx, hy, hz) = self._box
+            x, y, z = head_pos
+            x += r[0] * cx + r[1] * cy + r[2] * cz
+            y += r[3] * cx + r[4] * cy + r[5] * cz
+            z += r[6] * cx + r[7] * cy + r[8] * cz
+            ex = abs(r[0]) * hx + abs(r[1]) * hy + abs(r[2]) * hz
+            ey = abs(r[3]) * hx + abs(r[4]) * hy + abs(r[5]) * hz
+            ez = abs(r[6]) * hx + abs(r[7]) * hy + abs(r[8]) * hz
+            near = pb.getOverlappingObjects((x - ex, y - ey, z - ez), (x + ex, y + ey, z + ez),
                                             physicsClientId=self.client)
             if not near or all(body == self.robot for body, _ in near):
                 return self._open_space
-        return self._cast(world)
+        return self.read(np.asarray(head_pos), np.array(r).reshape(3, 3))
 
     def read(self, head_pos: np.ndarray, head_rot: np.ndarray) -> tuple[float, float]:
         """Cast the rays from the head at ``head_pos`` with rotation matrix ``head_rot``.
@@ -167,10 +178,7 @@ class Eyes:
         The rays are moved into the world here (one small matrix product) rather than
         by PyBullet's ``parentObjectUniqueId``, which costs three times as much.
         """
-        return self._cast((head_rot @ self._local).T + head_pos)
-
-    def _cast(self, world: np.ndarray) -> tuple[float, float]:
-        """Cast the rays between the (24, 3) world points: the 12 starts, then the ends."""
+        world = (head_rot @ self._local).T + head_pos
         n = len(world) // 2
         points = world.tolist()
         # (numThreads=1: the same rays, cast inline; PyBullet's default costs 15 % more)
