@@ -189,11 +189,12 @@ class Simulation:
             return self._last_readings
         commanded = np.asarray(targets, dtype=float)
         applied = clamp_to_limits(commanded)
-        spinning = np.isinf(commanded)
-        if spinning.any():  # velocity control is not clamped (WbMotor::setTargetPosition)
+        values = commanded.tolist()  # (10 plain floats: cheaper than numpy's any())
+        spinning = None
+        if math.inf in values or -math.inf in values:
+            # velocity control is not clamped (WbMotor::setTargetPosition)
+            spinning = np.isinf(commanded)
             applied[spinning] = commanded[spinning]
-        else:
-            spinning = None
         if self.hold_body == "always" or (self.hold_body == "walking"
                                           and self.mode_rule.mode == WALK):
             applied[:6] = 0.0
