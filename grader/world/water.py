@@ -26,9 +26,8 @@ half-extents projected on z) against the surface. A leg's four geometries are on
 element here: they share the leg's velocity and, in the isotropic mode, their drags
 simply add; they are merged at their centre of volume. Each element's force is one
 ``applyExternalForce`` at its point, each spine body's viscous torque one
-``applyExternalTorque``. The three matrix products (velocities into the body frames,
-the geometries' centres and their forces into the world) are numpy's, the rest plain
-floats element by element (see :meth:`Water._compute`).
+``applyExternalTorque``. All of it is computed element by element in plain floats,
+matrix products included (see :meth:`Water._compute`).
 
 Simplified against Webots: a box's projected areas, and a cylinder's immersed area, are
 those of a level geometry (Webots cuts a tilted one exactly; the robot floats level
