@@ -14,6 +14,10 @@ process. Pin it to one core with ``taskset -c 0`` for the one-core figure.
 ``--only full`` (or ``bare``) runs that loop alone, once: for timing the whole process
 from outside (two checkouts side by side, or the full loop against bare stepping).
 
+``--water OTHER_CHECKOUT`` times the water's computation and application alone, this
+checkout's against another's (its ``grader/world/water.py`` loaded beside this one, on the
+same robot in the same state), in turn, best of 40 rounds of 50 each.
+
 ``--profile`` prints instead where a control step's time goes (the README's breakdown):
 each part of the loop timed on its own (a clock read around every call of it), the
 controller process's share measured through ``run_episode`` with the reference.
@@ -208,17 +212,62 @@ def profile(seconds: float, repeats: int) -> None:
     print(f"| total | {total:.0f} | 100 % |")
 
 
+def water_against(other: Path) -> None:
+    """This checkout's water against ``other``'s: see the module docstring."""
+    import importlib.util
+    import sys
+
+    from grader.world.body_state import read_body_state
+
+    spec = importlib.util.spec_from_file_location("other_water",
+                                                  other / "grader" / "world" / "water.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["other_water"] = module  # (its dataclasses look their module up)
+    spec.loader.exec_module(module)
+    sim = Simulation("swim_open_water", duration_s=2.0)
+    sim.reset()
+    for phase in np.linspace(0.0, -4.0, 30):  # swimming, every geometry wet
+        sim.step(wave(phase))
+    ours = sim.water
+    assert ours is not None
+    theirs = module.Water(sim.client, sim.robot.id, sim.robot.link_index,
+                          sim.robot.base_inertial, ours.fluid)
+    state = read_body_state(sim.client, sim.robot.id, ours._base_to_head, ours._children)
+    best = {(name, part): math.inf for name in ("this", "other") for part in ("compute",
+                                                                             "apply")}
+    clock = time.perf_counter
+    for _ in range(40):
+        for name, water in (("this", ours), ("other", theirs)):
+            for part, run in (("compute", lambda w=water: w._compute(state)),
+                              ("apply", water._reapply)):
+                start = clock()
+                for _ in range(50):
+                    run()
+                best[name, part] = min(best[name, part], (clock() - start) / 50)
+    sim.close()
+    for part in ("compute", "apply"):
+        this, that = best["this", part] * 1e6, best["other", part] * 1e6
+        print(f"water {part}: this checkout {this:.1f} us, {other}: {that:.1f} us, "
+              f"ratio {this / that:.2f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=20.0)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--profile", action="store_true",
                         help="print where a control step's time goes, part by part")
+    parser.add_argument("--water", type=Path, metavar="OTHER_CHECKOUT",
+                        help="time the water alone against another checkout's")
     parser.add_argument("--only", choices=("full", "bare"),
                         help="run that loop alone, once, and print its real-time factor")
     args = parser.parse_args()
     if args.profile:
         profile(args.seconds, args.repeats)
+        return
+    if args.water:
+        water_against(args.water)
         return
     if args.only:
         loop = full_loop if args.only == "full" else bare_stepping
