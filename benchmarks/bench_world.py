@@ -1,13 +1,22 @@
 """Benchmark of the world alone: the full loop against bare PyBullet stepping.
 
-    python benchmarks/bench_world.py [--seconds 20] [--profile]
+    python benchmarks/bench_world.py [--seconds 20] [--profile] [--only full|bare]
 
 Runs ``swim_open_water`` for ``--seconds`` simulated seconds with the handout's
 swimming wave, in-process (no controller process), two ways: the full loop (water
 forces, eyes, recording), and bare PyBullet stepping of the same robot in the same
-world (motors driven, no water, no sensors, no recording). Prints real-time factors,
-their ratio and the peak memory of the process. Pin it to one core with
-``taskset -c 0`` for the one-core figure.
+world (motors driven, no water, no sensors, no recording), in turn (full, bare, full,
+bare, ...). Prints the best real-time factors, the median over the pairs of the full
+loop's time against bare stepping's (wall clock, and the process's CPU time, which a
+machine shared with other work inflates less), and the peak memory of the
+process. Pin it to one core with ``taskset -c 0`` for the one-core figure.
+
+``--only full`` (or ``bare``) runs that loop alone, once: for timing the whole process
+from outside (two checkouts side by side, or the full loop against bare stepping).
+
+``--water OTHER_CHECKOUT`` times the water's computation and application alone, this
+checkout's against another's (its ``grader/world/water.py`` loaded beside this one, on the
+same robot in the same state), in turn, best of 40 rounds of 50 each.
 
 ``--profile`` prints instead where a control step's time goes (the README's breakdown):
 each part of the loop timed on its own (a clock read around every call of it), the
@@ -28,6 +37,9 @@ import numpy as np
 from grader.world.bullet import pb
 from grader.world.simulation import CONTROL_STEP, SUBSTEPS, Simulation
 
+#: the CPU seconds of each loop run, in order
+LOOP_CPU: list[float] = []
+
 
 def wave(phase: float) -> np.ndarray:
     t = np.empty(10)
@@ -38,13 +50,15 @@ def wave(phase: float) -> np.ndarray:
 
 
 def full_loop(seconds: float) -> float:
+    """The real-time factor of the full loop (its CPU seconds in :data:`LOOP_CPU`)."""
     sim = Simulation("swim_open_water", duration_s=seconds)
     sim.reset()
-    phase, start = 0.0, time.perf_counter()
+    phase, start, cpu = 0.0, time.perf_counter(), time.process_time()
     while not sim.done:
         phase -= 1.4 * 2 * math.pi * CONTROL_STEP
         sim.step(wave(phase))
     wall = time.perf_counter() - start
+    LOOP_CPU.append(time.process_time() - cpu)
     sim.close()
     return seconds / wall
 
@@ -53,24 +67,27 @@ def bare_stepping(seconds: float) -> float:
     sim = Simulation("swim_open_water", duration_s=seconds)
     sim.reset()
     body, client = sim.robot, sim.client
-    phase, start = 0.0, time.perf_counter()
+    phase, start, cpu = 0.0, time.perf_counter(), time.process_time()
     for _ in range(sim.n_steps):
         phase -= 1.4 * 2 * math.pi * CONTROL_STEP
         body.drive(wave(phase))
         for _ in range(SUBSTEPS):
             pb.stepSimulation(physicsClientId=client)
     wall = time.perf_counter() - start
+    LOOP_CPU.append(time.process_time() - cpu)
     sim.close()
     return seconds / wall
 
 
-#: the parts of a control step timed by --profile: (label, owner, attribute)
+#: the parts of a control step timed by --profile: (label, owner, attribute; of "a|b", the
+#: first the checkout has)
 PROFILED = (
     ("PyBullet stepping (8 stepSimulation)", "pb", "stepSimulation"),
     ("water: the forces computed (every 8 ms)", "Water", "_compute"),
     ("water: the forces applied (every 4 ms)", "Water", "_reapply"),
     ("the robot's state read after a step (shared)", "simulation", "read_body_state"),
-    ("eyes (12 rays)", "Eyes", "read"),
+    # (an older checkout has no read_pose: its eyes cast the 12 rays in read)
+    ("eyes (one overlap query; the 12 rays if anything is near)", "Eyes", "read_pose|read"),
     ("recording a row", "Simulation", "_record"),
     ("motor commands", "SalamanderBody", "drive"),
 )
@@ -150,7 +167,9 @@ def profile(seconds: float, repeats: int) -> None:
     owners = {"pb": pb, "Water": water.Water, "Eyes": sensors.Eyes, "simulation": simulation,
               "Simulation": simulation.Simulation, "SalamanderBody": robot.SalamanderBody}
     # (a part this checkout does not have, e.g. an older one's, is left out)
-    profiled = [(label, o, a) for label, o, a in PROFILED if hasattr(owners[o], a)]
+    profiled = [(label, o, next(a for a in attrs.split("|") if hasattr(owners[o], a)))
+                for label, o, attrs in PROFILED
+                if any(hasattr(owners[o], a) for a in attrs.split("|"))]
     world = np.concatenate([
         _per_step(owners, tuple((o, a) for _, o, a in profiled), simulation.Simulation, "step",
                   lambda: full_loop(seconds)) for _ in range(repeats)])
@@ -193,23 +212,80 @@ def profile(seconds: float, repeats: int) -> None:
     print(f"| total | {total:.0f} | 100 % |")
 
 
+def water_against(other: Path) -> None:
+    """This checkout's water against ``other``'s: see the module docstring."""
+    import importlib.util
+    import sys
+
+    from grader.world.body_state import read_body_state
+
+    spec = importlib.util.spec_from_file_location("other_water",
+                                                  other / "grader" / "world" / "water.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["other_water"] = module  # (its dataclasses look their module up)
+    spec.loader.exec_module(module)
+    sim = Simulation("swim_open_water", duration_s=2.0)
+    sim.reset()
+    for phase in np.linspace(0.0, -4.0, 30):  # swimming, every geometry wet
+        sim.step(wave(phase))
+    ours = sim.water
+    assert ours is not None
+    theirs = module.Water(sim.client, sim.robot.id, sim.robot.link_index,
+                          sim.robot.base_inertial, ours.fluid)
+    state = read_body_state(sim.client, sim.robot.id, ours._base_to_head, ours._children)
+    best = {(name, part): math.inf for name in ("this", "other") for part in ("compute",
+                                                                             "apply")}
+    clock = time.perf_counter
+    for _ in range(40):
+        for name, water in (("this", ours), ("other", theirs)):
+            for part, run in (("compute", lambda w=water: w._compute(state)),
+                              ("apply", water._reapply)):
+                start = clock()
+                for _ in range(50):
+                    run()
+                best[name, part] = min(best[name, part], (clock() - start) / 50)
+    sim.close()
+    for part in ("compute", "apply"):
+        this, that = best["this", part] * 1e6, best["other", part] * 1e6
+        print(f"water {part}: this checkout {this:.1f} us, {other}: {that:.1f} us, "
+              f"ratio {this / that:.2f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=20.0)
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--profile", action="store_true",
                         help="print where a control step's time goes, part by part")
+    parser.add_argument("--water", type=Path, metavar="OTHER_CHECKOUT",
+                        help="time the water alone against another checkout's")
+    parser.add_argument("--only", choices=("full", "bare"),
+                        help="run that loop alone, once, and print its real-time factor")
     args = parser.parse_args()
     if args.profile:
         profile(args.seconds, args.repeats)
         return
-    full = max(full_loop(args.seconds) for _ in range(args.repeats))
-    bare = max(bare_stepping(args.seconds) for _ in range(args.repeats))
+    if args.water:
+        water_against(args.water)
+        return
+    if args.only:
+        loop = full_loop if args.only == "full" else bare_stepping
+        print(f"{args.only}: {loop(args.seconds):.1f} x real time")
+        return
+    full, bare, wall_ratios, cpu_ratios = [], [], [], []
+    for _ in range(args.repeats):  # in turn, so that a drift of the machine's speed pairs
+        full.append(full_loop(args.seconds))
+        bare.append(bare_stepping(args.seconds))
+        wall_ratios.append(bare[-1] / full[-1])
+        cpu_ratios.append(LOOP_CPU[-2] / LOOP_CPU[-1])
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"swim_open_water, {args.seconds:g} s simulated, best of {args.repeats}")
-    print(f"  full loop (water, eyes, recording): {full:6.1f} x real time")
-    print(f"  bare PyBullet stepping:             {bare:6.1f} x real time")
-    print(f"  full loop costs {bare / full:.2f} x bare stepping")
+    print(f"swim_open_water, {args.seconds:g} s simulated, {args.repeats} pairs of runs")
+    print(f"  full loop (water, eyes, recording): {max(full):6.1f} x real time (best)")
+    print(f"  bare PyBullet stepping:             {max(bare):6.1f} x real time (best)")
+    print(f"  full loop costs {np.median(wall_ratios):.2f} x bare stepping (median of the "
+          f"pairs; {min(wall_ratios):.2f}-{max(wall_ratios):.2f}), CPU time "
+          f"{np.median(cpu_ratios):.2f} x ({min(cpu_ratios):.2f}-{max(cpu_ratios):.2f})")
     print(f"  peak memory of this process: {peak_mb:.0f} MB")
 
 

@@ -122,8 +122,11 @@ class SensorScript:
 class Eyes:
     """Both distance sensors; :meth:`read` returns (left, right) in metres."""
 
-    def __init__(self, client: int) -> None:
+    def __init__(self, client: int, robot: int | None = None) -> None:
+        """``robot``: the body the eyes are on, if the rays may be skipped when nothing
+        else is near them (see :meth:`read_pose`)."""
         self.client = client
+        self.robot = robot
         directions = ray_directions()
         self._weights = ray_weights(directions).tolist()
         starts, ends = [], []
@@ -135,6 +138,39 @@ class Eyes:
                 ends.append(tuple(np.asarray(pos) + EYE_RANGE * (turn @ d)))
         #: ray ends in the head frame, as rows of one (3, 24) matrix: starts then ends
         self._local = np.array(starts + ends).T
+        #: what the eyes read when no ray hits anything
+        self._open_space = self._readings([EYE_RANGE] * (2 * EYE_RAYS))
+        #: the box around the rays in the head frame: its centre and half-extents
+        low, high = self._local.min(axis=1), self._local.max(axis=1)
+        self._box = (((low + high) / 2).tolist(), ((high - low) / 2).tolist())
+
+    def read_pose(self, head_pos: tuple[float, ...],
+                  head_quat: tuple[float, ...]) -> tuple[float, float]:
+        """:meth:`read` from the head's position and orientation (x, y, z, w), casting no
+        ray when the broadphase has nothing but the robot in a box around the rays.
+
+        A ray can only hit what overlaps its bounding box in the broadphase. The box
+        that holds all 12 rays in the head's frame, turned with the head (its world
+        bounding box: a few products in plain floats), holds them in the world too; one
+        query for it costs a tenth of casting the rays, and with nothing but the robot
+        in it every ray misses (in open water, nearly always): the eyes read open space,
+        the same numbers the rays give.
+        """
+        r = pb.getMatrixFromQuaternion(head_quat)
+        if self.robot is not None:
+            (cx, cy, cz), (hx, hy, hz) = self._box
+            x, y, z = head_pos
+            x += r[0] * cx + r[1] * cy + r[2] * cz
+            y += r[3] * cx + r[4] * cy + r[5] * cz
+            z += r[6] * cx + r[7] * cy + r[8] * cz
+            ex = abs(r[0]) * hx + abs(r[1]) * hy + abs(r[2]) * hz
+            ey = abs(r[3]) * hx + abs(r[4]) * hy + abs(r[5]) * hz
+            ez = abs(r[6]) * hx + abs(r[7]) * hy + abs(r[8]) * hz
+            near = pb.getOverlappingObjects((x - ex, y - ey, z - ez), (x + ex, y + ey, z + ez),
+                                            physicsClientId=self.client)
+            if not near or all(body == self.robot for body, _ in near):
+                return self._open_space
+        return self.read(np.asarray(head_pos), np.array(r).reshape(3, 3))
 
     def read(self, head_pos: np.ndarray, head_rot: np.ndarray) -> tuple[float, float]:
         """Cast the rays from the head at ``head_pos`` with rotation matrix ``head_rot``.
@@ -148,9 +184,13 @@ class Eyes:
         # (numThreads=1: the same rays, cast inline; PyBullet's default costs 15 % more)
         hits = pb.rayTestBatch(points[:n], points[n:], numThreads=1,
                                collisionFilterMask=ENVIRONMENT_GROUP, physicsClientId=self.client)
+        return self._readings([EYE_RANGE * (h[2] if h[0] >= 0 else 1.0) for h in hits])
+
+    def _readings(self, dist: list[float]) -> tuple[float, float]:
+        """(left, right) from the 12 rays' distances: each eye's weighted mean, through
+        its lookup table."""
         w = self._weights
         k = EYE_RAYS
-        dist = [EYE_RANGE * (h[2] if h[0] >= 0 else 1.0) for h in hits]
         left = sum(wi * d for wi, d in zip(w, dist[:k], strict=True))
         right = sum(wi * d for wi, d in zip(w, dist[k:], strict=True))
         return through_lookup_table(left), through_lookup_table(right)
