@@ -18,10 +18,9 @@ REFERENCE = REPO / "reference" / "salamander_reference.py"
 #: every task of the rubric: the reference must be at full marks on all of them
 TASKS = ["swim_body_wave", "swim_legs", "walk_body", "walk_legs", "obstacle_avoidance",
          "amphibious_course"]
-#: one mistake per task, each must lose its own task's points
-MISTAKES = {"phase_increasing": "swim_body_wave", "swim_legs_turning": "swim_legs",
-            "walk_body_travelling": "walk_body", "walk_legs_backward": "walk_legs",
-            "no_avoidance": "obstacle_avoidance", "no_hysteresis": "amphibious_course"}
+#: two mistakes, each must lose its own task's points through the batch too (every mistake
+#: of every task is graded on its own in tests/tasks/test_mistakes.py)
+MISTAKES = {"phase_increasing": "swim_body_wave", "walk_legs_backward": "walk_legs"}
 #: short limits: every timeout is reached within seconds
 LIMITS_ARGS = ["--wall-s", "6", "--step-s", "1", "--startup-s", "2", "--cpu-s", "8",
                "--memory-mb", "512", "--file-size-mb", "1", "--disk-mb", "8",
@@ -37,13 +36,12 @@ HOSTILE_TASKS = ["swim_legs"]
 
 
 def make_class(dest: Path) -> Path:
-    """The reference, a controller that holds still, one mistake per task and a file with
-    a syntax error: the class graded on every task."""
+    """The reference, two mistakes and a file with a syntax error: the class graded on
+    every task."""
     from tests.batch.hostile_cases import write_case
 
     dest.mkdir(parents=True)
     shutil.copy(REFERENCE, dest / "reference_solution.py")
-    shutil.copy(CONTROLLERS / "endings" / "still.py", dest / "still.py")
     for name in MISTAKES:
         variants.write(name, dest)
     write_case("syntax_error", dest)

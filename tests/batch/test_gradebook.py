@@ -1,5 +1,5 @@
-"""The gradebook of a test class: the reference, mistakes and every hostile case, graded
-by `salamander-grader batch` in parallel with short limits."""
+"""The gradebooks of two test classes, graded by `salamander-grader batch` in parallel with
+short limits: the reference and mistakes on every task, and every hostile case on one."""
 
 from __future__ import annotations
 
