@@ -8,7 +8,8 @@ another language (the C runtime) speaks the same frames; this docstring is its r
 Two inherited pipes, never stdin/stdout (the student prints there). Every frame is a fixed
 ``struct`` layout, little-endian, no implicit padding, so one ``read``/``write`` per
 direction and step moves a whole frame (all frames are far below ``PIPE_BUF``, so writes
-are atomic). Version 2 (``MAGIC`` ``b"SGv2"``); offsets in bytes.
+are atomic). Version 3 (``MAGIC`` ``b"SGv3"``; 3 added the STEP frame's sample
+offsets); offsets in bytes.
 
 Time base (as Webots: ``salamander.wbt`` has ``basicTimeStep 4``)
     The world advances in basic time steps of ``HELLO.basic_time_step_ms`` (4 ms). A
@@ -27,7 +28,7 @@ Time base (as Webots: ``salamander.wbt`` has ``basicTimeStep 4``)
 
 grader -> child
     ``HELLO`` (260 bytes) once, before the student's code runs:
-        0   4s   magic ``b"SGv2"``
+        0   4s   magic ``b"SGv3"``
         4   d    basic time step, ms (4.0)
         12  q    seed of the run (the child seeds ``random`` with it)
         20  10d  min position of each motor, rad (0 and 0: unlimited, as Webots reports)
@@ -96,7 +97,7 @@ from __future__ import annotations
 
 import struct
 
-MAGIC = b"SGv2"
+MAGIC = b"SGv3"
 N_MOTORS = 10
 #: Webots' ``basicTimeStep`` of ``salamander.wbt`` (ms): the only time base of the grader
 BASIC_TIME_STEP_MS = 4

@@ -1,4 +1,4 @@
-/* Frames of the grader's pipe protocol, version "SGv2": the layout, field by field, is
+/* Frames of the grader's pipe protocol, version "SGv3": the layout, field by field, is
  * documented in grader/sandbox/webots/_grader_protocol.py, which the grader's side and
  * the Python child use. This is the one C file that knows it.
  *
@@ -67,7 +67,7 @@ int grader_wire_open(GraderHello *hello) {
     return -1;
   unsetenv("SALAMANDER_GRADER_FDS");
   unsigned char buf[HELLO_SIZE];
-  if (read_exact(buf, sizeof buf) != 0 || memcmp(buf, "SGv2", 4) != 0)
+  if (read_exact(buf, sizeof buf) != 0 || memcmp(buf, "SGv3", 4) != 0)
     return -1;
   hello->basic_time_step_ms = get_double(buf + 4);
   memcpy(&hello->seed, buf + 12, 8);
