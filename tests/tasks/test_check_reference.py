@@ -27,6 +27,21 @@ def test_reference_gets_full_marks(reference_report):
     assert reference_report.score == reference_report.max_score == 100
 
 
+def test_the_shipped_scenarios_judge_every_part_of_every_task(reference_report):
+    """A part that no run of a scenario set shows is left out of the task's score (its
+    weight goes to the parts shown; docs/grading.md). The shipped set must show every
+    part that carries points, so that the reference's 100 is earned part by part."""
+    from grader.config import load_config
+
+    weights = {tid: cfg.weights for tid, cfg in load_config().assignment.tasks.items()}
+    for task in reference_report.tasks:
+        judged = task.metrics["components"]
+        unshown = [name for name, w in weights[task.id].items() if w > 0 and name not in judged]
+        assert unshown == [], (task.id, unshown)
+        assert all(c["verdict"] == "passed" for n, c in judged.items()
+                   if weights[task.id][n] > 0), (task.id, judged)
+
+
 def test_report_has_the_check_json_keys(reference_report):
     data = reference_report.to_dict()
     for key in ("controller", "score", "max_score", "gradable", "tasks", "scenarios",
