@@ -19,7 +19,13 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
-from grader.config import GradingConfig, Scenario, load_config, to_sensor_script
+from grader.config import (
+    GradingConfig,
+    Scenario,
+    load_config,
+    require_every_part_shown,
+    to_sensor_script,
+)
 from grader.reports.model import GradeReport
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import CoreSlots, claim_core
@@ -134,12 +140,15 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     keep them) or a folder path.
     """
     started = time.perf_counter()
+    loaded = config is None
     config = config or load_config(scenarios_dir)
     all_ids = list(config.assignment.tasks)
     wanted = list(task_ids) if task_ids else all_ids
     unknown = [t for t in wanted if t not in config.assignment.tasks]
     if unknown:
         raise KeyError(f"unknown task {', '.join(unknown)}; tasks are {', '.join(all_ids)}")
+    if loaded:  # a scenario folder of the caller's: it must show what it gives points for
+        require_every_part_shown(config, wanted)
     scenarios = config.scenarios_for(wanted)
     controller = str(Path(controller_path))
     # prepared once (C: compiled, cached by content) before any scenario's worker runs it

@@ -36,7 +36,7 @@ from grader.batch.discovery import Submission, discover
 from grader.batch.gradebook import gradebook_rows, write_gradebook
 from grader.batch.summary import write_summary
 from grader.batch.worker import OUTCOME, grade_submission
-from grader.config import default_scenarios_dir, load_config
+from grader.config import default_scenarios_dir, load_config, require_every_part_shown
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import CoreSlots
 from grader.sandbox.scratch import make_scratch
@@ -87,6 +87,7 @@ def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> Bat
     if unknown:
         raise KeyError(f"unknown task {', '.join(unknown)}; tasks are {', '.join(all_ids)}")
     task_ids = [t for t in all_ids if t in options.task_ids] if options.task_ids else all_ids
+    require_every_part_shown(config, task_ids)  # before any work, as a bad file is
     jobs = max(1, options.jobs or os.cpu_count() or 1)
     scratch = make_scratch("batch")  # names its owner: removed by a later run if we are killed
     os.chmod(scratch, 0o711)  # a child may enter its own staging folder, not list others

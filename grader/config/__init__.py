@@ -6,7 +6,13 @@ Public entry points: :func:`load_config` (a scenario folder, ``--scenarios DIR``
 """
 
 from grader.config.errors import ConfigError
-from grader.config.loader import default_scenarios_dir, load_assignment, load_config, load_scenario
+from grader.config.loader import (
+    default_scenarios_dir,
+    load_assignment,
+    load_config,
+    load_scenario,
+    require_every_part_shown,
+)
 from grader.config.model import (
     Assignment,
     Constants,
@@ -34,5 +40,6 @@ __all__ = [
     "load_assignment",
     "load_config",
     "load_scenario",
+    "require_every_part_shown",
     "to_sensor_script",
 ]

@@ -165,6 +165,36 @@ def load_scenario(path: str | Path, task_ids: list[str] | None = None) -> Scenar
     )
 
 
+def parts_no_scenario_shows(config: GradingConfig,
+                            task_ids: list[str] | None = None) -> dict[str, list[str]]:
+    """task id -> its parts that carry points and that no scenario of the set can show:
+    the world parts of a task no world scenario feeds (see ``TaskSpec.world_parts``)."""
+    unshown: dict[str, list[str]] = {}
+    for tid in task_ids or list(config.assignment.tasks):
+        task = config.assignment.tasks[tid]
+        if any(tid in s.feeds and not s.is_bench for s in config.scenarios.values()):
+            continue
+        parts = [p for p in TASK_SPECS[tid].world_parts if task.weights.get(p, 0) > 0]
+        if parts:
+            unshown[tid] = parts
+    return unshown
+
+
+def require_every_part_shown(config: GradingConfig, task_ids: list[str] | None = None) -> None:
+    """ConfigError when a part that carries points cannot be shown by the scenario set: it
+    would be left out of its task's score (its weight given to the parts shown), so the
+    set must say so itself, by giving it weight 0."""
+    unshown = parts_no_scenario_shows(config, task_ids)
+    if unshown:
+        what = "; ".join(f"{tid}: {', '.join(parts)}" for tid, parts in unshown.items())
+        fix = " ".join(f"tasks.{tid}.weights: {{{', '.join(f'{p}: 0' for p in parts)}}}"
+                       for tid, parts in unshown.items())
+        raise ConfigError(config.directory,
+                          f"no world scenario feeds these tasks, so these parts cannot be "
+                          f"shown ({what}): add a world scenario that feeds them, or grade "
+                          f"without them by setting in {ASSIGNMENT_FILE}: {fix}")
+
+
 def load_config(directory: str | Path | None = None) -> GradingConfig:
     """The assignment and every scenario of ``directory`` (default: the shipped set)."""
     d = Path(directory) if directory is not None else default_scenarios_dir()

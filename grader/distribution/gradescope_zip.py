@@ -20,7 +20,7 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-from grader.config import default_scenarios_dir, load_config
+from grader.config import default_scenarios_dir, load_config, require_every_part_shown
 from grader.distribution.wheel import DistributionError, build_wheel, pinned_requirements
 from grader.reports.gradescope import could_not_grade_results, results_json
 
@@ -110,7 +110,8 @@ def build_autograder_zip(out: str | os.PathLike[str], scenarios: str | os.PathLi
                          = None, *, wheel: Path | None = None) -> Path:
     """Write the Gradescope autograder zip to ``out``; ``wheel`` reuses a built one."""
     scen = Path(scenarios) if scenarios else default_scenarios_dir()
-    load_config(scen)  # a broken scenario set is refused here, not on Gradescope
+    # a broken scenario set is refused here, not on Gradescope
+    require_every_part_shown(load_config(scen))
     target = Path(out)
     target.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:

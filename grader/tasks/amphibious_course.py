@@ -84,6 +84,7 @@ SPEC = TaskSpec(
         "min_swim_distance_m": (0.5, "distance to swim after the switch (m)"),
         "max_wall_contacts": (0.0, "control steps in contact with a wall or island"),
     },
+    world_parts=("reached_water", "mode_transition", "swims_on", "avoids_walls"),
 )
 
 #: rows (of the template's 32 ms; the same time at any control step) after the switch to

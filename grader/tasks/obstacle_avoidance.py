@@ -68,6 +68,7 @@ SPEC = TaskSpec(
         "max_wall_contacts": (0.0, "control steps in contact with a wall"),
     },
     options=AVOIDANCE_OPTIONS,
+    world_parts=("world_avoids_walls", "walking_avoids_walls"),
 )
 
 

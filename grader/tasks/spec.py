@@ -49,3 +49,6 @@ class TaskSpec:
     prerequisites: tuple[str, ...] = ()
     #: the task's own keys beyond points, weights and tolerances
     options: dict[str, TaskOption] = field(default_factory=dict)
+    #: the parts only a world (closed-loop, not bench) run can show; a scenario set that
+    #: gives them weight must have a world scenario feeding the task
+    world_parts: tuple[str, ...] = ()

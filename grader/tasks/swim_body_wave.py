@@ -55,6 +55,7 @@ SPEC = TaskSpec(
         "match_nrmse": (0.25, "RMS error against the reference / reference RMS"),
         "min_swim_speed_bl_s": (0.10, "forward speed in swim_open_water (BL/s)"),
     },
+    world_parts=("swims_forward",),
 )
 
 

@@ -97,6 +97,7 @@ SPEC = TaskSpec(
         "min_up_z": (0.3, "lowest allowed up-axis z of any spine body (1 = upright)"),
     },
     options=WALK_LEGS_OPTIONS,
+    world_parts=("walks_forward", "upright"),
 )
 
 

@@ -89,3 +89,12 @@ def test_a_bad_scenario_file_names_the_file_and_the_key(tmp_path: Path) -> None:
     assert out.returncode == 2
     assert "swim.yaml" in out.stderr and "colour" in out.stderr
     assert "Traceback" not in out.stderr
+
+
+def test_a_scenario_set_that_cannot_show_a_part_is_a_usage_error(tmp_path: Path) -> None:
+    for f in (ROOT / "scenarios").glob("bench_*.yaml"):
+        (tmp_path / f.name).write_text(f.read_text())
+    out = check(str(TEMPLATE), "--scenarios", str(tmp_path), "--quiet")
+    assert out.returncode == 2
+    assert "swims_forward" in out.stderr and "weight" in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1 and "Traceback" not in out.stderr

@@ -9,6 +9,7 @@ import pytest
 
 from grader.config import ConfigError, default_scenarios_dir, load_config, load_scenario
 from grader.tasks.registry import TASK_IDS
+from tests.bench_only import bench_only_set
 
 
 def test_shipped_set_loads_with_the_handout_constants():
@@ -182,3 +183,29 @@ def test_the_eye_range_and_hold_body_choices_are_the_worlds():
 
     assert EYE_RANGE_M == sensors.EYE_RANGE
     assert simulation.HOLD_BODY_CHOICES is HOLD_BODY_CHOICES
+
+
+def test_a_set_that_cannot_show_a_part_it_pays_for_is_refused(tmp_path):
+    """A part no run can show would be left out of its task's score (its weight going to
+    the parts shown): a set without world scenarios must say so by giving it weight 0."""
+    from grader.config import require_every_part_shown
+
+    config = load_config(bench_only_set(tmp_path / "bench", assignment=False))
+    with pytest.raises(ConfigError) as err:
+        require_every_part_shown(config)
+    message = str(err.value)
+    for part in ("swim_body_wave: swims_forward", "walk_legs: walks_forward, upright",
+                 "obstacle_avoidance: world_avoids_walls",
+                 "amphibious_course: reached_water, mode_transition, swims_on, avoids_walls"):
+        assert part in message
+    assert "walking_avoids_walls" not in message  # weight 0 by default: nothing paid for it
+    assert "tasks.walk_legs.weights: {walks_forward: 0, upright: 0}" in message
+    # asked for the bench tasks only, nothing is missing
+    require_every_part_shown(config, ["swim_legs", "walk_body"])
+    require_every_part_shown(load_config())  # the shipped set shows every part
+
+
+def test_a_set_that_gives_the_parts_it_cannot_show_weight_0_is_accepted(tmp_path):
+    from grader.config import require_every_part_shown
+
+    require_every_part_shown(load_config(bench_only_set(tmp_path / "bench")))

@@ -17,6 +17,7 @@ import pytest
 
 from grader.distribution.gradescope_zip import build_autograder_zip
 from grader.reports.gradescope import validation_errors
+from tests.bench_only import bench_only_set
 
 REPO = Path(__file__).resolve().parents[2]
 CONTROLLERS = REPO / "tests" / "controllers"
@@ -28,10 +29,19 @@ BENCH = ("assignment", "bench_mode_switch", "bench_swim", "bench_walk")
 
 
 def _bench_only_scenarios(dest: Path) -> Path:
-    dest.mkdir()
-    for name in BENCH:
-        shutil.copy(REPO / "scenarios" / f"{name}.yaml", dest)
-    return dest
+    """Its assignment gives the parts only a world run shows weight 0 (else the build
+    refuses the set: test_a_cut_down_set_that_pays_for_what_it_cannot_show_is_refused)."""
+    return bench_only_set(dest, BENCH[1:])
+
+
+def test_a_cut_down_set_that_pays_for_what_it_cannot_show_is_refused(tmp_path, grader_wheel):
+    """Refused when the zip is built, with what to write, not on Gradescope."""
+    from grader.config import ConfigError
+
+    scenarios = bench_only_set(tmp_path / "hidden", BENCH[1:], assignment=False)
+    with pytest.raises(ConfigError, match="swims_forward"):
+        build_autograder_zip(tmp_path / "autograder.zip", scenarios, wheel=grader_wheel)
+    assert not (tmp_path / "autograder.zip").exists()
 
 
 @pytest.fixture(scope="module")

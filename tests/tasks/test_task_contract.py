@@ -53,6 +53,7 @@ def test_its_parts_are_its_specs_components(task_id):
     d = DEFINITIONS[task_id]
     assert d.components == tuple(d.spec.weights)
     assert d.description and d.grade is not None
+    assert set(d.spec.world_parts) <= set(d.spec.weights)  # the parts only a world shows
 
 
 @pytest.mark.parametrize("task_id", TASK_IDS)
