@@ -244,7 +244,7 @@ def _match(card: Scorecard, w: _Wave, found: list[str]) -> None:
         f"The body commands differ from the reference wave by {aligned.nrmse:.0%} RMS "
         "(after aligning the start phase) although each term is within its tolerance: "
         + _closest_term(w.got, w.expected, tol, clipped=bool(
-            np.any(np.abs(w.cmd[:, BODY]) >= BODY_LIMIT_RAD - 1e-6))) + ".",
+            np.any(np.abs(w.body) >= BODY_LIMIT_RAD - 1e-6))) + ".",
         measured={"nrmse": round(aligned.nrmse, 4)}, expected={"nrmse_max": tol["match_nrmse"]}))
 
 
