@@ -106,3 +106,22 @@ def test_a_changed_file_is_regraded_and_an_unchanged_one_is_not(tmp_path, small_
     assert rows(second)["bob"]["score"] == rows(second)["alice"]["score"]
     data = json.loads((tmp_path / "out" / "grades.json").read_text())
     assert [s["submission"] for s in data["submissions"]] == ["alice", "bob"]
+
+
+def test_a_scenario_set_that_cannot_show_a_part_it_pays_for_is_refused_before_any_work(
+        tmp_path, small_class):
+    """As ``check`` and ``gradescope build`` do: a set without a world scenario for a task
+    whose world parts carry points is refused, with the parts named, and nothing graded."""
+    from grader.config import ConfigError
+    from tests.bench_only import bench_only_set
+
+    bench = bench_only_set(tmp_path / "bench", assignment=False)
+    wanted = ["swim_legs", "swim_body_wave"]
+    with pytest.raises(ConfigError, match="swim_body_wave: swims_forward"):
+        run_batch(str(small_class), BatchOptions(out=tmp_path / "out", scenarios=bench,
+                                                 task_ids=wanted, jobs=2, limits=FAST,
+                                                 progress=False))
+    assert not (tmp_path / "out" / "grades.csv").exists()
+    # swim_legs alone has no world part: the same set grades it
+    result = run_batch(str(small_class), options(tmp_path, scenarios=bench))
+    assert rows(result)["alice"]["gradable"]
