@@ -34,7 +34,7 @@ from typing import Any
 
 from grader import __version__
 from grader.reports.plain import to_plain
-from grader.tasks.result import Diagnostic, TaskResult
+from grader.tasks.result import Cause, Diagnostic, TaskResult
 
 #: Keys of the JSON form, in the order they are written (deterministic output).
 JSON_KEYS: tuple[str, ...] = (
@@ -132,6 +132,7 @@ class GradeReport:
                         severity=d.get("severity", "error"),
                         measured=d.get("measured", {}) or {},
                         expected=d.get("expected", {}) or {},
+                        cause=_cause_from_dict(d.get("cause")),
                     )
                     for d in t.get("diagnostics", [])
                 ],
@@ -155,3 +156,11 @@ class GradeReport:
             language=data.get("language", "python") or "python",
             build=dict(data.get("build", {}) or {}),
         )
+
+
+def _cause_from_dict(data: dict[str, Any] | None) -> Cause | None:
+    """A finding's cause from its JSON form (``None`` where the finding has none)."""
+    if not data:
+        return None
+    return Cause(kind=data["kind"], summary=data.get("summary", ""),
+                 evidence=data.get("evidence", {}) or {})

@@ -13,6 +13,27 @@ import numpy as np
 
 Severity = Literal["error", "warning", "info"]
 Status = Literal["passed", "partial", "failed", "error"]
+CauseKind = Literal["slip", "source", "experiment", "prerequisite"]
+
+
+@dataclass
+class Cause:
+    """What supports a finding's diagnosis, beyond the measurement itself.
+
+    ``kind`` says where the support comes from: a typical ``slip`` whose predicted values
+    match the measured ones, a ``source`` diagnostic (compiler, clang-tidy, the Python
+    AST) on a line that computes the targets, an ``experiment`` (a run with one term
+    replaced that makes the part pass), or a ``prerequisite`` finding that makes this
+    one follow. ``summary`` is one sentence in the student's terms; ``evidence`` holds
+    the numbers (or file, line and quoted source) behind it.
+    """
+
+    kind: CauseKind
+    summary: str
+    evidence: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"kind": self.kind, "summary": self.summary, "evidence": self.evidence}
 
 
 @dataclass
@@ -28,6 +49,7 @@ class Diagnostic:
     severity: Severity = "error"
     measured: dict[str, Any] = field(default_factory=dict)
     expected: dict[str, Any] = field(default_factory=dict)
+    cause: Cause | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -36,6 +58,7 @@ class Diagnostic:
             "severity": self.severity,
             "measured": self.measured,
             "expected": self.expected,
+            "cause": self.cause.to_dict() if self.cause is not None else None,
         }
 
 
