@@ -44,6 +44,8 @@ class Record:
     message: str = ""
     #: the controller, as the TA knows it (``folder/file.py`` or ``file.py``)
     label: str = ""
+    #: who it belongs to when it came from an LMS's export (grader.lms.base.Student)
+    student: dict[str, Any] | None = None
     #: when this record was made (ISO 8601, UTC)
     recorded_at: str = field(default_factory=lambda: time.strftime("%Y-%m-%dT%H:%M:%SZ",
                                                                       time.gmtime()))
@@ -109,7 +111,7 @@ def load_record(out: Path, name: str) -> Record | None:
     """The stored record of ``name``; None when there is none or it is unreadable."""
     try:
         data = json.loads(record_path(out, name).read_text(encoding="utf-8"))
-        return Record(**data)
+        return Record(**{k: v for k, v in data.items() if k in Record.__dataclass_fields__})
     except (OSError, ValueError, TypeError):
         return None
 

@@ -10,8 +10,11 @@ SUBMISSIONS may be
   file, or, when there are several, the only one that is a controller: a ``.py`` that
   builds a ``Robot`` (``Robot()`` or ``controller.Robot()``) or a ``.c`` that calls
   ``wb_robot_init()``;
-* a zip of either (a zip holding one top folder is opened into it).
+* a zip of either (a zip holding one top folder is opened into it);
+* an LMS's "download all submissions", as the LMS wrote it (Moodle, Canvas, Gradescope:
+  :mod:`grader.lms.registry`): each submission then carries its student's name and id.
 
+A student's folder that holds a zip and no controller is graded from the zip's files.
 Both kinds may be mixed in one folder. Hidden files, ``__pycache__`` and ``__MACOSX``
 are ignored. A folder where no controller can be chosen is still a submission, with a
 ``problem`` that says why: it becomes a gradebook row, never a silent omission.
@@ -20,6 +23,7 @@ are ignored. A folder where no controller can be chosen is still a submission, w
 from __future__ import annotations
 
 import ast
+import contextlib
 import os
 import re
 import shutil
@@ -28,6 +32,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from grader.lms.base import Student, nfc
 from grader.sandbox.runtimes.c import calls_robot_init
 
 #: a submission folder larger than this is not graded (MB)
@@ -59,10 +64,21 @@ class Submission:
     files: list[str] = field(default_factory=list)
     #: why it cannot be graded before running anything ("" when it can)
     problem: str = ""
+    #: who it belongs to, when it came from an LMS's export
+    student: Student | None = None
+    #: the controller as the export holds it (``doejohn_LATE_12_34_salamander-2.py``)
+    origin: str = ""
+    #: files of the export not graded, and why ("salamander.py: an earlier submission")
+    skipped: list[str] = field(default_factory=list)
 
     @property
     def controller_path(self) -> Path:
         return self.source / self.controller if self.controller else self.source
+
+    @property
+    def chosen(self) -> str:
+        """The file graded, as the TA finds it in what they gave the batch."""
+        return self.origin or self.label
 
     @property
     def label(self) -> str:
@@ -78,40 +94,66 @@ class Submission:
         dest.mkdir(parents=True, exist_ok=True)
         os.chmod(dest, 0o755)
         if not self.controller:
-            target = dest / self.source.name
+            target = dest / staged_name(self.source.name)
             shutil.copyfile(self.source, target)
             os.chmod(target, 0o644)
             return target
         for rel in self.files:
-            target = dest / rel
+            target = dest / staged_name(rel)
             target.parent.mkdir(parents=True, exist_ok=True)
             os.chmod(target.parent, 0o755)
             shutil.copyfile(self.source / rel, target)
             os.chmod(target, 0o644)
-        return dest / self.controller
+        return dest / staged_name(self.controller)
+
+
+def is_source(name: str) -> bool:
+    """A controller file by its suffix, in any case (``Salamander.C`` is C, ``.PY`` Python)."""
+    return Path(name).suffix.lower() in CONTROLLER_SUFFIXES
+
+
+def staged_name(rel: str) -> str:
+    """``rel`` with a controller suffix in lower case: a compiler reads ``.C`` as C++."""
+    path = Path(rel)
+    if is_source(rel) and path.suffix != path.suffix.lower():
+        return str(path.with_suffix(path.suffix.lower()))
+    return rel
 
 
 def discover(source: str | os.PathLike[str],
              unpack_dir: str | os.PathLike[str]) -> list[Submission]:
-    """The submissions in ``source`` (a folder or a zip, unpacked into ``unpack_dir``)."""
+    """The submissions in ``source`` (a folder or a zip, unpacked into ``unpack_dir``);
+    DiscoveryError when there is none."""
+    from grader.lms.registry import format_of
+
     path = Path(source)
+    unpack = Path(unpack_dir)
     if not path.exists():
         raise DiscoveryError(f"submissions not found: {path}")
     if path.is_file():
         if not zipfile.is_zipfile(path):
             raise DiscoveryError(f"{path} is neither a folder nor a zip file")
-        path = _unzip(path, Path(unpack_dir))
-        entries = _entries(path)
+        path = _unzip(path, unpack)
+        entries = visible_entries(path)
         if len(entries) == 1 and entries[0].is_dir():  # a zip of the class folder
             path = entries[0]
     elif not path.is_dir():
         raise DiscoveryError(f"{path} is neither a folder nor a zip file")
-    submissions: list[Submission] = []
-    for entry in _entries(path):
-        if entry.is_file() and entry.suffix in CONTROLLER_SUFFIXES:
-            submissions.append(Submission(entry.stem, entry, files=[""]))
-        elif entry.is_dir():
-            submissions.append(folder_submission(entry))
+    lms = format_of(path)
+    if lms is not None:
+        submissions = lms.submissions(path, unpack / lms.name)
+    else:
+        submissions = []
+        for entry in visible_entries(path):
+            if entry.is_file() and is_source(entry.name):
+                submissions.append(Submission(nfc(entry.stem), entry, files=[""]))
+            elif entry.is_dir():
+                submissions.append(folder_submission(entry, unpack / "nested" / entry.name))
+    if not submissions:
+        seen = ", ".join(p.name for p in visible_entries(path)[:5])
+        raise DiscoveryError(
+            f"no submissions in {source}: no .py or .c file and no student folder"
+            + (f" (it holds {seen})" if seen else " (it is empty)"))
     _unique_names(submissions)
     return submissions
 
@@ -134,20 +176,42 @@ def builds_robot(text: str) -> bool:
 def is_controller(path: Path) -> bool:
     """A ``.py`` that builds a Robot or a ``.c`` that calls wb_robot_init."""
     text = _read_text(path)
-    return calls_robot_init(text) if path.suffix == ".c" else builds_robot(text)
+    return calls_robot_init(text) if path.suffix.lower() == ".c" else builds_robot(text)
 
 
-def folder_submission(folder: Path) -> Submission:
-    """The submission of one student's folder (its controller chosen as described above)."""
+def folder_submission(folder: Path, unpack_dir: Path | None = None) -> Submission:
+    """The submission of one student's folder (its controller chosen as described above).
+
+    A folder with no controller file but a zip is graded from the zip, unpacked into
+    ``unpack_dir``; without ``unpack_dir`` the problem names the zip.
+    """
     files = sorted(str(p.relative_to(folder)) for p in _all_files(folder))
-    sub = Submission(folder.name, folder, files=files)
+    sub = Submission(nfc(folder.name), folder, files=files)
     size_mb = sum((folder / f).stat().st_size for f in files) / 1e6
     if size_mb > MAX_SUBMISSION_MB:
         sub.problem = f"the folder holds {size_mb:.0f} MB, more than {MAX_SUBMISSION_MB:g} MB"
         return sub
-    sources = [f for f in files if Path(f).suffix in CONTROLLER_SUFFIXES]
+    sources = [f for f in files if is_source(f)]
+    zips = [f for f in files if f.lower().endswith(".zip")]
+    if not sources and len(zips) == 1 and unpack_dir is not None:
+        try:
+            inner = _unzip(folder / zips[0], unpack_dir)
+        except DiscoveryError as exc:
+            sub.problem = f"{zips[0]} cannot be opened: {exc}"
+            return sub
+        entries = visible_entries(inner)
+        if len(entries) == 1 and entries[0].is_dir():
+            inner = entries[0]
+        opened = folder_submission(inner)
+        opened.name, opened.origin = sub.name, f"{zips[0]}: {opened.label}"
+        if opened.problem:
+            opened.problem = f"in {zips[0]}: {opened.problem}"
+        return opened
     if not sources:
         sub.problem = "no .py or .c file in this folder"
+        if zips:
+            sub.problem += f", only {', '.join(zips)} (a zip in a zip is not opened)" \
+                if unpack_dir is not None else f", only {', '.join(zips)}"
         return sub
     if len(sources) == 1:
         sub.controller = sources[0]
@@ -177,7 +241,8 @@ def _visible(path: Path) -> bool:
     return not path.name.startswith(".") and path.name not in _IGNORED
 
 
-def _entries(folder: Path) -> list[Path]:
+def visible_entries(folder: Path) -> list[Path]:
+    """The entries of ``folder`` a submission may be made of (no hidden file, no link)."""
     return sorted((p for p in folder.iterdir() if _visible(p) and not p.is_symlink()),
                   key=lambda p: p.name)
 
@@ -196,7 +261,9 @@ def _all_files(folder: Path) -> list[Path]:
 def _unique_names(submissions: list[Submission]) -> None:
     seen: set[str] = set()
     for sub in submissions:
-        base = re.sub(r"[^A-Za-z0-9._-]+", "_", sub.name).strip("._") or "submission"
+        # letters of every script are kept ("Łukasz_Żółw"); what a path or a shell would
+        # read otherwise (separators, spaces, quotes, control characters) becomes "_"
+        base = re.sub(r"[^\w.-]+", "_", nfc(sub.name)).strip("._") or "submission"
         name, n = base, 2
         while name.lower() in seen:
             name, n = f"{base}-{n}", n + 1
@@ -219,7 +286,7 @@ def _unzip(archive: Path, dest: Path) -> Path:
                 raise DiscoveryError(f"{archive}: {total:.0f} MB unpacked, more than "
                                      f"{MAX_ZIP_MB:g} MB")
             for m in members:
-                name = m.filename.replace("\\", "/")
+                name = _member_name(m).replace("\\", "/")
                 parts = [p for p in name.split("/") if p not in ("", ".")]
                 if name.startswith("/") or ".." in parts:
                     raise DiscoveryError(f"{archive}: unsafe path in the zip: {m.filename!r}")
@@ -235,3 +302,13 @@ def _unzip(archive: Path, dest: Path) -> Path:
     except (zipfile.BadZipFile, OSError) as exc:
         raise DiscoveryError(f"cannot unpack {archive}: {exc}") from None
     return target
+
+
+def _member_name(member: zipfile.ZipInfo) -> str:
+    """A zip member's name as its maker meant it: a name not flagged UTF-8 is read by
+    Python as cp437, but LMSs and most zip tools write UTF-8 there without the flag."""
+    name = member.filename
+    if not member.flag_bits & 0x800:
+        with contextlib.suppress(UnicodeEncodeError, UnicodeDecodeError):
+            name = name.encode("cp437").decode("utf-8")
+    return nfc(name)

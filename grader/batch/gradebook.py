@@ -1,8 +1,10 @@
 """The gradebook: one row per submission, as ``grades.csv`` and ``grades.json``.
 
-Columns: ``submission``, ``score``, ``max_score``, ``gradable``, one per task id (its
-score), ``status``, ``message``. A submission that could not be graded has empty score
-cells (not 0: ungradable is not a zero) and ``gradable`` false.
+Columns: ``submission``, ``name``, ``student_id``, ``email`` (the student, as the LMS
+whose export was graded wrote them; empty for a plain folder), ``score``, ``max_score``,
+``gradable``, one per task id (its score), ``status``, ``message``. A submission that
+could not be graded has empty score cells (not 0: ungradable is not a zero) and
+``gradable`` false.
 
 ``status`` is one word for the TA to sort by: ``ok`` (every run went to its end), the
 first controller ending otherwise (``error``, ``timeout``, ``exited_early``,
@@ -24,7 +26,7 @@ from grader.batch.cache import GRADER_ERROR, NO_CONTROLLER, Record
 from grader.config import GradingConfig
 from grader.reports.atomic import write_text_atomic
 
-BASE_COLUMNS = ("submission", "score", "max_score", "gradable")
+BASE_COLUMNS = ("submission", "name", "student_id", "email", "score", "max_score", "gradable")
 TAIL_COLUMNS = ("status", "message")
 
 
@@ -41,8 +43,11 @@ def gradebook_rows(records: list[Record], config: GradingConfig,
 
 def _row(record: Record, max_score: float, task_ids: list[str]) -> dict[str, Any]:
     row: dict[str, Any] = {c: None for c in columns(task_ids)}
+    student = record.student or {}
     row.update(submission=record.submission, max_score=max_score, gradable=False,
-               controller=record.label, tasks={}, codes=[])
+               controller=record.label, tasks={}, codes=[], student=record.student,
+               name=student.get("name", ""), student_id=student.get("id", ""),
+               email=student.get("email", ""))
     report = record.report
     if report is None:
         row["status"] = record.state if record.state in (NO_CONTROLLER, GRADER_ERROR) \
@@ -117,6 +122,7 @@ def grades_document(rows: list[dict[str, Any]], task_ids: list[str]) -> dict[str
         "task_ids": list(task_ids),
         "submissions": [
             {**{k: row[k] for k in columns(task_ids)}, "controller": row["controller"],
+             "student": row["student"],
              "tasks": row["tasks"], "codes": row["codes"],
              "report": (f"reports/{row['submission']}/report.json"
                         if row["tasks"] else None)}

@@ -34,6 +34,8 @@ from typing import Any
 from grader.batch import cache
 from grader.batch.discovery import Submission, discover
 from grader.batch.gradebook import gradebook_rows, write_gradebook
+from grader.batch.manifest import Manifest
+from grader.batch.selection import Shard, pick_students, plan_lines
 from grader.batch.summary import write_summary
 from grader.batch.worker import OUTCOME, grade_submission
 from grader.config import default_scenarios_dir, load_config, require_every_part_shown
@@ -42,6 +44,8 @@ from grader.sandbox.placement import CoreSlots
 from grader.sandbox.scratch import make_scratch
 
 REPORTS_DIR = "reports"
+#: what stops a batch between submissions (Ctrl-C, a scheduler's end of job)
+_STOP_SIGNALS = {signal.SIGINT, signal.SIGTERM}
 
 
 @dataclass
@@ -54,12 +58,20 @@ class BatchOptions:
     jobs: int | None = None
     force: bool = False
     limits: Limits = field(default_factory=Limits)
-    #: progress bar on stderr
+    #: a line on stderr per submission as it finishes
     progress: bool = True
     #: seconds a worker may take per submission beyond what its runs' limits allow
     grace_s: float = 120.0
     #: seconds a worker may take per submission in all; None: from the limits + grace_s
     submission_timeout_s: float | None = None
+    #: grade only this slice of the class (``--shard K/N``)
+    shard: Shard | None = None
+    #: regrade only these students into the existing gradebook (``--student``)
+    students: list[str] = field(default_factory=list)
+    #: list what would be graded, grade nothing, write nothing (``--dry-run``)
+    dry_run: bool = False
+    #: the assignment's name in the LMS (the Canvas import's column)
+    assignment: str = "Salamander controller"
 
 
 @dataclass
@@ -72,14 +84,41 @@ class BatchResult:
     failed: int = 0
     wall_time_s: float = 0.0
     files: list[Path] = field(default_factory=list)
+    #: --dry-run: the plan's lines
+    plan: list[str] = field(default_factory=list)
+    #: stopped by Ctrl-C (SIGINT) or SIGTERM: how many were left to grade
+    interrupted: bool = False
+    left: int = 0
 
+
+class _Stop:
+    """Ctrl-C (SIGINT) or SIGTERM during a batch: noted, acted on between submissions, so
+    that no record or report is ever left half written."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._old: dict[int, Any] = {}
+
+    def __enter__(self) -> _Stop:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            self._old[sig] = signal.signal(sig, self._note)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for sig, handler in self._old.items():
+            signal.signal(sig, handler)
+
+    def _note(self, signum: int, _frame: object) -> None:
+        self.requested = True
 
 
 def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> BatchResult:
-    """Grade every submission in ``submissions`` into ``options.out``."""
+    """Grade every submission in ``submissions`` (or the shard, or the students asked
+    for) into ``options.out``."""
+    from grader.lms.registry import write_imports  # the LMS formats use discovery's rules
+
     started = time.perf_counter()
     out = Path(options.out)
-    out.mkdir(parents=True, exist_ok=True)
     scenarios = Path(options.scenarios) if options.scenarios else default_scenarios_dir()
     config = load_config(scenarios)  # ConfigError for the caller, before any work
     all_ids = list(config.assignment.tasks)
@@ -91,43 +130,97 @@ def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> Bat
     jobs = max(1, options.jobs or os.cpu_count() or 1)
     scratch = make_scratch("batch")  # names its owner: removed by a later run if we are killed
     os.chmod(scratch, 0o711)  # a child may enter its own staging folder, not list others
+    result = BatchResult(rows=[])
     try:
         subs = discover(submissions, scratch / "unpacked")
+        chosen = subs
+        if options.shard is not None:
+            chosen = [s for s in chosen if options.shard.holds(s.name)]
+        if options.students:
+            chosen = pick_students(chosen, options.students)
+        limits_key = options.limits.to_dict()
+        keys = {s.name: cache.grade_key(s, scenarios, task_ids, limits_key)
+                for s in chosen if not s.problem}
+        reusable = {s.name for s in chosen if s.name in keys and not options.force
+                    and not options.students and _reusable(out, s, keys[s.name])}
+        if options.dry_run:
+            result.plan = plan_lines(chosen, reusable)
+            return result
+        out.mkdir(parents=True, exist_ok=True)
         records: dict[str, cache.Record] = {}
         todo: list[tuple[Submission, str]] = []
-        result = BatchResult(rows=[])
-        limits_key = options.limits.to_dict()
-        for sub in subs:
+        for sub in chosen:
             if sub.problem:
                 records[sub.name] = cache.Record(sub.name, "", cache.NO_CONTROLLER,
-                                                 message=sub.problem, label=sub.label)
+                                                 message=sub.problem, label=sub.label,
+                                                 student=_student(sub))
                 cache.save_record(out, records[sub.name])
-                continue
-            key = cache.grade_key(sub, scenarios, task_ids, limits_key)
-            old = cache.load_record(out, sub.name)
-            if old is not None and old.has_grade and old.key == key and not options.force \
-                    and (out / REPORTS_DIR / sub.name / "report.json").is_file():
-                records[sub.name] = old
+            elif sub.name in reusable:
+                old = cache.load_record(out, sub.name)
+                assert old is not None
+                records[sub.name] = replace(old, label=sub.label, student=_student(sub))
                 result.reused += 1
             else:
-                todo.append((sub, key))
+                todo.append((sub, keys[sub.name]))
         deadline = options.submission_timeout_s or (
             _deadline_s(config, task_ids, options.limits) + options.grace_s)
-        for sub, key, outcome, work in _run_pool(todo, options, scenarios, task_ids, jobs,
-                                                 deadline, scratch):
-            records[sub.name] = _settle(out, sub, key, outcome, work)
-            if records[sub.name].has_grade and records[sub.name].key == key:
-                result.graded += 1
-            else:
-                result.failed += 1
-        rows = gradebook_rows([records[s.name] for s in subs], config, task_ids)
+        with _Stop() as stop:
+            for sub, key, outcome, work in _run_pool(todo, options, scenarios, task_ids,
+                                                     jobs, deadline, scratch, stop):
+                records[sub.name] = _settle(out, sub, key, outcome, work)
+                if records[sub.name].has_grade and records[sub.name].key == key:
+                    result.graded += 1
+                else:
+                    result.failed += 1
+                if options.progress:
+                    _progress_line(records[sub.name], result.graded + result.failed,
+                                   len(todo), config, task_ids)
+            result.interrupted = stop.requested
+        result.left = len(chosen) - len(records)
+        in_book = chosen
+        if options.students:  # into the existing gradebook: everyone else as recorded
+            others = {s.name: cache.load_record(out, s.name) for s in subs
+                      if s.name not in records}
+            records.update({n: r for n, r in others.items() if r is not None})
+            in_book = [s for s in subs if s.name in records]
+        else:
+            in_book = [s for s in chosen if s.name in records]
+        rows = gradebook_rows([records[s.name] for s in in_book], config, task_ids)
         result.rows = rows
         result.files = write_gradebook(rows, out, task_ids)
         result.files.append(write_summary(rows, out / "summary.html", config, task_ids))
+        result.files += write_imports(rows, out, options.assignment)
+        Manifest(submissions=[s.name for s in subs], task_ids=task_ids,
+                 scenarios=str(scenarios.resolve()),
+                 scenarios_digest=cache.folder_digest(scenarios),
+                 grader=cache.grader_digest(),
+                 shard=[options.shard.index, options.shard.count] if options.shard else None,
+                 assignment=options.assignment,
+                 graded=[s.name for s in in_book]).write(out)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     result.wall_time_s = time.perf_counter() - started
     return result
+
+
+def _reusable(out: Path, sub: Submission, key: str) -> bool:
+    old = cache.load_record(out, sub.name)
+    return (old is not None and old.has_grade and old.key == key
+            and (out / REPORTS_DIR / sub.name / "report.json").is_file())
+
+
+def _progress_line(record: cache.Record, done: int, total: int, config: Any,
+                   task_ids: list[str]) -> None:
+    """One line on stderr as a submission finishes: who, and how it went."""
+    [row] = gradebook_rows([record], config, task_ids)
+    who = f" ({row['name']})" if row["name"] and row["name"] != record.submission else ""
+    if row["gradable"]:
+        how = f"{row['score']:g}/{row['max_score']:g}, {row['status']}"
+    else:
+        how = f"not graded: {row['status']}: {row['message']}"
+    line = f"[{done}/{total}] {record.submission}{who}: {how}"
+    sys.stderr.write(" ".join(line.split())[:300] + "\n")
+    sys.stderr.flush()
 
 
 def _deadline_s(config: Any, task_ids: list[str], limits: Limits) -> float:
@@ -136,6 +229,10 @@ def _deadline_s(config: Any, task_ids: list[str], limits: Limits) -> float:
     per_run = [min(limits.wall_s, limits.startup_s + limits.step_s * s.duration_s / 0.032)
                + 4.0 * s.duration_s + 10.0 for s in runs]
     return sum(per_run) + (min(per_run) if per_run else 0.0)  # the probe runs one twice
+
+
+def _student(sub: Submission) -> dict[str, Any] | None:
+    return sub.student.to_dict() if sub.student is not None else None
 
 
 def _settle(out: Path, sub: Submission, key: str, outcome: dict[str, Any],
@@ -154,11 +251,12 @@ def _settle(out: Path, sub: Submission, key: str, outcome: dict[str, Any],
         fresh.rename(target)
         shutil.rmtree(old, ignore_errors=True)
         record = cache.Record(sub.name, key, cache.GRADED, report=outcome["report"],
-                              label=sub.label)
+                              label=sub.label, student=_student(sub))
         cache.save_record(out, record)
         return record
     reason = f"the grader failed on this submission ({outcome.get('error', 'unknown')})"
-    failed = cache.Record(sub.name, key, cache.GRADER_ERROR, message=reason, label=sub.label)
+    failed = cache.Record(sub.name, key, cache.GRADER_ERROR, message=reason, label=sub.label,
+                          student=_student(sub))
     if cache.save_record(out, failed):
         return failed
     earlier = cache.load_record(out, sub.name)
@@ -169,13 +267,14 @@ def _settle(out: Path, sub: Submission, key: str, outcome: dict[str, Any],
 
 
 def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenarios: Path,
-              task_ids: list[str], jobs: int, deadline_s: float, scratch: Path):
-    """Yield (submission, key, outcome, work folder) as each worker finishes."""
+              task_ids: list[str], jobs: int, deadline_s: float, scratch: Path,
+              stop: _Stop):
+    """Yield (submission, key, outcome, work folder) as each worker finishes; when
+    ``stop`` is requested, stop the running workers (their submissions stay to grade)."""
     try:
         ctx = multiprocessing.get_context("fork")
     except ValueError:  # pragma: no cover - not Linux
         ctx = multiprocessing.get_context("spawn")
-    bar = _progress_bar(len(todo), options.progress)
     pending = list(reversed(todo))
     running: dict[Any, tuple[Any, Submission, str, Path, float, int | None]] = {}
     cores = CoreSlots(jobs)  # a core per worker: its controllers pair with it there
@@ -183,7 +282,7 @@ def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenari
     staging.mkdir(mode=0o711)
     os.chmod(staging, 0o711)
     try:
-        while pending or running:
+        while (pending or running) and not stop.requested:
             while pending and len(running) < jobs:
                 sub, key = pending.pop()
                 work = Path(tempfile.mkdtemp(prefix=f"{sub.name}-", dir=scratch))
@@ -191,11 +290,17 @@ def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenari
                 proc = ctx.Process(target=grade_submission, name=f"grade {sub.name}",
                                    args=(sub, work, str(scenarios), task_ids, options.limits,
                                          staging, core), daemon=False)
-                proc.start()
+                # SIGINT/SIGTERM held across the fork: the worker ignores them (the
+                # batch stops it), and one that comes meanwhile reaches this process
+                held = signal.pthread_sigmask(signal.SIG_BLOCK, _STOP_SIGNALS)
+                try:
+                    proc.start()
+                finally:
+                    signal.pthread_sigmask(signal.SIG_SETMASK, held)
                 running[proc.sentinel] = (proc, sub, key, work, time.monotonic(), core)
             now = time.monotonic()
             timeout = min(max(0.0, entry[4] + deadline_s - now) for entry in running.values())
-            ready = wait(list(running), timeout=max(timeout, 0.05))
+            ready = wait(list(running), timeout=min(max(timeout, 0.05), 0.5))
             for sentinel in list(running):
                 proc, sub, key, work, t0, core = running[sentinel]
                 late = time.monotonic() - t0 > deadline_s
@@ -209,14 +314,9 @@ def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenari
                 outcome = _outcome(work, proc.exitcode, late, deadline_s)
                 yield sub, key, outcome, work
                 shutil.rmtree(work, ignore_errors=True)
-                if bar is not None:
-                    bar.set_postfix_str(sub.name[:30], refresh=False)
-                    bar.update(1)
     finally:
         for proc, *_ in running.values():
             _stop(proc)
-        if bar is not None:
-            bar.close()
 
 
 def _stop(proc: Any) -> None:
@@ -239,14 +339,3 @@ def _outcome(work: Path, exitcode: int | None, late: bool, deadline_s: float) ->
         how = (f"signal {-exitcode}" if exitcode is not None and exitcode < 0
                else f"exit code {exitcode}")
         return {"ok": False, "error": f"the grading process died ({how})"}
-
-
-def _progress_bar(total: int, enabled: bool) -> Any:
-    if not enabled or total == 0:
-        return None
-    from tqdm import tqdm
-
-    tqdm.monitor_interval = 0  # no monitor thread in a process that forks
-    return tqdm(total=total, unit="submission", file=sys.stderr, dynamic_ncols=True,
-                desc="grading", bar_format="{desc} {n_fmt}/{total_fmt} {bar} "
-                                           "[{elapsed}<{remaining}] {postfix}")

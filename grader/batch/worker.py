@@ -47,6 +47,8 @@ def grade_submission(sub: Submission, work: Path, scenarios: str | None,
     Never raises: an exception of ours becomes ``{"ok": false, "error": ...}``.
     """
     signal.signal(signal.SIGTERM, _stop)  # runs the finally clauses: children are killed
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the batch's to act on
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
     pin_to(core)
     outcome: dict[str, Any]
     stage = Path(tempfile.mkdtemp(prefix=f"{sub.name}-", dir=staging_root))
@@ -76,9 +78,14 @@ def grade_with_probe(controller: Path, config: GradingConfig, task_ids: list[str
                      limits: Limits | None = None) -> GradeReport:
     """Grade ``controller`` (one scenario at a time) after the start-up probe."""
     from grader.grading import grade, not_gradable, run_scenario
+    from grader.sandbox.runtimes import PrepareError, prepare
 
     wanted = task_ids or list(config.assignment.tasks)
     scenarios = config.scenarios_for(wanted)
+    try:
+        prepare(controller)  # C: compiled (and cached) here, as check does it
+    except PrepareError:  # not_compiled, or not a controller file: said as check says it
+        return grade(controller, task_ids=wanted, jobs=1, config=config, limits=limits)
     if scenarios:
         probe = min(scenarios, key=lambda s: (s.duration_s, s.name))
         run = run_scenario(str(controller), probe, limits=limits)

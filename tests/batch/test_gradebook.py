@@ -60,8 +60,8 @@ def test_one_row_per_file_with_the_gradebook_columns(each_batch):
                    if p.suffix == ".py" or p.is_dir())
     assert sorted(batch["rows"]) == names
     first = next(iter(batch["rows"].values()))
-    assert list(first) == ["submission", "score", "max_score", "gradable", *batch["tasks"],
-                           "status", "message"]
+    assert list(first) == ["submission", "name", "student_id", "email", "score",
+                           "max_score", "gradable", *batch["tasks"], "status", "message"]
     assert [s["submission"] for s in batch["json"]["submissions"]] == names
 
 

@@ -1,0 +1,40 @@
+"""The file-level steps the LMS formats share: a student's files copied under their
+original names into a folder of their own, and the rows an import is written for."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+from typing import Any
+
+from grader.batch.discovery import MAX_SUBMISSION_MB, Submission, folder_submission, visible_entries
+from grader.lms.base import Student
+
+
+def gather(files: dict[str, Path], dest: Path, student: Student, name: str) -> Submission:
+    """The submission of ``files`` (name in the submission -> file in the export), copied
+    into ``dest`` and chosen from as a student's folder is."""
+    size_mb = sum(p.stat().st_size for p in files.values()) / 1e6
+    if size_mb > MAX_SUBMISSION_MB:
+        sub = Submission(name, dest, files=[])
+        sub.problem = f"the files hold {size_mb:.0f} MB, more than {MAX_SUBMISSION_MB:g} MB"
+    else:
+        dest.mkdir(parents=True, exist_ok=True)
+        for rel, src in files.items():
+            shutil.copyfile(src, dest / rel)
+        sub = folder_submission(dest, dest.parent / f".{dest.name}.unzipped")
+    sub.name = name
+    sub.student = student
+    if sub.controller and not sub.origin and sub.controller in files:
+        sub.origin = files[sub.controller].name
+    return sub
+
+
+def rows_from(rows: list[dict[str, Any]], lms: str) -> list[dict[str, Any]]:
+    """The gradebook rows whose student came from ``lms``."""
+    return [r for r in rows if (r.get("student") or {}).get("lms") == lms]
+
+
+def entries(folder: Path) -> list[Path]:
+    """The visible entries of an export folder, by name."""
+    return visible_entries(folder)
