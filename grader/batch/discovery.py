@@ -112,6 +112,20 @@ def is_source(name: str) -> bool:
     return Path(name).suffix.lower() in CONTROLLER_SUFFIXES
 
 
+def unsupported_language(name: str) -> str:
+    """Why a controller in a language the grader does not run (C++) cannot be graded, in
+    the words check uses for it; "" for any other file."""
+    from grader.sandbox.runtimes import PrepareError, runtime_for
+
+    if Path(name).suffix.lower() not in (".cpp", ".cc", ".cxx"):
+        return ""
+    try:
+        runtime_for(name)
+    except PrepareError as exc:
+        return exc.message
+    return ""
+
+
 def staged_name(rel: str) -> str:
     """``rel`` with a controller suffix in lower case: a compiler reads ``.C`` as C++."""
     path = Path(rel)
@@ -147,6 +161,9 @@ def discover(source: str | os.PathLike[str],
         for entry in visible_entries(path):
             if entry.is_file() and is_source(entry.name):
                 submissions.append(Submission(nfc(entry.stem), entry, files=[""]))
+            elif entry.is_file() and unsupported_language(entry.name):
+                submissions.append(Submission(nfc(entry.stem), entry, files=[""],
+                                              problem=unsupported_language(entry.name)))
             elif entry.is_dir():
                 submissions.append(folder_submission(entry, unpack / "nested" / entry.name))
     if not submissions:
@@ -208,6 +225,10 @@ def folder_submission(folder: Path, unpack_dir: Path | None = None) -> Submissio
             opened.problem = f"in {zips[0]}: {opened.problem}"
         return opened
     if not sources:
+        other = [unsupported_language(f) for f in files if unsupported_language(f)]
+        if other:  # a C++ file: the sentence check says for it
+            sub.problem = other[0]
+            return sub
         sub.problem = "no .py or .c file in this folder"
         if zips:
             sub.problem += f", only {', '.join(zips)} (a zip in a zip is not opened)" \

@@ -8,7 +8,8 @@ could not be graded has empty score cells (not 0: ungradable is not a zero) and
 
 ``status`` is one word for the TA to sort by: ``ok`` (every run went to its end), the
 first controller ending otherwise (``error``, ``timeout``, ``exited_early``,
-``invalid_command``, by scenario name), ``no_controller`` (no controller could be chosen
+``invalid_command``, by scenario name), ``not_compiled`` (a C file that does not
+compile), ``no_controller`` (no controller could be chosen
 in the folder) or ``grader_error`` (our grading failed; any earlier grade is kept and
 shown). ``message`` says what happened in words, with the scenario it happened in.
 """
@@ -80,13 +81,19 @@ def _row(record: Record, max_score: float, task_ids: list[str]) -> dict[str, Any
 
 
 def _ending(report: dict[str, Any]) -> tuple[str, str]:
-    """The first controller ending that was not "ok", by scenario; else ok."""
+    """The first controller ending that was not "ok", by scenario; else ok. A submission
+    that could not be graded at all (it does not compile, or fails before its first step,
+    the same way in every scenario) gets the reason check gives, with no scenario name."""
+    if not report.get("gradable"):
+        codes = {d.get("code") for t in report.get("tasks", []) for d in t.get("diagnostics", [])}
+        endings = [s.get("controller_status") for s in report.get("scenarios", [])
+                   if s.get("controller_status", "ok") != "ok"]
+        status = "not_compiled" if "not_compiled" in codes else (endings or ["error"])[0]
+        return status, report.get("reason", "")
     for s in sorted(report.get("scenarios", []), key=lambda s: str(s.get("scenario"))):
         status = s.get("controller_status", "ok")
         if status != "ok":
             return status, f"{s.get('scenario')}: {s.get('controller_message', '')}"
-    if not report.get("gradable"):
-        return "error", report.get("reason", "")
     degraded = sorted({n for s in report.get("scenarios", []) for n in s.get("confinement", [])})
     if degraded:  # the sandbox was weaker than asked: say so on the row
         return "ok", "every run went to its end; degraded confinement: " + "; ".join(degraded)

@@ -26,6 +26,7 @@ from pathlib import Path
 
 from grader.commands import exit_codes
 from grader.commands.limit_options import add_limit_options, limits_from_args
+from grader.commands.usage import UsageError, check_output_dir
 
 PROG = "salamander-grader batch"
 
@@ -98,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
                                assignment=args.assignment)
         _check_out(Path(args.out), dry_run=args.dry_run, regrade=bool(args.students))
         result = run_batch(args.submissions, options)
-    except (DiscoveryError, ConfigError, KeyError, ValueError) as exc:
+    except (DiscoveryError, ConfigError, KeyError, ValueError, UsageError) as exc:
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
         print(f"{PROG}: error: {message}", file=sys.stderr)
         return exit_codes.USAGE
@@ -135,8 +136,5 @@ def _check_out(out: Path, *, dry_run: bool, regrade: bool) -> None:
     if regrade and not (out / "grades.csv").is_file():
         raise ValueError(f"--student regrades into an existing gradebook, and {out} has "
                          f"none: run the whole batch first")
-    if dry_run:
-        return
-    parent = out if out.exists() else next(p for p in out.absolute().parents if p.exists())
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise ValueError(f"--out: cannot write in {parent}")
+    if not dry_run:
+        check_output_dir(str(out), "out", create=False)

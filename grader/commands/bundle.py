@@ -12,13 +12,16 @@ from __future__ import annotations
 import argparse
 import sys
 
+from grader.commands import exit_codes
+
 PROG = "salamander-grader bundle"
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "bundle", help="build the zip given to students (template, grader, public scenarios)",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=exit_codes.plain(__doc__),
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", required=True, metavar="FILE.zip", help="the zip to write")
     return parser
 

@@ -5,10 +5,8 @@ what was asked for: ``--json`` (the machine-readable result), ``--report DIR`` (
 self-contained HTML file with plots), ``--junit FILE`` (one test case per task),
 ``--replays`` (an animated GIF per world scenario, embedded in the report).
 
-Exit status: 0 when the file was graded (whatever its score), 1 when ``--fail-under``
-is not met or the file could not be graded, 2 for a usage error (missing file, bad
-scenario folder, unknown task), with one line on stderr; 3 if the grader itself
-failed (a bug of ours: the message says so).
+A file that cannot be graded (a syntax error, a compile error) is "not graded", which
+is not a score of 0: exit status 1, as for a total below --fail-under.
 """
 
 from __future__ import annotations
@@ -20,9 +18,15 @@ import tempfile
 import traceback
 from pathlib import Path
 
+from grader.commands import exit_codes
 from grader.commands.limit_options import add_limit_options, limits_from_args
 from grader.commands.staging import staged_controller
-from grader.commands.usage import UsageError, check_output_folders, existing_controller
+from grader.commands.usage import (
+    UsageError,
+    check_output_dir,
+    check_output_folders,
+    existing_controller,
+)
 from grader.config.errors import ConfigError
 from grader.sandbox.limits import default_run_as
 
@@ -32,7 +36,8 @@ PROG = "salamander-grader check"
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "check", help="grade a controller file: a verdict per task, reports, plots",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=exit_codes.plain(__doc__), epilog=exit_codes.EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("controller", metavar="CONTROLLER",
                         help="the controller file (.py, or .c: C, compiled)")
     parser.add_argument("--task", action="append", dest="tasks", metavar="ID",
@@ -60,6 +65,7 @@ def _validate(args: argparse.Namespace) -> Path:
     if args.jobs is not None and args.jobs < 1:
         raise UsageError(f"--jobs must be 1 or more, not {args.jobs}")
     check_output_folders(args, ("json", "junit"))
+    check_output_dir(args.report, "report")
     return path
 
 
@@ -91,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
         limits = limits_from_args(args, run_as=default_run_as())
     except (UsageError, ValueError) as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
+        return exit_codes.USAGE
     replays: bool | str = False
     if args.replays:
         replays = (str(Path(args.report) / "replays") if args.report
@@ -104,28 +110,28 @@ def run(args: argparse.Namespace) -> int:
         report.controller = str(path)
     except ConfigError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
+        return exit_codes.USAGE
     except KeyError as exc:
         print(f"{PROG}: error: {exc.args[0] if exc.args else exc}", file=sys.stderr)
-        return 2
+        return exit_codes.USAGE
     except Exception:  # a bug of ours: say so, and where, without pretending a score
         print(f"{PROG}: internal error: the grader failed, not your controller. "
               "Please report this with the traceback below.", file=sys.stderr)
         traceback.print_exc(file=sys.stderr)
-        return 3
+        return exit_codes.INTERNAL
     print_console(report)
     try:
         written = write_outputs(report, json_path=args.json, report_dir=args.report,
                                 junit_path=args.junit)
     except ReportWriteError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
+        return exit_codes.USAGE
     for out in written:
         print(f"wrote {os.path.relpath(out)}")
     if not report.gradable:
-        return 1
+        return exit_codes.NOT_GRADED
     if args.fail_under is not None and report.score + 1e-9 < args.fail_under:
         print(f"score {report.score:g} is below --fail-under {args.fail_under:g}",
               file=sys.stderr)
-        return 1
-    return 0
+        return exit_codes.NOT_GRADED
+    return exit_codes.OK

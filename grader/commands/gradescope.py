@@ -13,13 +13,16 @@ from __future__ import annotations
 import argparse
 import sys
 
+from grader.commands import exit_codes
+
 PROG = "salamander-grader gradescope"
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "gradescope", help="build the Gradescope autograder zip",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=exit_codes.plain(__doc__),
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="gradescope_command", metavar="ACTION")
     build = sub.add_parser("build", help="write the autograder zip")
     build.add_argument("--out", required=True, metavar="FILE.zip", help="the zip to write")

@@ -1,8 +1,7 @@
 """``salamander-grader run CONTROLLER --scenario NAME``: one run, a short summary, JSON, GIF.
 
-Exit status: 0 when the run took place, whatever the controller did (its status is in
-the summary and the JSON); 2 for a usage error (missing file, unknown scenario, bad
-option), with one line on stderr; 1 if the grader itself failed.
+The run takes place whatever the controller does (its ending is in the summary and the
+JSON): exit status 0.
 """
 
 from __future__ import annotations
@@ -14,6 +13,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from grader.commands import exit_codes
 from grader.commands.limit_options import add_limit_options, limits_from_args
 from grader.commands.scenarios import UnknownScenario, find_scenario, find_world
 from grader.commands.staging import staged_controller
@@ -28,13 +28,14 @@ PROG = "salamander-grader run"
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "run", help="run a controller file in one scenario and summarise how it moved",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=exit_codes.plain(__doc__), epilog=exit_codes.EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("controller", metavar="CONTROLLER",
                         help="the controller file (.py, or .c: C, compiled)")
     where = parser.add_mutually_exclusive_group(required=True)
     where.add_argument("--scenario", metavar="NAME",
-                       help="a graded scenario, run as `check` runs it "
-                            "(see `salamander-grader scenarios`)")
+                       help="a graded scenario, run as check runs it "
+                            "(see: salamander-grader scenarios)")
     where.add_argument("--world", metavar="NAME",
                        help="a plain world: the robot at the world's start, nothing scripted "
                             "or held (default 20 s)")
@@ -107,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
         limits = limits_from_args(args, run_as=default_run_as())
     except (UsageError, ValueError) as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
+        return exit_codes.USAGE
     try:
         from grader.analysis.locomotion import run_summary
         from grader.episode import run_episode
@@ -136,7 +137,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"{PROG}: internal error while running {scenario.name!r}: "
               f"{type(exc).__name__}: {exc} (set SALAMANDER_GRADER_DEBUG=1 for details)",
               file=sys.stderr)
-        return 1
+        return exit_codes.INTERNAL
     print("\n".join(_summary_lines(summary, episode)))
     if args.record and episode.replay_path:
         print(f"replay: {episode.replay_path}")
@@ -155,6 +156,6 @@ def run(args: argparse.Namespace) -> int:
         except OSError as exc:
             print(f"{PROG}: error: --trace: cannot write {args.trace}: {exc.strerror or exc}",
                   file=sys.stderr)
-            return 2
+            return exit_codes.USAGE
         print(f"trace: {args.trace} ({episode.recording.n} control steps)")
-    return 0
+    return exit_codes.OK

@@ -81,7 +81,7 @@ def _first_sentence(text: str, limit: int = 110) -> str:
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "scenarios", help="list the scenarios and worlds, one line of description each",
-        description="List what `salamander-grader run --scenario` and `--world` accept.")
+        description="List what salamander-grader run --scenario and --world accept.")
     parser.add_argument("--scenarios", metavar="DIR",
                         help="a scenario folder other than the shipped one")
     return parser

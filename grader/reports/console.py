@@ -44,6 +44,13 @@ def clean_text(text: object) -> str:
     return " ".join("".join(c if c.isprintable() else " " for c in str(text)).split())
 
 
+def keep_columns(text: object) -> str:
+    """One line of printable text with its spacing kept (a compiler's caret stays under
+    its column): tabs expanded, control characters (ESC, CR, ...) become spaces."""
+    line = str(text).expandtabs(8)
+    return "".join(c if c.isprintable() else " " for c in line).rstrip()
+
+
 def truncate(text: str, width: int) -> str:
     """``text`` cut to ``width`` characters, with an ellipsis when cut."""
     if width <= 0:
@@ -69,7 +76,7 @@ def render_console(report: GradeReport, *, width: int | None = None, colour: boo
         ]
         out += _wrap(clean_text(report.reason), width, indent="  ")
         if report.build.get("output"):  # the compiler's own words, with file and line
-            out += [truncate("  " + clean_text(line), width)
+            out += ["  " + keep_columns(line)
                     for line in str(report.build["output"]).splitlines()[:40]]
         out.append(paint(bar, "error"))
     for note in report.build.get("notes", [])[:20]:
@@ -94,6 +101,8 @@ def render_console(report: GradeReport, *, width: int | None = None, colour: boo
         for task, score in zip(report.tasks, scores, strict=True):
             d = first_diagnostic(task.diagnostics)
             finding = f"{clean_text(d.code)}: {clean_text(d.message)}" if d else "-"
+            if d and not report.gradable and d.message == report.reason:
+                finding = f"{clean_text(d.code)}: see above"  # said once, at the top
             status = paint(f"{task.status:<{st_w}}", task.status)
             row = f"  {clean_text(task.id):<{id_w}}  {score:>{sc_w}}  {status}  "
             out.append((row + (truncate(finding, diag_w) if diag_w >= 10 else "")).rstrip())

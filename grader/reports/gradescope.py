@@ -17,6 +17,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -77,7 +78,7 @@ def gradescope_results(
     return {
         "score": _points(report.score if report.gradable else 0.0),
         "execution_time": _seconds(report.wall_time_s),
-        "output": summary_markdown(report),
+        "output": summary_markdown(report) + compiler_block(report),
         "output_format": "md",
         "stdout_visibility": stdout_visibility,
         "extra_data": {
@@ -88,6 +89,18 @@ def gradescope_results(
         },
         "tests": tests,
     }
+
+
+def compiler_block(report: GradeReport) -> str:
+    """The compiler's whole message, as a code block (Markdown inside it is inert; the
+    fence is longer than any run of backticks in the message, so it cannot be closed)."""
+    output = str(report.build.get("output") or "").rstrip()
+    if report.gradable or not output:
+        return ""
+    output = "".join(c for c in output if c in "\n\t" or c.isprintable())
+    longest = max((len(run) for run in re.findall(r"`+", output)), default=0)
+    fence = "`" * max(3, longest + 1)
+    return f"\nThe compiler's message:\n\n{fence}text\n{output}\n{fence}\n"
 
 
 def could_not_grade_results(

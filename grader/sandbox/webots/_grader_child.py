@@ -73,6 +73,32 @@ def _student_traceback(exc: BaseException, student_dir: str) -> tuple[str, str, 
     return "".join(lines), where_file, where_line
 
 
+def _suggestion(exc: BaseException) -> str:
+    """Python's "Did you mean" for a misspelt name or attribute, which the interpreter
+    prints (before 3.12, only at top level) but an exception caught here does not carry."""
+    name = getattr(exc, "name", None)
+    if not isinstance(name, str) or not isinstance(exc, (NameError, AttributeError)):
+        return ""
+    try:
+        if isinstance(exc, AttributeError):
+            candidates = dir(exc.obj)
+        else:
+            tb = exc.__traceback__
+            while tb is not None and tb.tb_next is not None:
+                tb = tb.tb_next
+            if tb is None:
+                return ""
+            frame = tb.tb_frame
+            candidates = [*frame.f_locals, *frame.f_globals, *frame.f_builtins]
+        import difflib
+
+        close = difflib.get_close_matches(name, [c for c in candidates if isinstance(c, str)
+                                                 and not c.startswith("__")], n=1)
+    except Exception:
+        return ""
+    return f". Did you mean: '{close[0]}'?" if close else ""
+
+
 def _run_as_main(path: str) -> None:
     """Run the file at ``path`` as the ``__main__`` module, as ``runpy.run_path`` does for
     a script (same globals, same file name in tracebacks and syntax errors)."""
@@ -193,7 +219,16 @@ def main(argv: list[str]) -> None:
         except Exception:
             pass
         try:
-            message = exc.msg if isinstance(exc, SyntaxError) else str(exc)
+            # Python's own last line, which carries "Did you mean: 'math'?" for a
+            # misspelt name or attribute (str(exc) does not)
+            import traceback  # loaded already by _student_traceback
+
+            last = traceback.format_exception_only(type(exc), exc)[-1].strip()
+            head = f"{type(exc).__name__}: "
+            message = exc.msg if isinstance(exc, SyntaxError) else (
+                last[len(head):] if last.startswith(head) else str(exc))
+            if "Did you mean" not in message:
+                message += _suggestion(exc)
         except Exception:
             message = "<unprintable>"
         link.send_json(
