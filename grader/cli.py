@@ -54,3 +54,6 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # `salamander-grader scenarios | head`: the reader left
         sys.stderr.close()
         return 0
+    except KeyboardInterrupt:  # Ctrl-C outside a batch's grading (which handles its own)
+        print(f"salamander-grader {args.command}: interrupted", file=sys.stderr)
+        return exit_codes.INTERRUPTED

@@ -6,12 +6,18 @@ fail in any way (our exception, a crash, a hang past its deadline); this one not
 writes the row as not graded with the reason, keeps any earlier grade, and goes on.
 Nothing a worker does can stop the batch or reach another submission's record.
 
+Ctrl-C (SIGINT) and SIGTERM are the batch's: the workers ignore them, the batch stops
+the running ones (their submissions stay to grade), writes the gradebook of what is
+graded and returns with ``interrupted`` set; a rerun resumes.
+
 Output folder ``OUT``::
 
     grades.csv, grades.json     the gradebook (grader.batch.gradebook)
     summary.html                the class at a glance (grader.batch.summary)
     reports/<name>/report.json  the submission's check --json
     reports/<name>/report.html  and its HTML report
+    canvas_*, moodle_*          the LMS imports (grader.lms), for an LMS's export
+    batch.json                  the class, tasks, scenarios, shard (grader.batch.manifest)
     .records/<name>.json        what a rerun reuses (grader.batch.cache)
 """
 

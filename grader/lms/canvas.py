@@ -24,7 +24,7 @@ from typing import Any
 
 from grader.batch.discovery import Submission
 from grader.lms.base import ImportContext, Student, nfc
-from grader.lms.files import entries, gather, rows_from
+from grader.lms.files import entries, gather, rows_from, spreadsheet_safe
 from grader.reports.atomic import write_text_atomic
 
 _FILE = re.compile(r"^(?P<login>[^_]+)(?P<late>_LATE)?_(?P<uid>\d+)_(?P<sid>\d+)_(?P<file>.+)$",
@@ -97,6 +97,6 @@ class CanvasFormat:
         for row in mine:
             student = row["student"]
             score = row["score"]
-            writer.writerow([student["name"], student["id"], "", "", "",
+            writer.writerow([spreadsheet_safe(student["name"]), student["id"], "", "", "",
                              "" if score is None else f"{score:.2f}"])
         return [write_text_atomic(out / IMPORT_FILE, buf.getvalue())]

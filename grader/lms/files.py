@@ -14,6 +14,9 @@ from grader.lms.base import Student
 def gather(files: dict[str, Path], dest: Path, student: Student, name: str) -> Submission:
     """The submission of ``files`` (name in the submission -> file in the export), copied
     into ``dest`` and chosen from as a student's folder is."""
+    unsafe = sorted(n for n in files if n in ("", ".", "..") or n.startswith(".")
+                    or "/" in n or "\\" in n or "\x00" in n)
+    files = {n: p for n, p in files.items() if n not in unsafe}
     size_mb = sum(p.stat().st_size for p in files.values()) / 1e6
     if size_mb > MAX_SUBMISSION_MB:
         sub = Submission(name, dest, files=[])
@@ -25,9 +28,16 @@ def gather(files: dict[str, Path], dest: Path, student: Student, name: str) -> S
         sub = folder_submission(dest, dest.parent / f".{dest.name}.unzipped")
     sub.name = name
     sub.student = student
+    sub.skipped += [f"{files_name!r}: a hidden or unsafe file name, not copied"
+                    for files_name in unsafe]
     if sub.controller and not sub.origin and sub.controller in files:
         sub.origin = files[sub.controller].name
     return sub
+
+
+def spreadsheet_safe(text: str) -> str:
+    """``text`` that a spreadsheet opening the import will not run as a formula."""
+    return "'" + text if text[:1] in ("=", "+", "-", "@") else text
 
 
 def rows_from(rows: list[dict[str, Any]], lms: str) -> list[dict[str, Any]]:

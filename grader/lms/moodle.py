@@ -31,7 +31,7 @@ from typing import Any
 
 from grader.batch.discovery import Submission, builds_robot, folder_submission
 from grader.lms.base import ImportContext, Student, nfc
-from grader.lms.files import entries, gather, rows_from
+from grader.lms.files import entries, gather, rows_from, spreadsheet_safe
 from grader.reports.atomic import write_bytes_atomic, write_text_atomic
 from grader.sandbox.runtimes.c import calls_robot_init
 
@@ -142,10 +142,11 @@ class MoodleFormat:
             student = row["student"]
             graded = row["score"] is not None
             writer.writerow([
-                f"Participant {student['id']}", student["name"], student.get("email", ""),
+                f"Participant {student['id']}", spreadsheet_safe(student["name"]),
+                spreadsheet_safe(student.get("email", "")),
                 "Graded" if graded else "Not graded",
                 f"{row['score']:.2f}" if graded else "", f"{row['max_score']:.2f}", "Yes",
-                "", context.graded_at, feedback_comment(row)])
+                "", context.graded_at, spreadsheet_safe(feedback_comment(row))])
         written = [write_text_atomic(out / WORKSHEET, buf.getvalue())]
         written += self._feedback(mine, out)
         return written

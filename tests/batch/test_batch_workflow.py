@@ -5,7 +5,6 @@ a line per student, --shard K/N joined by `merge` (identical to one run), and Ct
 from __future__ import annotations
 
 import csv
-import json
 import os
 import shutil
 import signal
@@ -119,8 +118,7 @@ def test_three_shards_merged_equal_one_unsharded_batch(tmp_path):
     merged = tmp_path / "merged"
     for name in ("grades.csv", "summary.html"):
         assert (merged / name).read_bytes() == (whole / name).read_bytes(), name
-    assert json.loads((merged / "grades.json").read_text()) == \
-        json.loads((whole / "grades.json").read_text())
+    assert (merged / "grades.json").read_bytes() == (whole / "grades.json").read_bytes()
     for sub in _rows(whole):
         if (whole / "reports" / sub / "report.json").is_file():
             assert (merged / "reports" / sub / "report.html").is_file()

@@ -142,3 +142,23 @@ def test_the_moodle_feedback_zip_maps_each_report_to_its_participant(tmp_path):
         assert "Łukasz Żółw_101_assignfeedback_file_/report.html" in names
         assert "Ann Lee_102_assignfeedback_file_/report.html" in names  # "_" of a name
     assert (tmp_path / "moodle_feedback" / "Ann Lee_102_assignfeedback_file_").is_dir()
+
+
+def test_hostile_names_in_an_export_stay_inside_and_out_of_formulas(tmp_path):
+    export = tmp_path / "export"
+    canvas(export)
+    (export / "mallory_203_9003_..").mkdir()  # a folder named like a file: not a file
+    (export / "mallory_203_9003_.bashrc").write_text("echo owned\n")
+    shutil_ref = (export / "mallory_203_9003_salamander.py")
+    shutil_ref.write_bytes(TEMPLATE.read_bytes())
+    subs = {s.student.id: s for s in discover(export, tmp_path / "u")}
+    mallory = subs["203"]
+    assert mallory.controller == "salamander.py"
+    assert not any(".bashrc" in f for f in mallory.files)
+    assert any(".bashrc" in s for s in mallory.skipped)
+    assert all(tmp_path / "u" in (mallory.source / f).resolve().parents for f in mallory.files)
+    rows = _rows("canvas")
+    rows[0]["student"]["name"] = "=HYPERLINK(\"http://x\")"
+    [path] = CanvasFormat().write_imports(rows, tmp_path / "out", CONTEXT)
+    table = list(csv.reader(io.StringIO(path.read_text(encoding="utf-8"))))
+    assert table[2][0].startswith("'=")
