@@ -20,7 +20,6 @@ slices of the class (one machine or job each); `salamander-grader merge` joins t
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
@@ -104,11 +103,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"{PROG}: error: {message}", file=sys.stderr)
         return exit_codes.USAGE
     except Exception as exc:
-        if os.environ.get("SALAMANDER_GRADER_DEBUG"):
-            raise
-        print(f"{PROG}: internal error: {type(exc).__name__}: {exc} "
-              f"(set SALAMANDER_GRADER_DEBUG=1 for details)", file=sys.stderr)
-        return exit_codes.INTERNAL
+        return exit_codes.internal_error(PROG, exc)
     if args.dry_run:
         print("\n".join(result.plan))
         count = sum(not line.startswith(" ") for line in result.plan)

@@ -6,7 +6,9 @@ called it wrong" (2) and "the grader failed" (3) without reading the output.
 
 from __future__ import annotations
 
+import os
 import re
+import sys
 
 #: the work was done: graded (whatever the score), run, gradebook written
 OK = 0
@@ -39,3 +41,13 @@ def plain(doc: str | None) -> str:
     text = _ROLE.sub(lambda m: m[1].rsplit(".", 1)[-1] if m[0].startswith(":mod:`~")
                      else m[1], doc or "")
     return _LITERAL.sub(lambda m: m[1] or m[2], text).strip() + "\n"
+
+
+def internal_error(prog: str, exc: BaseException) -> int:
+    """Say that the grader failed (one line, or the traceback with
+    SALAMANDER_GRADER_DEBUG=1) and return :data:`INTERNAL`."""
+    if os.environ.get("SALAMANDER_GRADER_DEBUG"):
+        raise exc
+    print(f"{prog}: internal error: {type(exc).__name__}: {exc} "
+          f"(set SALAMANDER_GRADER_DEBUG=1 for details)", file=sys.stderr)
+    return INTERNAL

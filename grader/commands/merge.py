@@ -9,7 +9,6 @@ imports, and every report; a batch run later in OUT resumes from it.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
@@ -43,11 +42,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return exit_codes.USAGE
     except Exception as exc:
-        if os.environ.get("SALAMANDER_GRADER_DEBUG"):
-            raise
-        print(f"{PROG}: internal error: {type(exc).__name__}: {exc} "
-              f"(set SALAMANDER_GRADER_DEBUG=1 for details)", file=sys.stderr)
-        return exit_codes.INTERNAL
+        return exit_codes.internal_error(PROG, exc)
     print(f"{len(result.rows)} submissions from {len(args.shards)} shards")
     for path in result.files:
         print(f"wrote {path}")

@@ -16,15 +16,13 @@ that grade alone.
 
 from __future__ import annotations
 
-import csv
-import io
 import re
 from pathlib import Path
 from typing import Any
 
 from grader.batch.discovery import Submission
 from grader.lms.base import ImportContext, Student, nfc
-from grader.lms.files import entries, gather, rows_from, spreadsheet_safe
+from grader.lms.files import csv_text, entries, gather, rows_from, spreadsheet_safe
 from grader.reports.atomic import write_text_atomic
 
 _FILE = re.compile(r"^(?P<login>[^_]+)(?P<late>_LATE)?_(?P<uid>\d+)_(?P<sid>\d+)_(?P<file>.+)$",
@@ -90,13 +88,10 @@ class CanvasFormat:
         mine = rows_from(rows, self.name)
         if not mine:
             return []
-        buf = io.StringIO()
-        writer = csv.writer(buf, lineterminator="\n")
-        writer.writerow([*IMPORT_COLUMNS, context.assignment])
-        writer.writerow(["Points Possible", "", "", "", "", f"{mine[0]['max_score']:g}"])
+        table = [[*IMPORT_COLUMNS, context.assignment],
+                 ["Points Possible", "", "", "", "", f"{mine[0]['max_score']:g}"]]
         for row in mine:
-            student = row["student"]
-            score = row["score"]
-            writer.writerow([spreadsheet_safe(student["name"]), student["id"], "", "", "",
-                             "" if score is None else f"{score:.2f}"])
-        return [write_text_atomic(out / IMPORT_FILE, buf.getvalue())]
+            student, score = row["student"], row["score"]
+            table.append([spreadsheet_safe(student["name"]), student["id"], "", "", "",
+                          "" if score is None else f"{score:.2f}"])
+        return [write_text_atomic(out / IMPORT_FILE, csv_text(table))]

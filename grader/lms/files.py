@@ -3,6 +3,8 @@ original names into a folder of their own, and the rows an import is written for
 
 from __future__ import annotations
 
+import csv
+import io
 import shutil
 from pathlib import Path
 from typing import Any
@@ -33,6 +35,14 @@ def gather(files: dict[str, Path], dest: Path, student: Student, name: str) -> S
     if sub.controller and not sub.origin and sub.controller in files:
         sub.origin = files[sub.controller].name
     return sub
+
+
+def csv_text(table: list[list[str]]) -> str:
+    """``table`` as CSV (RFC 4180 quoting, ``\n`` line ends, UTF-8 when written), as the
+    LMS importers read it."""
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerows(table)
+    return buf.getvalue()
 
 
 def spreadsheet_safe(text: str) -> str:

@@ -21,7 +21,6 @@ Back to Moodle:
 
 from __future__ import annotations
 
-import csv
 import html
 import io
 import re
@@ -31,7 +30,7 @@ from typing import Any
 
 from grader.batch.discovery import Submission, builds_robot, folder_submission
 from grader.lms.base import ImportContext, Student, nfc
-from grader.lms.files import entries, gather, rows_from, spreadsheet_safe
+from grader.lms.files import csv_text, entries, gather, rows_from, spreadsheet_safe
 from grader.reports.atomic import write_bytes_atomic, write_text_atomic
 from grader.sandbox.runtimes.c import calls_robot_init
 
@@ -135,19 +134,17 @@ class MoodleFormat:
         mine = rows_from(rows, self.name)
         if not mine:
             return []
-        buf = io.StringIO()
-        writer = csv.writer(buf, lineterminator="\n")
-        writer.writerow(WORKSHEET_COLUMNS)
+        table = [list(WORKSHEET_COLUMNS)]
         for row in mine:
             student = row["student"]
             graded = row["score"] is not None
-            writer.writerow([
+            table.append([
                 f"Participant {student['id']}", spreadsheet_safe(student["name"]),
                 spreadsheet_safe(student.get("email", "")),
                 "Graded" if graded else "Not graded",
                 f"{row['score']:.2f}" if graded else "", f"{row['max_score']:.2f}", "Yes",
                 "", context.graded_at, spreadsheet_safe(feedback_comment(row))])
-        written = [write_text_atomic(out / WORKSHEET, buf.getvalue())]
+        written = [write_text_atomic(out / WORKSHEET, csv_text(table))]
         written += self._feedback(mine, out)
         return written
 
