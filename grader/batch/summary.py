@@ -2,7 +2,8 @@
 
 A histogram of the scores (gradable submissions only), per-task pass rates (passed /
 partial / failed / error), the diagnostic codes most submissions hit with how many hit
-each, the count per status, and the gradebook with a link to every report. It reads the
+each, the count per status, and the gradebook (with each student's name and id when
+the class came from an LMS) with a link to every report. It reads the
 gradebook rows only: it knows nothing of how the scores were made.
 """
 
@@ -14,6 +15,7 @@ import io
 from collections import Counter
 from pathlib import Path
 from typing import Any
+from urllib.parse import quote
 
 from grader.config import GradingConfig
 from grader.reports.atomic import write_text_atomic
@@ -94,14 +96,17 @@ def summary_html(rows: list[dict[str, Any]], config: GradingConfig,
     parts.append("<h2>Statuses</h2><table><tr><th>status</th><th>submissions</th></tr>")
     for status, n in sorted(statuses.items(), key=lambda kv: (-kv[1], kv[0])):
         parts.append(f"<tr><td>{e(str(status))}</td><td class=num>{n}</td></tr>")
-    parts.append("</table><h2>Gradebook</h2><table><tr><th>submission</th><th>score</th>"
-                 "<th>status</th><th>message</th></tr>")
+    parts.append("</table><h2>Gradebook</h2><table><tr><th>submission</th><th>student</th>"
+                 "<th>score</th><th>status</th><th>message</th></tr>")
     for r in rows:
         name = e(r["submission"])
-        link = (f"<a href='reports/{name}/report.html'>{name}</a>" if r["tasks"] else name)
+        href = e(quote(f"reports/{r['submission']}/report.html"))
+        link = f"<a href='{href}'>{name}</a>" if r["tasks"] else name
+        who = " ".join(x for x in (r.get("name") or "", f"({r['student_id']})"
+                                   if r.get("student_id") else "") if x)
         score = "-" if r["score"] is None or not r["gradable"] else f"{r['score']:.1f}"
         cls = "ok" if r["status"] == "ok" else "bad"
-        parts.append(f"<tr><td>{link}</td><td class=num>{score}</td>"
+        parts.append(f"<tr><td>{link}</td><td>{e(who)}</td><td class=num>{score}</td>"
                      f"<td class={cls}>{e(str(r['status']))}</td>"
                      f"<td>{e(str(r['message'] or ''))}</td></tr>")
     parts.append("</table></body></html>\n")

@@ -62,6 +62,9 @@ def test_a_moodle_export_gives_names_ids_and_both_moodle_imports(tmp_path, capsy
     assert (out / "moodle_feedback" / "Łukasz Żółw_101_assignfeedback_file_"
             / "report.html").is_file()
     assert not (out / "canvas_gradebook_import.csv").exists()
+    summary = (out / "summary.html").read_text(encoding="utf-8")
+    assert "<td>Łukasz Żółw (101)</td>" in summary
+    assert "href='reports/%C5%81ukasz_%C5%BB%C3%B3%C5%82w_101/report.html'" in summary
     err = capsys.readouterr().err.splitlines()  # a line per student as each finishes
     assert sorted(line.split("]")[0] for line in err) == ["[1/2", "[2/2"]
     assert any("Łukasz_Żółw_101 (Łukasz Żółw): 10/10, ok" in line for line in err)
