@@ -20,6 +20,22 @@ from grader.lms.files import entries
 METADATA = "submission_metadata.yml"
 
 
+class _Loader(yaml.SafeLoader):
+    """YAML as Ruby writes it: a tagged value (``!ruby/object:...``) is read as the plain
+    map, list or string it holds, never constructed."""
+
+
+def _untagged(loader: yaml.SafeLoader, _suffix: str, node: yaml.Node) -> Any:
+    if isinstance(node, yaml.MappingNode):
+        return loader.construct_mapping(node, deep=True)
+    if isinstance(node, yaml.SequenceNode):
+        return loader.construct_sequence(node, deep=True)
+    return loader.construct_scalar(node)  # type: ignore[arg-type]
+
+
+_Loader.add_multi_constructor("!", _untagged)
+
+
 def _get(data: Any, key: str) -> Any:
     """``data[":key"]`` as Ruby writes it, or ``data["key"]``."""
     if not isinstance(data, dict):
@@ -38,7 +54,8 @@ class GradescopeFormat:
 
     def submissions(self, folder: Path, unpack_dir: Path) -> list[Submission]:
         try:
-            metadata = yaml.safe_load((folder / METADATA).read_text(encoding="utf-8")) or {}
+            text = (folder / METADATA).read_text(encoding="utf-8")
+            metadata = yaml.load(text, Loader=_Loader) or {}  # a SafeLoader: see _Loader
         except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
             raise DiscoveryError(f"{folder / METADATA} cannot be read: {exc}") from None
         if not isinstance(metadata, dict):

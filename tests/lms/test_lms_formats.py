@@ -162,3 +162,13 @@ def test_hostile_names_in_an_export_stay_inside_and_out_of_formulas(tmp_path):
     [path] = CanvasFormat().write_imports(rows, tmp_path / "out", CONTEXT)
     table = list(csv.reader(io.StringIO(path.read_text(encoding="utf-8"))))
     assert table[2][0].startswith("'=")
+
+
+def test_gradescope_metadata_with_ruby_tags_is_read_not_run(tmp_path):
+    gradescope(tmp_path / "export")
+    meta = tmp_path / "export" / "submission_metadata.yml"
+    meta.write_text(meta.read_text(encoding="utf-8").replace(
+        "  :score: 0.0\n", "  :score: 0.0\n  :results: !ruby/hash:ActiveSupport::Hash\n"
+        "    tests: []\n  :when: !ruby/object:DateTime 2026-12-01\n"), encoding="utf-8")
+    subs = {s.student.id: s for s in discover(tmp_path / "export", tmp_path / "u")}
+    assert subs["s301"].student.name == "Łukasz Żółw"
