@@ -220,7 +220,7 @@ def folder_submission(folder: Path, unpack_dir: Path | None = None) -> Submissio
         if len(entries) == 1 and entries[0].is_dir():
             inner = entries[0]
         opened = folder_submission(inner)
-        opened.name, opened.origin = sub.name, f"{zips[0]}: {opened.label}"
+        opened.name, opened.origin = sub.name, f"{zips[0]}: {opened.controller}"
         if opened.problem:
             opened.problem = f"in {zips[0]}: {opened.problem}"
         return opened

@@ -13,6 +13,7 @@ import re
 from dataclasses import dataclass
 
 from grader.batch.discovery import Submission
+from grader.lms.base import nfc
 
 _SHARD = re.compile(r"^\s*(\d+)\s*/\s*(\d+)\s*$")
 
@@ -51,11 +52,11 @@ def shard_of(name: str, count: int) -> int:
 def matches(sub: Submission, wanted: str) -> bool:
     """Whether ``wanted`` names ``sub``: its submission name, the student's id, name or
     login (case and accents as written), or the file or folder it came from."""
-    w = wanted.strip().casefold()
+    w = nfc(wanted.strip()).casefold()
     names = {sub.name, sub.source.name, sub.origin}
     if sub.student is not None:
         names |= {sub.student.id, sub.student.name, sub.student.login, sub.student.email}
-    return any(n and n.casefold() == w for n in names)
+    return any(n and nfc(n).casefold() == w for n in names)
 
 
 def pick_students(subs: list[Submission], wanted: list[str]) -> list[Submission]:

@@ -36,13 +36,21 @@ def grader_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProce
                           text=True, timeout=300, cwd=cwd)
 
 
-def test_a_folder_is_not_a_missing_file(tmp_path: Path) -> None:
+def in_process(capsys, *args: str) -> tuple[int, str, str]:
+    """(exit status, stdout, stderr) of ``salamander-grader ARGS``, run in this process
+    (a usage error is said before anything runs: no subprocess needed)."""
+    code = cli.main(list(args))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_a_folder_is_not_a_missing_file(tmp_path: Path, capsys) -> None:
     for command in ("check", "run"):
         extra = ["--scenario", "bench_swim"] if command == "run" else []
-        out = grader_cli(command, str(tmp_path), *extra)
-        assert out.returncode == exit_codes.USAGE
-        assert "is a folder, not a controller file" in out.stderr
-        assert "not found" not in out.stderr and len(out.stderr.splitlines()) == 1
+        code, _, err = in_process(capsys, command, str(tmp_path), *extra)
+        assert code == exit_codes.USAGE
+        assert "is a folder, not a controller file" in err
+        assert "not found" not in err and len(err.splitlines()) == 1
 
 
 def test_an_upper_case_c_suffix_is_c(tmp_path: Path) -> None:
@@ -123,7 +131,7 @@ def test_gradescope_shows_the_whole_compiler_message(not_compiled) -> None:
 def test_a_python_error_is_said_once_and_keeps_did_you_mean(tmp_path: Path) -> None:
     bad = tmp_path / "broken.py"
     bad.write_text("from controller import Robot\nrobot = Robot()\nx = [1, 2\n")
-    out = grader_cli("check", str(bad), "--quiet")
+    out = grader_cli("check", str(bad), *QUICK, "--quiet")
     assert out.stdout.count("was never closed") == 1, out.stdout
     assert out.stdout.index("was never closed") < out.stdout.index("Task")
     typo = tmp_path / "typo.py"
@@ -135,25 +143,28 @@ def test_a_python_error_is_said_once_and_keeps_did_you_mean(tmp_path: Path) -> N
     assert "Did you mean: 'math'?" in message["message"]
 
 
-def test_an_output_that_cannot_be_written_fails_before_grading(tmp_path: Path) -> None:
+def test_an_output_that_cannot_be_written_fails_before_grading(tmp_path: Path,
+                                                               capsys) -> None:
     blocker = tmp_path / "a_file"
     blocker.write_text("")
     for option in ("--report", "--json", "--junit"):
-        out = grader_cli("check", str(TEMPLATE), *QUICK, option, str(blocker / "x"))
-        assert out.returncode == exit_codes.USAGE, (option, out.stderr)
-        assert option in out.stderr and "Controller:" not in out.stdout
-    out = grader_cli("batch", str(ROOT / "student_template"), "--out", str(blocker / "o"))
-    assert out.returncode == exit_codes.USAGE and "--out" in out.stderr
+        code, out, err = in_process(capsys, "check", str(TEMPLATE), *QUICK, option,
+                                    str(blocker / "x"))
+        assert code == exit_codes.USAGE, (option, err)
+        assert option in err and "Controller:" not in out
+    code, _, err = in_process(capsys, "batch", str(ROOT / "student_template"), "--out",
+                              str(blocker / "o"))
+    assert code == exit_codes.USAGE and "--out" in err
 
 
-def test_usage_errors_exit_2_in_every_command(tmp_path: Path) -> None:
+def test_usage_errors_exit_2_in_every_command(tmp_path: Path, capsys) -> None:
     missing = str(tmp_path / "missing")
     for argv in (["check", missing + ".py"], ["run", missing + ".py", "--scenario", "x"],
                  ["batch", missing, "--out", str(tmp_path / "o")],
                  ["merge", str(tmp_path / "m"), missing]):
-        out = grader_cli(*argv)
-        assert out.returncode == exit_codes.USAGE, (argv, out.stderr)
-        assert len(out.stderr.strip().splitlines()) == 1 and "Traceback" not in out.stderr
+        code, _, err = in_process(capsys, *argv)
+        assert code == exit_codes.USAGE, (argv, err)
+        assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
 
 
 def test_version_and_help_texts_without_markup(capsys) -> None:

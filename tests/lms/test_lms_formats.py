@@ -172,3 +172,26 @@ def test_gradescope_metadata_with_ruby_tags_is_read_not_run(tmp_path):
         "    tests: []\n  :when: !ruby/object:DateTime 2026-12-01\n"), encoding="utf-8")
     subs = {s.student.id: s for s in discover(tmp_path / "export", tmp_path / "u")}
     assert subs["s301"].student.name == "Łukasz Żółw"
+
+
+def test_a_student_is_named_by_id_name_login_or_file(tmp_path):
+    from grader.batch.selection import pick_students
+
+    moodle(tmp_path / "export")
+    subs = discover(tmp_path / "export", tmp_path / "u")
+    decomposed = unicodedata.normalize("NFD", "łukasz żółw")  # typed on a Mac
+    for wanted in ("101", "Łukasz Żółw", decomposed, "Łukasz_Żółw_101"):
+        assert [s.student.id for s in pick_students(subs, [wanted])] == ["101"], wanted
+
+
+def test_a_zip_in_a_students_folder_is_named_where_it_cannot_be_opened(tmp_path):
+    from grader.batch.discovery import folder_submission
+
+    folder = tmp_path / "alice"
+    folder.mkdir()
+    with zipfile.ZipFile(folder / "work.zip", "w") as zf:
+        zf.writestr("salamander.py", TEMPLATE.read_text())
+    assert "work.zip" in folder_submission(folder).problem
+    opened = folder_submission(folder, tmp_path / "unpack")
+    assert not opened.problem and opened.controller == "salamander.py"
+    assert opened.chosen == "work.zip: salamander.py"
