@@ -19,7 +19,7 @@ NOT_GRADED = 1
 USAGE = 2
 #: the grader itself failed (a bug of ours, never the student's doing)
 INTERNAL = 3
-#: stopped by Ctrl-C (SIGINT, 128 + 2); ``batch`` has written what it had graded
+#: stopped by Ctrl-C (SIGINT, 128 + 2) or SIGTERM; ``batch`` has written what it graded
 INTERRUPTED = 130
 
 EPILOG = f"""\
@@ -28,8 +28,8 @@ exit status (check, run, batch, merge):
   {NOT_GRADED}    check: the controller could not be graded, or is below --fail-under
   {USAGE}    usage error: bad option, missing input, an output that cannot be written
   {INTERNAL}    the grader itself failed (a bug of ours, not the student's)
-  {INTERRUPTED}  stopped by Ctrl-C (batch: what was graded is in the gradebook; rerun
-       the same command to go on)"""
+  {INTERRUPTED}  stopped by Ctrl-C or SIGTERM (batch: what was graded is in the
+       gradebook; rerun the same command to go on)"""
 
 _ROLE = re.compile(r":[a-z]+:`~?([^`]+)`")
 _LITERAL = re.compile(r"``([^`]+)``|`([^`]+)`")

@@ -127,7 +127,8 @@ def test_three_shards_merged_equal_one_unsharded_batch(tmp_path):
             assert (merged / "reports" / sub / "report.html").is_file()
 
 
-def test_ctrl_c_prints_one_line_writes_what_is_done_and_resumes(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl_c", "sigterm"])
+def test_ctrl_c_prints_one_line_writes_what_is_done_and_resumes(tmp_path, sig):
     folder = tmp_path / "class"
     folder.mkdir()
     shutil.copy(TEMPLATE, folder / "a_quick.py")
@@ -143,7 +144,11 @@ def test_ctrl_c_prints_one_line_writes_what_is_done_and_resumes(tmp_path):
     first = proc.stderr.readline()  # the quick one's line: the slow one is now running
     assert first.startswith("[1/3] a_quick: 0/10"), first
     time.sleep(1.0)
-    os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C sends: the whole process group
+    # what Ctrl-C sends: SIGINT to the whole process group; a scheduler: SIGTERM
+    if sig == signal.SIGINT:
+        os.killpg(proc.pid, sig)
+    else:
+        proc.send_signal(sig)
     stdout, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130, stderr
     lines = stderr.strip().splitlines()
