@@ -1,7 +1,8 @@
 """The gradebook: one row per submission, as ``grades.csv`` and ``grades.json``.
 
 Columns: ``submission``, ``name``, ``student_id``, ``email`` (the student, as the LMS
-whose export was graded wrote them; empty for a plain folder), ``score``, ``max_score``,
+whose export was graded wrote them; empty for a plain folder), ``late`` (the LMS marked
+it late), ``score``, ``max_score``,
 ``gradable``, one per task id (its score), ``status``, ``message``. A submission that
 could not be graded has empty score cells (not 0: ungradable is not a zero) and
 ``gradable`` false.
@@ -27,7 +28,8 @@ from grader.batch.cache import GRADER_ERROR, NO_CONTROLLER, Record
 from grader.config import GradingConfig
 from grader.reports.atomic import write_text_atomic
 
-BASE_COLUMNS = ("submission", "name", "student_id", "email", "score", "max_score", "gradable")
+BASE_COLUMNS = ("submission", "name", "student_id", "email", "late", "score", "max_score",
+                "gradable")
 TAIL_COLUMNS = ("status", "message")
 
 
@@ -48,7 +50,7 @@ def _row(record: Record, max_score: float, task_ids: list[str]) -> dict[str, Any
     row.update(submission=record.submission, max_score=max_score, gradable=False,
                controller=record.label, tasks={}, codes=[], student=record.student,
                name=student.get("name", ""), student_id=student.get("id", ""),
-               email=student.get("email", ""))
+               email=student.get("email", ""), late=bool(student.get("late")))
     report = record.report
     if report is None:
         row["status"] = record.state if record.state in (NO_CONTROLLER, GRADER_ERROR) \

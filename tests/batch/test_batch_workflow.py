@@ -52,7 +52,8 @@ def test_a_moodle_export_gives_names_ids_and_both_moodle_imports(tmp_path, capsy
     rows = _rows(out)
     assert set(rows) == {"Łukasz_Żółw_101", "Ann_Lee_102", "Zoë_Brown_103"}
     lukasz = rows["Łukasz_Żółw_101"]
-    assert (lukasz["name"], lukasz["student_id"]) == ("Łukasz Żółw", "101")
+    assert (lukasz["name"], lukasz["student_id"], lukasz["late"]) == ("Łukasz Żółw", "101",
+                                                                      "false")
     assert lukasz["score"] == "10" and lukasz["status"] == "ok"
     assert rows["Ann_Lee_102"]["gradable"] == "true"  # her pasted online text was graded
     assert rows["Zoë_Brown_103"]["status"] == "no_controller"

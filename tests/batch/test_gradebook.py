@@ -60,7 +60,7 @@ def test_one_row_per_file_with_the_gradebook_columns(each_batch):
                    if p.suffix == ".py" or p.is_dir())
     assert sorted(batch["rows"]) == names
     first = next(iter(batch["rows"].values()))
-    assert list(first) == ["submission", "name", "student_id", "email", "score",
+    assert list(first) == ["submission", "name", "student_id", "email", "late", "score",
                            "max_score", "gradable", *batch["tasks"], "status", "message"]
     assert [s["submission"] for s in batch["json"]["submissions"]] == names
 

@@ -195,3 +195,18 @@ def test_a_zip_in_a_students_folder_is_named_where_it_cannot_be_opened(tmp_path)
     opened = folder_submission(folder, tmp_path / "unpack")
     assert not opened.problem and opened.controller == "salamander.py"
     assert opened.chosen == "work.zip: salamander.py"
+
+
+def test_the_gradebook_keeps_name_id_and_lateness_in_columns_of_their_own(tmp_path):
+    from grader.batch.cache import NO_CONTROLLER, Record
+    from grader.batch.gradebook import gradebook_rows, grades_csv
+    from grader.config import load_config
+
+    canvas(tmp_path / "export")
+    subs = {s.student.id: s for s in discover(tmp_path / "export", tmp_path / "u")}
+    ann = subs["202"]
+    record = Record(ann.name, "", NO_CONTROLLER, message="m", student=ann.student.to_dict())
+    rows = gradebook_rows([record], load_config(None), ["swim_legs"])
+    [row] = list(csv.DictReader(io.StringIO(grades_csv(rows, ["swim_legs"]))))
+    assert (row["submission"], row["name"], row["student_id"], row["late"]) == \
+        ("leeann_202", "leeann", "202", "true")
