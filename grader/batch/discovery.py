@@ -212,9 +212,11 @@ def folder_submission(folder: Path, unpack_dir: Path | None = None) -> Submissio
     zips = [f for f in files if f.lower().endswith(".zip")]
     if not sources and len(zips) == 1 and unpack_dir is not None:
         try:
-            inner = _unzip(folder / zips[0], unpack_dir)
+            # one student's zip: bounded as their folder is, before it is unpacked
+            inner = _unzip(folder / zips[0], unpack_dir, max_mb=MAX_SUBMISSION_MB)
         except DiscoveryError as exc:
-            sub.problem = f"{zips[0]} cannot be opened: {exc}"
+            sub.problem = f"{zips[0]} cannot be opened: " + \
+                str(exc).replace(f"{folder / zips[0]}: ", "")
             return sub
         entries = visible_entries(inner)
         if len(entries) == 1 and entries[0].is_dir():
@@ -292,7 +294,7 @@ def _unique_names(submissions: list[Submission]) -> None:
         sub.name = name
 
 
-def _unzip(archive: Path, dest: Path) -> Path:
+def _unzip(archive: Path, dest: Path, max_mb: float = MAX_ZIP_MB) -> Path:
     """Unpack ``archive`` safely: no absolute or ``..`` paths, no links, bounded size."""
     target = dest / "unzipped"
     target.mkdir(parents=True, exist_ok=True)
@@ -303,9 +305,9 @@ def _unzip(archive: Path, dest: Path) -> Path:
                 raise DiscoveryError(f"{archive}: {len(members)} files, more than "
                                      f"{MAX_ZIP_MEMBERS}")
             total = sum(m.file_size for m in members) / 1e6
-            if total > MAX_ZIP_MB:
+            if total > max_mb:
                 raise DiscoveryError(f"{archive}: {total:.0f} MB unpacked, more than "
-                                     f"{MAX_ZIP_MB:g} MB")
+                                     f"{max_mb:g} MB")
             for m in members:
                 name = _member_name(m).replace("\\", "/")
                 parts = [p for p in name.split("/") if p not in ("", ".")]

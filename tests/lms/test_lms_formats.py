@@ -210,3 +210,17 @@ def test_the_gradebook_keeps_name_id_and_lateness_in_columns_of_their_own(tmp_pa
     [row] = list(csv.DictReader(io.StringIO(grades_csv(rows, ["swim_legs"]))))
     assert (row["submission"], row["name"], row["student_id"], row["late"]) == \
         ("leeann_202", "leeann", "202", "true")
+
+
+def test_a_students_zip_is_bounded_before_it_is_unpacked(tmp_path):
+    from grader.batch.discovery import MAX_SUBMISSION_MB, folder_submission
+
+    folder = tmp_path / "alice"
+    folder.mkdir()
+    with zipfile.ZipFile(folder / "work.zip", "w", zipfile.ZIP_DEFLATED) as zf:
+        zf.writestr("salamander.py", TEMPLATE.read_text())
+        zf.writestr("big.bin", b"\0" * int((MAX_SUBMISSION_MB + 1) * 1e6))
+    assert (folder / "work.zip").stat().st_size < 1e6  # small, but not once unpacked
+    sub = folder_submission(folder, tmp_path / "unpack")
+    assert "work.zip cannot be opened" in sub.problem and "MB" in sub.problem
+    assert not any((tmp_path / "unpack").rglob("big.bin"))
