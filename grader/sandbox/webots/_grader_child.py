@@ -81,6 +81,10 @@ def _suggestion(exc: BaseException) -> str:
         return ""
     try:
         if isinstance(exc, AttributeError):
+            # only a dir() that runs none of the student's code (no __dir__ of theirs)
+            if type(exc.obj).__dir__ not in (object.__dir__, type.__dir__,
+                                             type(sys).__dir__):
+                return ""
             candidates = dir(exc.obj)
         else:
             tb = exc.__traceback__
