@@ -1,12 +1,16 @@
 """The gradebook: one row per submission, as ``grades.csv`` and ``grades.json``.
 
-Columns: ``submission``, ``score``, ``max_score``, ``gradable``, one per task id (its
-score), ``status``, ``message``. A submission that could not be graded has empty score
-cells (not 0: ungradable is not a zero) and ``gradable`` false.
+Columns: ``submission``, ``name``, ``student_id``, ``email`` (the student, as the LMS
+whose export was graded wrote them; empty for a plain folder), ``late`` (the LMS marked
+it late), ``score``, ``max_score``,
+``gradable``, one per task id (its score), ``status``, ``message``. A submission that
+could not be graded has empty score cells (not 0: ungradable is not a zero) and
+``gradable`` false.
 
 ``status`` is one word for the TA to sort by: ``ok`` (every run went to its end), the
 first controller ending otherwise (``error``, ``timeout``, ``exited_early``,
-``invalid_command``, by scenario name), ``no_controller`` (no controller could be chosen
+``invalid_command``, by scenario name), ``not_compiled`` (a C file that does not
+compile), ``no_controller`` (no controller could be chosen
 in the folder) or ``grader_error`` (our grading failed; any earlier grade is kept and
 shown). ``message`` says what happened in words, with the scenario it happened in.
 """
@@ -24,7 +28,8 @@ from grader.batch.cache import GRADER_ERROR, NO_CONTROLLER, Record
 from grader.config import GradingConfig
 from grader.reports.atomic import write_text_atomic
 
-BASE_COLUMNS = ("submission", "score", "max_score", "gradable")
+BASE_COLUMNS = ("submission", "name", "student_id", "email", "late", "score", "max_score",
+                "gradable")
 TAIL_COLUMNS = ("status", "message")
 
 
@@ -41,8 +46,11 @@ def gradebook_rows(records: list[Record], config: GradingConfig,
 
 def _row(record: Record, max_score: float, task_ids: list[str]) -> dict[str, Any]:
     row: dict[str, Any] = {c: None for c in columns(task_ids)}
+    student = record.student or {}
     row.update(submission=record.submission, max_score=max_score, gradable=False,
-               controller=record.label, tasks={}, codes=[])
+               controller=record.label, tasks={}, codes=[], student=record.student,
+               name=student.get("name", ""), student_id=student.get("id", ""),
+               email=student.get("email", ""), late=bool(student.get("late")))
     report = record.report
     if report is None:
         row["status"] = record.state if record.state in (NO_CONTROLLER, GRADER_ERROR) \
@@ -75,13 +83,19 @@ def _row(record: Record, max_score: float, task_ids: list[str]) -> dict[str, Any
 
 
 def _ending(report: dict[str, Any]) -> tuple[str, str]:
-    """The first controller ending that was not "ok", by scenario; else ok."""
+    """The first controller ending that was not "ok", by scenario; else ok. A submission
+    that could not be graded at all (it does not compile, or fails before its first step,
+    the same way in every scenario) gets the reason check gives, with no scenario name."""
+    if not report.get("gradable"):
+        codes = {d.get("code") for t in report.get("tasks", []) for d in t.get("diagnostics", [])}
+        endings = [s.get("controller_status") for s in report.get("scenarios", [])
+                   if s.get("controller_status", "ok") != "ok"]
+        status = "not_compiled" if "not_compiled" in codes else (endings or ["error"])[0]
+        return status, report.get("reason", "")
     for s in sorted(report.get("scenarios", []), key=lambda s: str(s.get("scenario"))):
         status = s.get("controller_status", "ok")
         if status != "ok":
             return status, f"{s.get('scenario')}: {s.get('controller_message', '')}"
-    if not report.get("gradable"):
-        return "error", report.get("reason", "")
     degraded = sorted({n for s in report.get("scenarios", []) for n in s.get("confinement", [])})
     if degraded:  # the sandbox was weaker than asked: say so on the row
         return "ok", "every run went to its end; degraded confinement: " + "; ".join(degraded)
@@ -117,6 +131,7 @@ def grades_document(rows: list[dict[str, Any]], task_ids: list[str]) -> dict[str
         "task_ids": list(task_ids),
         "submissions": [
             {**{k: row[k] for k in columns(task_ids)}, "controller": row["controller"],
+             "student": row["student"],
              "tasks": row["tasks"], "codes": row["codes"],
              "report": (f"reports/{row['submission']}/report.json"
                         if row["tasks"] else None)}
