@@ -8,6 +8,7 @@ installed here, so that Gradescope grades with the numbers the TA checked
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 import sys
@@ -17,9 +18,16 @@ from pathlib import Path
 
 import grader
 
-#: runtime dependencies whose installed versions are pinned (pyproject's list)
-RUNTIME_DEPENDENCIES = ("pybullet", "numpy", "pyyaml", "matplotlib", "pillow", "tqdm",
-                        "jsonschema")
+
+def runtime_dependencies() -> tuple[str, ...]:
+    """The names of the grader's runtime dependencies, as its installed metadata declares
+    them (pyproject's ``dependencies``; the optional ``test`` extra left out)."""
+    names = []
+    for requirement in metadata.requires("salamander-grader") or ():
+        if "extra ==" in requirement.replace('"', "").replace("'", ""):
+            continue
+        names.append(re.split(r"[\s<>=!~;\[(]", requirement, maxsplit=1)[0])
+    return tuple(names)
 
 
 class DistributionError(Exception):
@@ -75,7 +83,7 @@ def build_wheel(dest: Path) -> Path:
 def pinned_requirements() -> str:
     """``name==version`` lines for every runtime dependency, as installed here."""
     lines = []
-    for name in RUNTIME_DEPENDENCIES:
+    for name in runtime_dependencies():
         try:
             lines.append(f"{name}=={metadata.version(name)}")
         except metadata.PackageNotFoundError:
