@@ -6,8 +6,13 @@ the controller only ever sees sensor readings and sends motor targets.
 
 When the controller ends early (an exception, a timeout, an exit, an invalid command),
 the episode ends there: the world is not run on with the last targets, so the recording
-is shorter and holds exactly what the controller drove. The recording up to the ending
-is always kept.
+is shorter and holds exactly what the controller drove, and the run's status says it did
+not reach the end. The recording up to the ending is always kept.
+
+A step that lasts past the end of the run (``robot.step(-1)`` is 2**32 - 1 ms, as Webots
+reads it) is a controller waiting: in Webots the world goes on meanwhile with the last
+commands. So it does here, to the end of the run, a row every :data:`HOLD_STEP_MS`: an
+``ok`` run's recording always covers the scenario, whatever the controller asked for.
 """
 
 from __future__ import annotations
@@ -24,6 +29,10 @@ from grader.sandbox.limits import Limits
 from grader.sandbox.placement import SharedCore
 from grader.sandbox.process import Command, ControllerProcess, Ending, Status
 from grader.world.recording import Recording
+
+#: the rows of the rest of a run that a step past its end leaves to the world: the
+#: template's control step (the recording's own), in basic time steps
+HOLD_STEP_MS = 32
 
 
 class SimulationLike(Protocol):
@@ -80,6 +89,24 @@ class Episode:
     @property
     def ok(self) -> bool:
         return self.status == "ok"
+
+
+def _hold_to_end(sim: SimulationLike, command: Command,
+                 last: Any) -> tuple[str, float | None]:
+    """Run the rest of the run with ``command``'s targets held: what to tell of it, and
+    the time it ended (None: nothing was left to run)."""
+    hold = Command(command.targets, command.velocities, HOLD_STEP_MS).physics_steps
+    targets = np.asarray(command.targets, dtype=float)
+    asked_at = float(last.time) if last is not None else 0.0
+    held = 0
+    while sim.physics_steps_left >= hold:
+        last = sim.step(targets, hold, command.velocities)
+        held += 1
+    if not held:  # less than a row was left: the usual end of a run
+        return "", None
+    return (f"its robot.step({command.duration_ms}) at t = {asked_at:.3f} s lasts past the "
+            f"end, so the world went on with its last commands (as in Webots, where the "
+            f"controller waits meanwhile)", float(last.time))
 
 
 def run_episode(
@@ -151,9 +178,10 @@ def run_in_simulation(
                     break
                 assert isinstance(reply, Command)
                 if reply.physics_steps > sim.physics_steps_left:
-                    # the run ends within this step: it is not taken (the recording
-                    # ends with the last whole step, as it always has at 32 ms)
-                    ending = controller.finish()
+                    # the run ends within this step: the controller waits past the end,
+                    # and the world goes on with these commands (whole 32 ms rows; a
+                    # last part shorter than that is not taken, as at 32 ms it never is)
+                    ending = controller.finish(*_hold_to_end(sim, reply, readings))
                     break
                 targets[:] = reply.targets
                 # one row per step the controller took, however long (any multiple of 4 ms)

@@ -456,8 +456,15 @@ class ControllerProcess:
         self._write(proto.TO_CHILD.pack(proto.READINGS, sim_time, ds_left, ds_right, *gps,
                                         *gps_velocity))
 
-    def finish(self) -> Ending:
-        """The run is over: tell the controller (``step`` returns -1), let it exit, stop it."""
+    def finish(self, note: str = "", sim_time: float | None = None) -> Ending:
+        """The run is over: tell the controller (``step`` returns -1), let it exit, stop it.
+
+        ``note``: how the run reached its end when the controller did not drive it there
+        (a step past the end: the world went on without it), added to the message;
+        ``sim_time``: where the world then ended.
+        """
+        if sim_time is not None:
+            self._sim_time = sim_time
         self._write(proto.TO_CHILD.pack(proto.OVER, self._sim_time, *[0.0] * 8))
         deadline = time.perf_counter() + self.limits.exit_grace_s
         while True:  # whatever it says now does not matter
@@ -466,7 +473,8 @@ class ControllerProcess:
                 break  # which _next_frame returns again and again: it is never consumed
         self._kill()
         self._reap(timeout=None)
-        return Ending("ok", f"ran to the end of the run (t = {self._sim_time:.3f} s)",
+        message = f"ran to the end of the run (t = {self._sim_time:.3f} s)"
+        return Ending("ok", f"{message}; {note}" if note else message,
                       sim_time_s=self._sim_time)
 
     # -- frames -------------------------------------------------------------------------
