@@ -42,8 +42,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from grader.sandbox import runtimes
+from grader.sandbox import host, runtimes
 from grader.sandbox.controller_output import LiveOutput
+from grader.sandbox.host import SandboxError
 from grader.sandbox.limits import Limits
 from grader.sandbox.runtimes import EndingFacts, Prepared, PrepareError
 from grader.sandbox.scratch import make_scratch
@@ -59,6 +60,10 @@ BASIC_TIME_STEP_MS = proto.BASIC_TIME_STEP_MS
 WEBOTS_DIR = Path(__file__).resolve().parent / "webots"
 BOOTSTRAP = WEBOTS_DIR / "_grader_child.py"
 _MAX_NOTES = 2000
+#: without a tmpfs of its own, the working folder is measured this often (ms) ...
+_DISK_CHECK_MS = 100
+#: ... and may hold this many files and folders (a tmpfs's nr_inodes)
+MAX_FILES = 10_000
 
 
 @dataclass
@@ -148,7 +153,9 @@ def _user_process_count(uid: int | None = None) -> int:
 def child_user(run_as: str) -> tuple[int, int] | None:
     """(uid, gid) the child runs as: ``run_as`` when the grader is root, else None.
 
-    ``run_as`` is a user name or a numeric uid; an unknown user is a ValueError.
+    ``run_as`` is a user name or a numeric uid (one without an account runs with the
+    group of the same number: a batch's per-job users, see ``host.free_uids``); an
+    unknown user name is a ValueError.
     """
     if not run_as or os.geteuid() != 0:
         return None
@@ -156,7 +163,11 @@ def child_user(run_as: str) -> tuple[int, int] | None:
 
     try:
         entry = pwd.getpwuid(int(run_as)) if run_as.isdigit() else pwd.getpwnam(run_as)
-    except (KeyError, ValueError):
+    except KeyError:
+        if run_as.isdigit():
+            return int(run_as), int(run_as)
+        raise ValueError(f"cannot run controllers as {run_as!r}: no such user") from None
+    except ValueError:
         raise ValueError(f"cannot run controllers as {run_as!r}: no such user") from None
     return entry.pw_uid, entry.pw_gid
 
@@ -184,19 +195,23 @@ def confinement_paths(student_dir: Path, work_dir: Path) -> dict[str, list[str]]
 
 def landlock_abi() -> int:
     """The kernel's Landlock ABI version (0: none), as the child will find it."""
-    from grader.sandbox.webots import _grader_confine
-
-    return _grader_confine.abi_version()
+    return host.landlock_abi()
 
 
-def _check_reachable_by_others(path: Path, run_as: str) -> None:
-    """ValueError unless every folder down to ``path`` lets other users in."""
-    for folder in [*reversed(path.resolve().parents), path.resolve()]:
-        if not folder.stat().st_mode & 0o001:
-            raise ValueError(
-                f"cannot run controllers as {run_as!r}: the Python installation "
-                f"({path}) is inside {folder}, which other users cannot enter, and this "
-                f"kernel has no Landlock to confine a child that keeps read access")
+def _check_child_can_read(lim: Limits) -> None:
+    """SandboxError unless a child switched to another user can read the installation.
+
+    As root the child keeps CAP_DAC_READ_SEARCH where it is confined by Landlock and the
+    grader has that capability; otherwise only the permissions let it in."""
+    if not (lim.confine_files and landlock_abi() > 0):
+        why = "this kernel has no Landlock to confine a child that keeps read access"
+    elif not host.has_read_search():
+        why = ("the grader may not give the child CAP_DAC_READ_SEARCH (a container's "
+               "capabilities, as Docker's default set, lack it)")
+    else:
+        return
+    needed = (Path(os.__file__).parent, Path(sys.executable).parent, WEBOTS_DIR)
+    host.check_reachable(needed, lim.run_as, why)
 
 
 class ControllerProcess:
@@ -262,6 +277,13 @@ class ControllerProcess:
         self._write_stuck: str = ""
         #: the process running the controller (below its supervisor, if it has one)
         self._controller_pid: int | None = None
+        #: the child's bootstrap said it was confined / why it failed (the supervisor pipe)
+        self._confined_seen = False
+        self._bootstrap_error = ""
+        #: the working folder, measured by the grader where it is no tmpfs of its own
+        self._work: Path | None = None
+        self._watch_disk = False
+        self._disk_checked_at = 0.0
 
     # -- lifecycle ----------------------------------------------------------------------
     def start(self) -> None:
@@ -274,7 +296,7 @@ class ControllerProcess:
                 self._unprepared = Ending("error", exc.message, traceback=exc.details)
                 return
         self._tmp = make_scratch("run")
-        work = self._tmp / "work"
+        work = self._work = self._tmp / "work"
         work.mkdir()
         if user is not None:  # the child may enter its folder, not list or change ours
             os.chmod(self._tmp, 0o711)
@@ -296,8 +318,8 @@ class ControllerProcess:
             child_limits["exec"] = {"argv": [str(program)], "env": dict(self.prepared.env)}
             if lim.confine_files:
                 child_limits["confine"]["read"].append(str(program.parent))
-        if user is not None and not (lim.confine_files and landlock_abi() > 0):
-            _check_reachable_by_others(Path(os.__file__).parent, lim.run_as)
+        if user is not None:
+            _check_child_can_read(lim)
         if user is not None:  # the child switches itself, after its limits and confinement
             child_limits["run_as"] = list(user)
         if lim.isolate:
@@ -408,14 +430,18 @@ class ControllerProcess:
             self.live_output.poll()
         while True:
             frame = self._next_frame(deadline)
-            if frame is None or frame == "eof":
+            if frame is None or frame == "eof" or frame == "disk":
                 self.controller_wall_s += time.perf_counter() - started
+                if frame == "disk":
+                    return self._disk_filled()
                 if frame is None:
                     return self._timed_out(per_step <= budget)
                 return self._ended()
             tag, payload = frame
             if tag == proto.STEP:
                 self.controller_wall_s += time.perf_counter() - started
+                if self._watch_disk and self._disk_full():
+                    return self._disk_filled()
                 self._first = False
                 if self._unread_by_child():
                     return self._violation("a step sent before the simulator's readings of the "
@@ -530,11 +556,18 @@ class ControllerProcess:
             self._supervisor_text += data
         for line in self._supervisor_text.split(b"\n")[:-1]:
             kind, _, rest = line.decode("utf-8", "replace").partition(" ")
+            if kind == "bootstrap-error" and not self._bootstrap_error:
+                self._bootstrap_error = _clean(rest, 500)
+            if kind == "confined":
+                self._confined_seen = True
             if kind == "confined" and not self.confinement:
                 with contextlib.suppress(ValueError, SyntaxError, MemoryError):
                     record = ast.literal_eval(rest)
                     if isinstance(record, dict):
                         self.confinement = record
+                        # no tmpfs of its own: the grader measures its folder itself
+                        self._watch_disk = self.limits.disk_mb > 0 and not record.get(
+                            "disk_bytes")
             elif kind == "pid" and rest.isdigit():
                 self._controller_pid = int(rest)
             elif kind == "end" and self._supervised_end is None:
@@ -558,6 +591,10 @@ class ControllerProcess:
         elif lim.confine_files and isinstance(landlock, int) and landlock < 6:
             notes.append(f"Landlock ABI {landlock} (< 6): signals to the grader are not "
                          f"refused by Landlock")
+        if not got.get("pid_namespace") and not (isinstance(landlock, int) and landlock >= 6):
+            notes.append("signals: the controller could signal only its own process group "
+                         "(seccomp)" if got.get("signals") else
+                         "signals: the controller could signal any process of its user")
         if lim.isolate:
             if not got.get("pid_namespace"):
                 notes.append(f"no PID namespace ({got.get('namespaces', 'refused')}): a "
@@ -568,8 +605,9 @@ class ControllerProcess:
                              + ("" if got.get("network_namespace") else
                                 ", and there is no network namespace either"))
             if not got.get("disk_bytes"):
-                notes.append(f"no disk limit ({got.get('disk', got.get('namespaces', ''))}): "
-                             f"only the size of each file is limited")
+                notes.append(f"no tmpfs of its own "
+                             f"({got.get('disk', got.get('namespaces', ''))}): the grader "
+                             f"measured its working folder every {_DISK_CHECK_MS} ms instead")
         return notes
 
     def _next_frame(self, deadline: float) -> tuple[int, object] | str | None:
@@ -594,7 +632,12 @@ class ControllerProcess:
             remaining = deadline - time.perf_counter()
             if remaining <= 0:
                 return None
-            if not self._poll.poll(max(1, math.ceil(remaining * 1000))):
+            wait_ms = max(1, math.ceil(remaining * 1000))
+            if self._watch_disk:  # a controller writing instead of stepping is caught too
+                wait_ms = min(wait_ms, _DISK_CHECK_MS)
+            if not self._poll.poll(wait_ms):
+                if self._watch_disk and self._disk_full():
+                    return "disk"
                 if time.perf_counter() >= deadline:
                     return None
                 continue
@@ -606,6 +649,21 @@ class ControllerProcess:
                 return "eof"
             buf += data
 
+    def _disk_full(self) -> bool:
+        """Whether the working folder holds more than the disk limit (or more files than
+        a tmpfs of its own would take); measured at most every ``_DISK_CHECK_MS``."""
+        now = time.perf_counter()
+        if self._work is None or now - self._disk_checked_at < _DISK_CHECK_MS / 1000:
+            return False
+        self._disk_checked_at = now
+        used, entries = folder_usage(self._work, MAX_FILES)
+        return used > self.limits.disk_mb * 1024 * 1024 or entries >= MAX_FILES
+
+    def _disk_filled(self) -> Ending:
+        return self._stopped("disk_limit", f"the controller filled the "
+                             f"{self.limits.disk_mb:g} MB of disk it may write (files in its "
+                             f"working folder) and was stopped at {self._at()}")
+
     # -- endings ------------------------------------------------------------------------
     def _at(self) -> str:
         if self._first:
@@ -615,6 +673,12 @@ class ControllerProcess:
     def _timed_out(self, per_step: bool) -> Ending:
         self._kill()
         self._reap(timeout=None)
+        self._read_supervisor()
+        if self._first and not self._confined_seen and not self._bootstrap_error:
+            raise SandboxError(f"the controller's sandbox was not set up within "
+                               f"{self.limits.startup_s:g} s (an overloaded machine?); the "
+                               f"student's code had not started")
+        self._bootstrap_failure()
         lim = self.limits
         if not per_step:
             msg = (f"the controller used more than its {lim.wall_s:g} s of wall-clock time "
@@ -651,8 +715,30 @@ class ControllerProcess:
                       f"the controller broke the grader's protocol ({what}) at {self._at()}",
                       sim_time_s=self._sim_time)
 
+    def _bootstrap_failure(self) -> None:
+        """SandboxError when the child's bootstrap (ours) failed or never got as far as
+        confining it: the student's code has not run, the ending is not theirs."""
+        self._read_supervisor()
+        if self._bootstrap_error:
+            why = self._bootstrap_error
+        elif not self._confined_seen and self._returncode is not None:
+            code = self._returncode
+            how = f"signal {-code}" if code < 0 else f"exit code {code}"
+            last = [x for x in (self._read_log() if self._log_path else "").splitlines()
+                    if x.strip()]
+            why = f"it ended ({how}) before its sandbox was set up" + (
+                f": {_clean(last[-1], 300)}" if last else "")
+        else:
+            return
+        self._kill()
+        self._reap(timeout=None)
+        raise SandboxError(f"the grader could not start the controller's sandbox ({why}); "
+                           f"this is not the student's doing")
+
     def _ended(self) -> Ending:
         """The child closed its pipe before the end: why, in the runtime's terms."""
+        self._reap(timeout=max(self.limits.exit_grace_s, 0.05))
+        self._bootstrap_failure()
         ending = self._ended_by_status()
         if self.prepared is None:
             return ending
@@ -809,6 +895,30 @@ class ControllerProcess:
         return (head.decode("utf-8", "replace")
                 + f"\n[... {size - len(head) - len(tail)} bytes of output left out ...]\n"
                 + tail.decode("utf-8", "replace"))
+
+
+def folder_usage(folder: Path, max_entries: int) -> tuple[int, int]:
+    """(bytes on disk, entries) beneath ``folder``, counting at most ``max_entries``
+    entries; symbolic links are not followed."""
+    used = entries = 0
+    stack = [str(folder)]
+    while stack and entries < max_entries:
+        try:
+            with os.scandir(stack.pop()) as it:
+                for entry in it:
+                    entries += 1
+                    try:
+                        st = entry.stat(follow_symlinks=False)
+                    except OSError:
+                        continue
+                    used += st.st_blocks * 512
+                    if entry.is_dir(follow_symlinks=False):
+                        stack.append(entry.path)
+                    if entries >= max_entries:
+                        break
+        except OSError:
+            continue
+    return used, entries
 
 
 def _stage_program(prepared: Prepared | None, run_dir: Path) -> Path | None:

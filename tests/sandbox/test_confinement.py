@@ -115,11 +115,14 @@ def test_what_did_not_hold_is_said_in_a_sentence_each():
                         "landlock": "Landlock is not available in this kernel",
                         "seccomp": "no seccomp filter for the riscv64 architecture"}
     notes = proc.confinement_notes()
-    assert len(notes) == 4
+    assert len(notes) == 5
     assert any("could outlive the run" in n for n in notes)
     assert any("sockets are not refused" in n and "no network namespace" in n for n in notes)
-    assert any("only the size of each file" in n for n in notes)
+    assert any("measured its working folder" in n for n in notes)
     assert any("no file confinement" in n for n in notes)
+    assert any("could signal any process of its user" in n for n in notes)
+    proc.confinement["signals"] = "own process group only"
+    assert any("only its own process group" in n for n in proc.confinement_notes())
     proc.confinement = {"pid_namespace": True, "network_namespace": True,
                         "disk_bytes": 1, "landlock": 7, "seccomp": ""}
     assert proc.confinement_notes() == []

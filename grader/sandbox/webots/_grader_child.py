@@ -18,7 +18,9 @@ The steps:
    PID 1 of the new PID namespace (when it ends, every process it started ends);
 2. confine this process (``_grader_confine.confine_process``): Landlock, the user
    switch, the resource limits, the seccomp filter, the parent-death signal; then tell
-   the grader what holds on the supervisor pipe and close it;
+   the grader what holds on the supervisor pipe, which stays open (only the grader reads
+   it) until the student's file runs: a failure of this bootstrap until then is said
+   there (``bootstrap-error``), so that the grader never takes it for the student's;
 3. with ``exec`` in LIMITS (a compiled controller): ``execv`` it, the protocol pipes
    inherited (their numbers are FD_IN and FD_OUT), every confinement step inherited;
 4. otherwise import the ``controller`` module (this folder comes first on ``sys.path``,
@@ -88,8 +90,9 @@ def _run_as_main(path: str) -> None:
     exec(code, module.__dict__)
 
 
-def _confine(limits: dict) -> None:
-    """Steps 1 to 3 of the module's docstring; returns in the confined process only."""
+def _confine(limits: dict) -> int:
+    """Steps 1 to 3 of the module's docstring; returns in the confined process only, the
+    supervisor pipe still open (-1: none), to be closed before the student's code runs."""
     fd_sup = int(limits.get("supervisor_fd", -1))
     record: dict[str, object] = {}
     supervisor = 0
@@ -118,19 +121,30 @@ def _confine(limits: dict) -> None:
     try:
         record.update(_grader_confine.confine_process(limits, supervisor=supervisor))
     except OSError as exc:  # never run the student's file with more rights than asked
-        sys.stderr.write(f"grader: cannot confine the controller: {exc}\n")
-        os._exit(70)
+        bootstrap_failed(fd_sup, f"cannot confine the controller: {exc}")
     if fd_sup >= 0:
         try:
             os.write(fd_sup, f"confined {record!r}\n".encode())
         except OSError:
             pass
-        os.close(fd_sup)
     if limits.get("exec"):
-        _exec_program(limits["exec"], int(limits["fd_in"]), int(limits["fd_out"]))
+        _exec_program(limits["exec"], int(limits["fd_in"]), int(limits["fd_out"]), fd_sup)
+    return fd_sup
 
 
-def _exec_program(program: dict, fd_in: int, fd_out: int) -> None:
+def bootstrap_failed(fd_sup: int, why: str) -> None:
+    """This bootstrap (not the student's code, which has not run) failed: say so on the
+    supervisor pipe, which only the grader reads, and exit. Never returns."""
+    sys.stderr.write(f"grader: {why}\n")
+    if fd_sup >= 0:
+        try:
+            os.write(fd_sup, f"bootstrap-error {' '.join(why.split())[:500]}\n".encode())
+        except OSError:
+            pass
+    os._exit(70)
+
+
+def _exec_program(program: dict, fd_in: int, fd_out: int, fd_sup: int) -> None:
     """Replace this process by a compiled controller (the C runtime), once confined.
 
     ``program``: ``argv`` and extra ``env``. The resource limits, Landlock's rules, the
@@ -143,11 +157,12 @@ def _exec_program(program: dict, fd_in: int, fd_out: int) -> None:
     env = dict(os.environ)
     env.update(program.get("env") or {})
     env["SALAMANDER_GRADER_FDS"] = f"{fd_in},{fd_out}"
+    if fd_sup >= 0:
+        os.set_inheritable(fd_sup, False)  # closed by a successful execve
     try:
         os.execve(argv[0], argv, env)
     except OSError as exc:
-        sys.stderr.write(f"grader: cannot start {os.path.basename(argv[0])}: {exc}\n")
-        os._exit(71)
+        bootstrap_failed(fd_sup, f"cannot start {os.path.basename(argv[0])}: {exc}")
 
 
 def main(argv: list[str]) -> None:
@@ -159,24 +174,29 @@ def main(argv: list[str]) -> None:
     student_dir = os.path.dirname(controller_path)
     # isolated (-I): nothing of the student's folder is on sys.path; this folder only
     sys.path[:] = [here] + [p for p in sys.path if p not in ("", here, student_dir)]
-    _confine(limits)
+    fd_sup = _confine(limits)
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.reconfigure(line_buffering=True)
         except (AttributeError, ValueError):
             pass
+    try:
+        import _grader_link
+        import _grader_protocol as proto
+        import controller  # noqa: F401  (the grader's, whatever the student's folder holds)
 
-    import _grader_link
-    import _grader_protocol as proto
-    import controller  # noqa: F401  (the grader's, whatever the student's folder holds)
+        link = _grader_link.Link(fd_in, fd_out)
+        link.read_hello()
+        _grader_link.current = link
 
-    link = _grader_link.Link(fd_in, fd_out)
-    link.read_hello()
-    _grader_link.current = link
+        import random
 
-    import random
-
-    random.seed(link.seed)
+        random.seed(link.seed)
+    except BaseException as exc:  # the grader's own modules: our failure, not the student's
+        bootstrap_failed(fd_sup, f"cannot start the controller's API: "
+                                 f"{type(exc).__name__}: {exc}")
+    if fd_sup >= 0:
+        os.close(fd_sup)
     sys.path.insert(1, student_dir)  # confined now: the student's modules may load
     sys.argv = [controller_path]
     code = 0

@@ -166,7 +166,21 @@ class _CapData(ctypes.Structure):
                 ("inheritable", ctypes.c_uint32))
 
 
-def become_user(uid: int, gid: int, *, keep_read_search: bool) -> None:
+def has_capability(bit: int) -> bool:
+    """Whether this process may use capability ``bit`` (it is in its permitted set).
+
+    A container's capability set may lack one that root has elsewhere: Docker's default
+    set has no CAP_DAC_READ_SEARCH, and asking ``capset`` for it is refused.
+    """
+    libc = ctypes.CDLL(None, use_errno=True)
+    header = _CapHeader(_CAPABILITY_VERSION_3, 0)
+    data = (_CapData * 2)()
+    if libc.capget(ctypes.byref(header), ctypes.byref(data)) != 0:
+        return False
+    return bool(data[bit // 32].permitted >> (bit % 32) & 1)
+
+
+def become_user(uid: int, gid: int, *, keep_read_search: bool) -> bool:
     """Switch this (root) process to ``uid``/``gid`` for good, no supplementary groups.
 
     Then the kernel's process limit holds (it never does for root) and the child cannot
@@ -174,9 +188,13 @@ def become_user(uid: int, gid: int, *, keep_read_search: bool) -> None:
     ``keep_read_search`` keeps one capability, reading any file Landlock lets it read:
     the Python installation may sit where the user cannot go (``/root/.pyenv``), and
     Landlock, not the file permissions, is what limits reading then. Only pass it after
-    :func:`confine` succeeded. Raises OSError if a step fails (the child must not go on).
+    :func:`confine` succeeded. It is kept only where this process has it (not in Docker's
+    default set): the grader then made sure the installation is open to other users.
+    Returns whether it was kept. Raises OSError if a step fails (the child must not go
+    on).
     """
     libc = ctypes.CDLL(None, use_errno=True)
+    keep_read_search = keep_read_search and has_capability(_CAP_DAC_READ_SEARCH)
     if keep_read_search and libc.prctl(_PR_SET_KEEPCAPS, 1, 0, 0, 0) != 0:
         raise OSError(ctypes.get_errno(), "prctl(PR_SET_KEEPCAPS) refused")
     os.setgroups([])
@@ -192,6 +210,7 @@ def become_user(uid: int, gid: int, *, keep_read_search: bool) -> None:
     if libc.capset(ctypes.byref(header), ctypes.byref(data)) != 0:
         raise OSError(ctypes.get_errno(), "capset refused")
     libc.prctl(_PR_SET_KEEPCAPS, 0, 0, 0, 0)
+    return keep_read_search
 
 
 _PR_SET_PDEATHSIG = 1
@@ -265,14 +284,19 @@ def confine_process(limits: dict, *, supervisor: int = 0) -> dict[str, object]:
         done["landlock"] = abi_version() if confined else why_not
     if limits.get("run_as"):
         uid, gid = limits["run_as"]
-        become_user(int(uid), int(gid), keep_read_search=confined)
+        done["read_search"] = become_user(int(uid), int(gid), keep_read_search=confined)
     elif os.geteuid() != 0:
         drop_capabilities()
     set_limits(limits, namespace_init=bool(supervisor))
     if limits.get("seccomp"):
         import _grader_seccomp  # (here: the grader imports this module for abi_version)
 
-        done["seccomp"] = _grader_seccomp.install()
+        # nothing else keeps its signals inside its run: only itself and its group
+        alone = not supervisor and not (isinstance(done.get("landlock"), int)
+                                        and int(done["landlock"]) >= 6)  # type: ignore[call-overload]
+        done["seccomp"] = _grader_seccomp.install(os.getpid() if alone else 0)
+        if alone and not done["seccomp"]:
+            done["signals"] = "own process group only"
     if supervisor:
         die_with_parent(supervisor)  # again: a change of user clears it
     done["uid"] = os.getuid()

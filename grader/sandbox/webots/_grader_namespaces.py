@@ -51,17 +51,25 @@ def _write(path: str, text: str) -> None:
         os.close(fd)
 
 
+def _flags() -> int:
+    flags = _CLONE_NEWNS | _CLONE_NEWPID | _CLONE_NEWNET | _CLONE_NEWIPC
+    return flags | _CLONE_NEWUSER if os.geteuid() != 0 else flags
+
+
+def can_unshare() -> bool:
+    """Whether this process may enter the namespaces :func:`enter` makes. It does enter
+    them: call it in a process of its own (the grader forks one to ask)."""
+    return _libc().unshare(_flags()) == 0
+
+
 def enter(work: str, disk_bytes: int, owner: tuple[int, int]) -> dict[str, object]:
     """Unshare the namespaces and mount the working folder; what was done, and why not.
 
     ``owner``: (uid, gid) the working folder belongs to (the user the child becomes).
     """
     libc = _libc()
-    flags = _CLONE_NEWNS | _CLONE_NEWPID | _CLONE_NEWNET | _CLONE_NEWIPC
     uid, gid = os.geteuid(), os.getegid()
-    if uid != 0:
-        flags |= _CLONE_NEWUSER
-    if libc.unshare(flags) != 0:
+    if libc.unshare(_flags()) != 0:
         return {"namespaces": f"unshare refused: {os.strerror(ctypes.get_errno())}"}
     done: dict[str, object] = {"pid_namespace": True, "network_namespace": True}
     if uid != 0:  # map the user onto itself: files keep their owner, nothing is gained

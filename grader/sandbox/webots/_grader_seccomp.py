@@ -13,7 +13,12 @@ Standard library only (loaded by ``_grader_child.py`` before anything of the stu
   needs. ``clone3`` answers ``ENOSYS``: its flags sit behind a pointer a filter cannot
   read, and the C library then falls back to ``clone``, whose flags it can;
 * a system call of another architecture than the interpreter's (the 32-bit and x32
-  entry points of x86-64 have other numbers): the process is killed.
+  entry points of x86-64 have other numbers): the process is killed;
+* where nothing else keeps its signals inside its run (no PID namespace, no Landlock
+  signal scope: ``signals_of``), a signal to any process but its own and its own
+  process group (``EPERM``): ``kill(-1, SIGKILL)`` reaches no other job, and not the
+  grader. ``kill``, ``tgkill`` and ``rt_(tg)sigqueueinfo`` are checked on their target,
+  ``tkill``, ``pidfd_send_signal`` and ``pidfd_getfd`` refused.
 
 The filter is a classic BPF program built here with ``ctypes``; it needs
 ``no_new_privs`` (set by :func:`install`) and a kernel with ``CONFIG_SECCOMP_FILTER``
@@ -58,14 +63,16 @@ _ARCHES: dict[str, tuple[int, dict[str, int]]] = {
         "unshare": 272, "perf_event_open": 298, "open_by_handle_at": 304, "setns": 308,
         "process_vm_readv": 310, "process_vm_writev": 311, "bpf": 321, "userfaultfd": 323,
         "io_uring_setup": 425, "io_uring_enter": 426, "io_uring_register": 427,
-        "clone3": 435}),
+        "clone3": 435, "kill": 62, "tkill": 200, "tgkill": 234, "rt_sigqueueinfo": 129,
+        "rt_tgsigqueueinfo": 297, "pidfd_send_signal": 424, "pidfd_getfd": 438}),
     "aarch64": (0xC00000B7, {
         "socket": 198, "clone": 220, "ptrace": 117, "pivot_root": 41, "mount": 40,
         "umount2": 39, "add_key": 217, "request_key": 218, "keyctl": 219,
         "unshare": 97, "perf_event_open": 241, "open_by_handle_at": 265, "setns": 268,
         "process_vm_readv": 270, "process_vm_writev": 271, "bpf": 280, "userfaultfd": 282,
         "io_uring_setup": 425, "io_uring_enter": 426, "io_uring_register": 427,
-        "clone3": 435}),
+        "clone3": 435, "kill": 129, "tkill": 130, "tgkill": 131, "rt_sigqueueinfo": 138,
+        "rt_tgsigqueueinfo": 240, "pidfd_send_signal": 424, "pidfd_getfd": 438}),
 }
 
 #: system call -> the errno it gets (clone is checked on its flags, below)
@@ -90,8 +97,31 @@ class _SockFprog(ctypes.Structure):
     _fields_ = (("len", ctypes.c_ushort), ("filter", ctypes.POINTER(_SockFilter)))
 
 
-def program(machine: str) -> list[tuple[int, int, int, int]] | None:
-    """The filter for ``machine`` (``os.uname().machine``) as BPF instructions, or None."""
+#: signal system calls refused outright where signals are kept to the process itself
+_SIGNALS_REFUSED = ("tkill", "pidfd_send_signal", "pidfd_getfd")
+
+
+def _signal_rules(numbers: dict[str, int], pid: int) -> list[tuple[int, int, int, int]]:
+    """Let the signal system calls target only ``pid`` (and, for ``kill``, its process
+    group: ``pid`` is its leader); every other target gets EPERM."""
+    code: list[tuple[int, int, int, int]] = []
+    group = (-pid) & 0xFFFFFFFF
+    for name, allowed in (("kill", (pid, 0, group)), ("tgkill", (pid,)),
+                          ("rt_sigqueueinfo", (pid,)), ("rt_tgsigqueueinfo", (pid,))):
+        m = len(allowed)
+        code.append((_JEQ_K, 0, m + 3, numbers[name]))
+        code.append((_LD_W_ABS, 0, 0, _OFF_ARG0))  # the target (pid_t: the low 32 bits)
+        code += [(_JEQ_K, m - i, 0, value) for i, value in enumerate(allowed)]
+        code += [(_RET_K, 0, 0, _RET_ERRNO | errno.EPERM), (_RET_K, 0, 0, _RET_ALLOW)]
+    for name in _SIGNALS_REFUSED:
+        code += [(_JEQ_K, 0, 1, numbers[name]), (_RET_K, 0, 0, _RET_ERRNO | errno.EPERM)]
+    return code
+
+
+def program(machine: str, signals_of: int = 0) -> list[tuple[int, int, int, int]] | None:
+    """The filter for ``machine`` (``os.uname().machine``) as BPF instructions, or None.
+
+    ``signals_of``: a process id, to keep signals to that process and its group."""
     if machine not in _ARCHES:
         return None
     arch, numbers = _ARCHES[machine]
@@ -105,6 +135,8 @@ def program(machine: str) -> list[tuple[int, int, int, int]] | None:
         code += [(_JGE_K, 0, 1, _X32_SYSCALL_BIT), (_RET_K, 0, 0, _RET_KILL_PROCESS)]
     for name, err in _REFUSED.items():
         code += [(_JEQ_K, 0, 1, numbers[name]), (_RET_K, 0, 0, _RET_ERRNO | err)]
+    if signals_of:
+        code += _signal_rules(numbers, signals_of)
     code += [
         (_JEQ_K, 0, 3, numbers["clone"]),
         (_LD_W_ABS, 0, 0, _OFF_ARG0),  # the flags (low 32 bits, little-endian)
@@ -115,9 +147,11 @@ def program(machine: str) -> list[tuple[int, int, int, int]] | None:
     return code
 
 
-def install() -> str:
-    """Install the filter on this process; "" on success, else why not (nothing changed)."""
-    code = program(os.uname().machine)
+def install(signals_of: int = 0) -> str:
+    """Install the filter on this process; "" on success, else why not (nothing changed).
+
+    ``signals_of``: see :func:`program` (this process's id, as its group's leader)."""
+    code = program(os.uname().machine, signals_of)
     if code is None:
         return f"no seccomp filter for the {os.uname().machine} architecture"
     libc = ctypes.CDLL(None, use_errno=True)
