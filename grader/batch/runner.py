@@ -37,6 +37,7 @@ from grader.batch.gradebook import gradebook_rows, write_gradebook
 from grader.batch.summary import write_summary
 from grader.batch.worker import OUTCOME, grade_submission
 from grader.config import default_scenarios_dir, load_config, require_every_part_shown
+from grader.sandbox import host
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import CoreSlots
 from grader.sandbox.scratch import make_scratch
@@ -88,10 +89,17 @@ def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> Bat
         raise KeyError(f"unknown task {', '.join(unknown)}; tasks are {', '.join(all_ids)}")
     task_ids = [t for t in all_ids if t in options.task_ids] if options.task_ids else all_ids
     require_every_part_shown(config, task_ids)  # before any work, as a bad file is
+    if options.scenarios is not None and scenarios.resolve() != default_scenarios_dir().resolve():
+        exposed = host.hidden_set_exposed(scenarios, options.limits.confine_files,
+                                          options.limits.run_as)
+        if exposed:
+            raise ValueError(f"refusing to grade with {scenarios}: {exposed}")
     jobs = max(1, options.jobs or os.cpu_count() or 1)
+    jobs, job_uids = _job_users(options.limits, jobs)
     scratch = make_scratch("batch")  # names its owner: removed by a later run if we are killed
     os.chmod(scratch, 0o711)  # a child may enter its own staging folder, not list others
     try:
+        (scratch / "unpacked").mkdir(mode=0o700)  # the class's files: no child may read them
         subs = discover(submissions, scratch / "unpacked")
         records: dict[str, cache.Record] = {}
         todo: list[tuple[Submission, str]] = []
@@ -114,7 +122,7 @@ def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> Bat
         deadline = options.submission_timeout_s or (
             _deadline_s(config, task_ids, options.limits) + options.grace_s)
         for sub, key, outcome, work in _run_pool(todo, options, scenarios, task_ids, jobs,
-                                                 deadline, scratch):
+                                                 deadline, scratch, job_uids):
             records[sub.name] = _settle(out, sub, key, outcome, work)
             if records[sub.name].has_grade and records[sub.name].key == key:
                 result.graded += 1
@@ -128,6 +136,25 @@ def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> Bat
         shutil.rmtree(scratch, ignore_errors=True)
     result.wall_time_s = time.perf_counter() - started
     return result
+
+
+def _job_users(limits: Limits, jobs: int) -> tuple[int, list[int]]:
+    """(jobs, a user id per concurrent job or []) so that no job's controller can reach
+    another job's, or the grader, where the sandbox alone does not keep its signals in:
+    as root, a user of its own per job; otherwise one submission at a time. Said on
+    stderr when it applies."""
+    if jobs <= 1 or host.signals_confined(limits.confine_files, limits.isolate):
+        return jobs, []
+    why = (f"this machine's sandbox cannot keep a controller's signals inside its run (no "
+           f"PID namespace, Landlock ABI {host.landlock_abi()} < 6)")
+    if os.geteuid() == 0 and limits.run_as:
+        uids = host.free_uids(jobs)
+        print(f"salamander-grader batch: {why}: each job runs its controllers as a user of "
+              f"its own (uids {uids[0]}-{uids[-1]})", file=sys.stderr)
+        return jobs, uids
+    print(f"salamander-grader batch: {why}, and the grader cannot switch users (not "
+          f"root): grading one submission at a time", file=sys.stderr)
+    return 1, []
 
 
 def _deadline_s(config: Any, task_ids: list[str], limits: Limits) -> float:
@@ -169,15 +196,18 @@ def _settle(out: Path, sub: Submission, key: str, outcome: dict[str, Any],
 
 
 def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenarios: Path,
-              task_ids: list[str], jobs: int, deadline_s: float, scratch: Path):
-    """Yield (submission, key, outcome, work folder) as each worker finishes."""
+              task_ids: list[str], jobs: int, deadline_s: float, scratch: Path,
+              job_uids: list[int]):
+    """Yield (submission, key, outcome, work folder) as each worker finishes.
+    ``job_uids``: a user per concurrent job for its controllers ([]: the limits' own)."""
     try:
         ctx = multiprocessing.get_context("fork")
     except ValueError:  # pragma: no cover - not Linux
         ctx = multiprocessing.get_context("spawn")
     bar = _progress_bar(len(todo), options.progress)
     pending = list(reversed(todo))
-    running: dict[Any, tuple[Any, Submission, str, Path, float, int | None]] = {}
+    running: dict[Any, tuple[Any, Submission, str, Path, float, int | None, int | None]] = {}
+    free_uids = list(reversed(job_uids))
     cores = CoreSlots(jobs)  # a core per worker: its controllers pair with it there
     staging = scratch / "staging"
     staging.mkdir(mode=0o711)
@@ -188,16 +218,19 @@ def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenari
                 sub, key = pending.pop()
                 work = Path(tempfile.mkdtemp(prefix=f"{sub.name}-", dir=scratch))
                 core = cores.take()
+                uid = free_uids.pop() if job_uids else None
+                limits = options.limits if uid is None else replace(options.limits,
+                                                                     run_as=str(uid))
                 proc = ctx.Process(target=grade_submission, name=f"grade {sub.name}",
-                                   args=(sub, work, str(scenarios), task_ids, options.limits,
+                                   args=(sub, work, str(scenarios), task_ids, limits,
                                          staging, core), daemon=False)
                 proc.start()
-                running[proc.sentinel] = (proc, sub, key, work, time.monotonic(), core)
+                running[proc.sentinel] = (proc, sub, key, work, time.monotonic(), core, uid)
             now = time.monotonic()
             timeout = min(max(0.0, entry[4] + deadline_s - now) for entry in running.values())
             ready = wait(list(running), timeout=max(timeout, 0.05))
             for sentinel in list(running):
-                proc, sub, key, work, t0, core = running[sentinel]
+                proc, sub, key, work, t0, core, uid = running[sentinel]
                 late = time.monotonic() - t0 > deadline_s
                 if sentinel not in ready and not late:
                     continue
@@ -206,6 +239,9 @@ def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenari
                 proc.join()
                 del running[sentinel]
                 cores.give_back(core)
+                if uid is not None:  # nothing of it may meet the next job's controllers
+                    host.kill_user_processes(uid)
+                    free_uids.append(uid)
                 outcome = _outcome(work, proc.exitcode, late, deadline_s)
                 yield sub, key, outcome, work
                 shutil.rmtree(work, ignore_errors=True)

@@ -7,8 +7,12 @@ self-contained HTML file with plots), ``--junit FILE`` (one test case per task),
 
 Exit status: 0 when the file was graded (whatever its score), 1 when ``--fail-under``
 is not met or the file could not be graded, 2 for a usage error (missing file, bad
-scenario folder, unknown task), with one line on stderr; 3 if the grader itself
-failed (a bug of ours: the message says so).
+scenario folder, unknown task, a hidden scenario set the controller could read), with
+one line on stderr; 3 if the grader itself failed (a bug of ours, or a sandbox this
+machine cannot give: the message says so).
+
+Where this machine's sandbox is degraded (no namespaces, no Landlock, an old Landlock
+ABI), the console says what did not hold, after the table.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from grader.commands.limit_options import add_limit_options, limits_from_args
 from grader.commands.staging import staged_controller
 from grader.commands.usage import UsageError, check_output_folders, existing_controller
 from grader.config.errors import ConfigError
+from grader.sandbox.host import SandboxError, hidden_set_exposed
 from grader.sandbox.limits import default_run_as
 
 PROG = "salamander-grader check"
@@ -89,6 +94,11 @@ def run(args: argparse.Namespace) -> int:
     try:
         path = _validate(args)
         limits = limits_from_args(args, run_as=default_run_as())
+        if args.scenarios is not None:
+            exposed = hidden_set_exposed(Path(args.scenarios), limits.confine_files,
+                                         limits.run_as)
+            if exposed:
+                raise UsageError(f"refusing to grade with {args.scenarios}: {exposed}")
     except (UsageError, ValueError) as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
@@ -108,12 +118,20 @@ def run(args: argparse.Namespace) -> int:
     except KeyError as exc:
         print(f"{PROG}: error: {exc.args[0] if exc.args else exc}", file=sys.stderr)
         return 2
+    except SandboxError as exc:  # the machine's, or ours: never the controller's
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 3
     except Exception:  # a bug of ours: say so, and where, without pretending a score
         print(f"{PROG}: internal error: the grader failed, not your controller. "
               "Please report this with the traceback below.", file=sys.stderr)
         traceback.print_exc(file=sys.stderr)
         return 3
     print_console(report)
+    degraded = report.degraded_sandbox
+    if degraded:
+        print("sandbox: degraded on this machine; what did not hold:")
+        for note in degraded:
+            print(f"  - {note}")
     try:
         written = write_outputs(report, json_path=args.json, report_dir=args.report,
                                 junit_path=args.junit)

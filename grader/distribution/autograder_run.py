@@ -10,7 +10,8 @@ has it, and the results folder is closed to other users before it runs.
 
 Whatever happens, ``results/results.json`` is written once, at the end, by this process
 and in Gradescope's format; a failure of ours gives the "could not grade" results, and
-the traceback goes to stdout, which only the staff see.
+the traceback goes to stdout, which only the staff see. So does what of the sandbox did
+not hold on this machine (a container without namespaces or Landlock), after the grade.
 """
 
 from __future__ import annotations
@@ -48,20 +49,33 @@ def main(argv: list[str] | None = None) -> int:
         from grader.reports.gradescope import gradescope_results, write_results
 
         results.parent.mkdir(parents=True, exist_ok=True)
-        if os.geteuid() == 0:  # the student's user may not write (or read) the results
-            os.chmod(results.parent, 0o700)
         scenarios = args.scenarios if args.scenarios and Path(args.scenarios).is_dir() \
             else None
+        if os.geteuid() == 0:  # the student's user may not write (or read) the results,
+            # nor read the autograder's own files (the scenarios, maybe a hidden set)
+            for private in (results.parent, root / "source", scenarios):
+                if private and Path(private).is_dir():
+                    os.chmod(private, 0o700)
         config = load_config(scenarios)
         max_score = config.assignment.max_score()
+        from grader.sandbox.host import hidden_set_exposed
         from grader.sandbox.limits import default_run_as
 
         run_as = default_run_as() if args.run_as is None else args.run_as
+        exposed = hidden_set_exposed(Path(scenarios), True, run_as) if scenarios else ""
+        if exposed:
+            raise PermissionError(f"refusing to grade with {scenarios}: {exposed}")
         report = _grade(root / "submission", config, replace(GRADESCOPE_LIMITS,
                                                              run_as=run_as))
         write_results(gradescope_results(report), results)
         print(f"graded {report.controller}: {report.score:g}/{report.max_score:g} "
               f"(gradable: {report.gradable}) in {time.perf_counter() - started:.1f} s")
+        if report.scenarios:  # (nothing ran for a submission without a controller)
+            degraded = report.degraded_sandbox
+            print("sandbox: degraded on this machine; what did not hold:" if degraded
+                  else "sandbox: complete (namespaces, seccomp filter, Landlock)")
+            for note in degraded:
+                print(f"  - {note}")
     except BaseException as exc:  # always a valid results.json, whatever failed
         traceback.print_exc(file=sys.stdout)
         from grader.reports.gradescope import could_not_grade_results, write_results

@@ -89,6 +89,17 @@ class GradeReport:
         """Score as a fraction of the maximum (0 when the maximum is 0)."""
         return float(self.score) / float(self.max_score) if self.max_score else 0.0
 
+    @property
+    def degraded_sandbox(self) -> list[str]:
+        """What of the sandbox did not hold in its runs (each sentence once, in order):
+        the runs' ``confinement`` notes; [] when it was complete."""
+        notes: list[str] = []
+        for run in self.scenarios:
+            for note in run.get("confinement") or []:
+                if note not in notes:
+                    notes.append(str(note))
+        return notes
+
     def task(self, task_id: str) -> TaskResult:
         """The result of task ``task_id`` (KeyError naming the known ids otherwise)."""
         for t in self.tasks:
