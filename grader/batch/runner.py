@@ -94,6 +94,7 @@ def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> Bat
                                           options.limits.run_as)
         if exposed:
             raise ValueError(f"refusing to grade with {scenarios}: {exposed}")
+    _check_class_private(Path(submissions), options.limits)
     jobs = max(1, options.jobs or os.cpu_count() or 1)
     jobs, job_uids = _job_users(options.limits, jobs)
     scratch = make_scratch("batch")  # names its owner: removed by a later run if we are killed
@@ -136,6 +137,21 @@ def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> Bat
         shutil.rmtree(scratch, ignore_errors=True)
     result.wall_time_s = time.perf_counter() - started
     return result
+
+
+def _check_class_private(submissions: Path, limits: Limits) -> None:
+    """A folder of submissions that the controllers could read without Landlock: refused
+    as root (where permissions are what keeps one student from another's files), said
+    otherwise (a controller of the grader's own user can read all it can anyway). A zip
+    is unpacked into a private folder: nothing to check."""
+    if not submissions.is_dir():
+        return
+    exposed = host.hidden_set_exposed(submissions, limits.confine_files, limits.run_as,
+                                      "the other students' files")
+    if exposed and os.geteuid() == 0 and limits.run_as:
+        raise ValueError(f"refusing to grade {submissions}: {exposed}")
+    if exposed:
+        print(f"salamander-grader batch: warning: {exposed}", file=sys.stderr)
 
 
 def _job_users(limits: Limits, jobs: int) -> tuple[int, list[int]]:

@@ -151,8 +151,10 @@ def readable_by_controller(folder: Path, *, other_user: bool) -> Path | None:
     return None
 
 
-def hidden_set_exposed(folder: Path, confine_files: bool, run_as: str) -> str:
-    """Why a controller could read the scenario set in ``folder`` ("" if it cannot).
+def hidden_set_exposed(folder: Path, confine_files: bool, run_as: str,
+                       what: str = "the scenario set") -> str:
+    """Why a controller could read ``folder`` ("" if it cannot): a scenario set, or a
+    class's submissions (``what`` names it in the sentence).
 
     Landlock keeps every controller out of it; without Landlock only the permissions do,
     and only for a controller that runs as another user (the grader is root)."""
@@ -164,11 +166,11 @@ def hidden_set_exposed(folder: Path, confine_files: bool, run_as: str) -> str:
         return ""
     if other_user:
         return (f"this machine has no Landlock and {exposed} is readable by other users, "
-                f"so a controller could read the scenario set: make it private "
+                f"so a controller could read {what}: make it private "
                 f"(chmod -R go-rwx {folder}) or grade on a kernel with Landlock (Linux 5.13+)")
     return (f"this machine has no Landlock and the controllers would run as your own user, "
             f"who can read {folder}: grade as root (controllers then run as another user) "
-            f"with the set private, or on a kernel with Landlock (Linux 5.13+)")
+            f"with {what} private, or on a kernel with Landlock (Linux 5.13+)")
 
 
 def kill_user_processes(uid: int) -> int:

@@ -173,3 +173,27 @@ def test_the_unpacked_class_is_private_before_any_child_runs(tmp_path, monkeypat
     assert modes == [0o700]
 
 
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="as root the permissions keep students apart")
+def test_a_class_folder_other_users_can_read_is_refused_without_landlock(request,
+                                                                         monkeypatch):
+    folder = Path(tempfile.mkdtemp(prefix="grader-test-class-"))
+    request.addfinalizer(lambda: shutil.rmtree(folder, ignore_errors=True))
+    (folder / "bob.py").write_text(VICTIM)
+    os.chmod(folder, 0o755)
+    os.chmod(folder / "bob.py", 0o644)
+    monkeypatch.setattr(host, "landlock_abi", lambda: 0)
+
+    def pool(*args):
+        raise Started
+
+    monkeypatch.setattr(runner_mod, "_run_pool", pool)
+    opts = BatchOptions(out=folder.parent / f"{folder.name}-out", task_ids=["swim_legs"],
+                        limits=replace(FAST, run_as="nobody"), progress=False)
+    request.addfinalizer(lambda: shutil.rmtree(opts.out, ignore_errors=True))
+    with pytest.raises(ValueError, match="could read the other students' files"):
+        run_batch(folder, opts)
+    os.chmod(folder, 0o700)
+    with pytest.raises(Started):
+        run_batch(folder, opts)
