@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -84,3 +85,38 @@ def test_the_staff_output_says_what_of_the_sandbox_did_not_hold(tmp_path, monkey
         controller="salamander.py", max_score=100, scenarios=[{"scenario": "a"}]))
     autograder_run.main(["--root", str(root), "--scenarios", str(root / "source/scenarios")])
     assert "sandbox: complete" in capsys.readouterr().out
+
+
+@root_only
+def test_in_dockers_capabilities_a_submission_is_graded_and_staff_told_why_degraded(
+        tmp_path):
+    """Gradescope's container for real (Docker's capability set, so no namespaces), on a
+    submission that is quick to grade: a syntax error, not gradable, its line named;
+    never "exited with code 70"; the staff output says what did not hold."""
+    import subprocess
+
+    from tests.sandbox import degraded
+
+    why = degraded.simulation_works(docker_caps=True)
+    python = degraded.reachable_python()
+    if why or not python:
+        pytest.skip(why or "no system Python of this version to make a venv open to all")
+    root = Path(tempfile.mkdtemp(prefix="grader-test-autograder-"))
+    try:
+        os.chmod(root, 0o755)
+        root = autograder_root(root)
+        (root / "submission" / "salamander.py").write_text(
+            "from controller import Robot\nrobot = Robot(\n")
+        proc = subprocess.run(
+            [python, "-m", "grader.distribution.autograder_run", "--root", str(root),
+             "--scenarios", str(root / "source" / "scenarios")],
+            capture_output=True, text=True, timeout=300,
+            preexec_fn=degraded.preexec(docker_caps=True))
+        out = results(root)
+    finally:
+        shutil.rmtree(root.parent, ignore_errors=True)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    text = json.dumps(out)
+    assert "SyntaxError" in text and "code 70" not in text, text[:2000]
+    assert "sandbox: degraded on this machine" in proc.stdout
+    assert "no PID namespace" in proc.stdout
