@@ -40,6 +40,7 @@ from grader.config import default_scenarios_dir, load_config, require_every_part
 from grader.sandbox import host
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import CoreSlots
+from grader.sandbox.process import check_child_can_read, child_user
 from grader.sandbox.scratch import make_scratch
 
 REPORTS_DIR = "reports"
@@ -95,6 +96,8 @@ def run_batch(submissions: str | os.PathLike[str], options: BatchOptions) -> Bat
         if exposed:
             raise ValueError(f"refusing to grade with {scenarios}: {exposed}")
     _check_class_private(Path(submissions), options.limits)
+    if child_user(options.limits.run_as) is not None:  # SandboxError now, not once a row
+        check_child_can_read(options.limits)
     jobs = max(1, options.jobs or os.cpu_count() or 1)
     jobs, job_uids = _job_users(options.limits, jobs)
     scratch = make_scratch("batch")  # names its owner: removed by a later run if we are killed

@@ -198,7 +198,7 @@ def landlock_abi() -> int:
     return host.landlock_abi()
 
 
-def _check_child_can_read(lim: Limits) -> None:
+def check_child_can_read(lim: Limits) -> None:
     """SandboxError unless a child switched to another user can read the installation.
 
     As root the child keeps CAP_DAC_READ_SEARCH where it is confined by Landlock and the
@@ -319,7 +319,7 @@ class ControllerProcess:
             if lim.confine_files:
                 child_limits["confine"]["read"].append(str(program.parent))
         if user is not None:
-            _check_child_can_read(lim)
+            check_child_can_read(lim)
         if user is not None:  # the child switches itself, after its limits and confinement
             child_limits["run_as"] = list(user)
         if lim.isolate:

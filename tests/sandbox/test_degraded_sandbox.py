@@ -212,3 +212,26 @@ def test_the_signal_rules_let_a_controller_signal_itself():
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["got", "it"] * 3 + ["refused"]
     assert signal.SIGUSR1  # (the parent was not signalled: this test is still running)
+
+
+@pytest.mark.parametrize("supervisor, landlock, left_open", [
+    (0, 4, True),  # Ubuntu 24.04's kernel in Docker: ABI 4, no PID namespace
+    (0, 5, True),
+    (0, "Landlock is not available in this kernel", True),
+    (0, 6, False),  # Landlock's signal scope
+    (1234, 4, False),  # a PID namespace: nothing outside has a number
+])
+def test_an_old_landlock_abi_without_a_pid_namespace_gets_the_signal_filter(
+        supervisor, landlock, left_open):
+    from grader.sandbox.webots import _grader_confine
+
+    assert _grader_confine.signals_left_open(supervisor, landlock) is left_open
+
+
+def test_an_old_landlock_abi_without_namespaces_is_not_signal_confined(monkeypatch):
+    monkeypatch.setattr(host, "namespaces_available", lambda: False)
+    monkeypatch.setattr(host, "landlock_abi", lambda: 4)
+    assert not host.signals_confined()
+    monkeypatch.setattr(host, "landlock_abi", lambda: 6)
+    assert host.signals_confined()
+    assert not host.signals_confined(confine_files=False)

@@ -267,6 +267,13 @@ def die_with_parent(parent: int) -> None:
         os._exit(70)
 
 
+def signals_left_open(supervisor: int, landlock: object) -> bool:
+    """Whether nothing keeps this process's signals inside its run: no PID namespace
+    (``supervisor`` 0) and no Landlock signal scope (``landlock``: the ABI, ABI 6 has
+    it, or why there is none). The seccomp filter then keeps them to its own group."""
+    return not supervisor and not (isinstance(landlock, int) and landlock >= 6)
+
+
 def confine_process(limits: dict, *, supervisor: int = 0) -> dict[str, object]:
     """Confine this process as ``limits`` say (see the module's docstring).
 
@@ -291,9 +298,7 @@ def confine_process(limits: dict, *, supervisor: int = 0) -> dict[str, object]:
     if limits.get("seccomp"):
         import _grader_seccomp  # (here: the grader imports this module for abi_version)
 
-        # nothing else keeps its signals inside its run: only itself and its group
-        alone = not supervisor and not (isinstance(done.get("landlock"), int)
-                                        and int(done["landlock"]) >= 6)  # type: ignore[call-overload]
+        alone = signals_left_open(supervisor, done.get("landlock"))
         done["seccomp"] = _grader_seccomp.install(os.getpid() if alone else 0)
         if alone and not done["seccomp"]:
             done["signals"] = "own process group only"
