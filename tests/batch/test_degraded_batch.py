@@ -134,6 +134,8 @@ def test_a_hidden_set_a_controller_could_read_is_refused_before_any_work(tmp_pat
     (tmp_path / "class").mkdir()
     (tmp_path / "class" / "a.py").write_text("from controller import Robot\n")
     monkeypatch.setattr(host, "landlock_abi", lambda: 0)
+    # (this machine's Python, in /root, is then closed to the child: not what is tested)
+    monkeypatch.setattr(runner_mod, "check_child_can_read", lambda limits: None)
     started = []
 
     def pool(*args):
@@ -184,6 +186,7 @@ def test_a_class_folder_other_users_can_read_is_refused_without_landlock(request
     os.chmod(folder, 0o755)
     os.chmod(folder / "bob.py", 0o644)
     monkeypatch.setattr(host, "landlock_abi", lambda: 0)
+    monkeypatch.setattr(runner_mod, "check_child_can_read", lambda limits: None)
 
     def pool(*args):
         raise Started
@@ -197,3 +200,17 @@ def test_a_class_folder_other_users_can_read_is_refused_without_landlock(request
     os.chmod(folder, 0o700)
     with pytest.raises(Started):
         run_batch(folder, opts)
+
+
+@pytest.mark.skipif(not degraded.installation_closed_to_others() or os.geteuid() != 0,
+                    reason="needs root and a Python installation closed to other users")
+def test_an_installation_the_childs_user_cannot_read_stops_the_batch_before_any_work(
+        tmp_path, monkeypatch):
+    (tmp_path / "class").mkdir(mode=0o700)
+    (tmp_path / "class" / "a.py").write_text(VICTIM)
+    monkeypatch.setattr(host, "landlock_abi", lambda: 0)
+    opts = BatchOptions(out=tmp_path / "out", task_ids=["swim_legs"],
+                        limits=replace(FAST, run_as="nobody"), progress=False)
+    with pytest.raises(host.SandboxError, match="cannot run controllers as 'nobody'"):
+        run_batch(tmp_path / "class", opts)
+    assert not (tmp_path / "out" / "grades.csv").exists()
