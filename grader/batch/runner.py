@@ -259,7 +259,7 @@ def _run_pool(todo: list[tuple[Submission, str]], options: BatchOptions, scenari
                 del running[sentinel]
                 cores.give_back(core)
                 if uid is not None:  # nothing of it may meet the next job's controllers
-                    host.kill_user_processes(uid)
+                    host.clear_user(uid)
                     free_uids.append(uid)
                 outcome = _outcome(work, proc.exitcode, late, deadline_s)
                 yield sub, key, outcome, work

@@ -173,10 +173,15 @@ def hidden_set_exposed(folder: Path, confine_files: bool, run_as: str,
             f"with {what} private, or on a kernel with Landlock (Linux 5.13+)")
 
 
-def kill_user_processes(uid: int) -> int:
-    """Kill every process of ``uid`` (a batch job's own user, before another job gets
-    it: a controller that outlived a killed worker must not meet the next student's).
-    Returns how many were signalled."""
+#: the folders every user may write, where a controller without Landlock leaves files
+SHARED_WRITABLE = ("/tmp", "/var/tmp", "/dev/shm")
+
+
+def clear_user(uid: int, shared: tuple[str, ...] = SHARED_WRITABLE) -> int:
+    """Kill every process of ``uid`` and remove what it left in the folders every user
+    may write: a batch job's own user, before another job (another student) gets it.
+    Returns how many processes were signalled. Links are removed, never followed."""
+    import shutil
     import signal
 
     killed = 0
@@ -188,4 +193,17 @@ def kill_user_processes(uid: int) -> int:
                     killed += 1
             except OSError:
                 pass
+    for folder in shared:
+        try:
+            entries = list(os.scandir(folder))
+        except OSError:
+            continue
+        for item in entries:
+            with contextlib.suppress(OSError):
+                if item.stat(follow_symlinks=False).st_uid != uid:
+                    continue
+                if item.is_dir(follow_symlinks=False):
+                    shutil.rmtree(item.path, ignore_errors=True)
+                else:
+                    os.unlink(item.path)
     return killed

@@ -214,3 +214,29 @@ def test_an_installation_the_childs_user_cannot_read_stops_the_batch_before_any_
     with pytest.raises(host.SandboxError, match="cannot run controllers as 'nobody'"):
         run_batch(tmp_path / "class", opts)
     assert not (tmp_path / "out" / "grades.csv").exists()
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="users of their own need root")
+def test_a_jobs_user_is_cleared_before_the_next_job_gets_it(tmp_path):
+    """What a controller without Landlock left in the shared folders, and any process of
+    its user, is gone before another student's job runs as that user."""
+    uid = host.free_uids(1)[0]
+    shared = tmp_path / "shared"
+    shared.mkdir()
+    left = [shared / "loot.txt", shared / "cache"]
+    left[0].write_text("another student's files")
+    left[1].mkdir()
+    (left[1] / "inside").write_text("x")
+    (shared / "link").symlink_to(tmp_path / "keep.txt")
+    (tmp_path / "keep.txt").write_text("not the job's")
+    for path in [*left, shared / "link"]:
+        os.lchown(path, uid, uid)
+    (shared / "someone_elses.txt").write_text("stays")
+    sleeper = subprocess.Popen(["sleep", "60"], preexec_fn=degraded.preexec(uid=uid))
+    try:
+        assert host.clear_user(uid, (str(shared),)) == 1
+        assert sleeper.wait(timeout=10) == -9
+    finally:
+        sleeper.kill()
+    assert sorted(p.name for p in shared.iterdir()) == ["someone_elses.txt"]
+    assert (tmp_path / "keep.txt").read_text() == "not the job's"
