@@ -51,8 +51,9 @@ class Limits:
     log_bytes: int = 64_000
     #: time given to the controller to exit once ``step`` has returned -1 (s)
     exit_grace_s: float = 0.5
-    #: user (name or uid) the child runs as when the grader runs as root; "" = same user.
-    #: Ignored when the grader is not root (it cannot switch users).
+    #: user (name or uid; a uid needs no account) the child runs as when the grader runs
+    #: as root; "" = same user. Ignored when the grader is not root (it cannot switch
+    #: users).
     run_as: str = ""
     #: confine the child with Landlock when the kernel has it: it reads only the Python
     #: installation and its own folder, writes only its working folder, no TCP, no

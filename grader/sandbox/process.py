@@ -18,7 +18,9 @@ message. Statuses:
 
 Every read and write on the child's pipes is non-blocking and bounded by the step's
 deadline; stopping a run kills every process the controller started (see
-``webots/_grader_namespaces.py``).
+``webots/_grader_namespaces.py``). A child whose bootstrap (ours) fails or never confines
+it, before anything of the student's runs, is no status at all: :class:`SandboxError`,
+the grader's failure.
 """
 
 from __future__ import annotations
