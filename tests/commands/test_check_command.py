@@ -34,6 +34,7 @@ def test_reference_passes_fail_under_and_writes_every_output(tmp_path: Path) -> 
     assert (tmp_path / "report" / "report.html").stat().st_size > 10_000
     assert "<testcase" in (tmp_path / "r.xml").read_text()
     assert not out.stderr.strip()  # nothing from PyBullet or our internals
+    assert "sandbox:" not in out.stdout  # complete here: nothing to say about it
 
 
 def test_template_is_graded_not_failed_and_fail_under_exits_1(tmp_path: Path) -> None:

@@ -38,13 +38,6 @@ def test_the_console_says_what_of_the_sandbox_did_not_hold():
     assert "no PID namespace" in out.stdout
 
 
-def test_a_complete_sandbox_says_nothing():
-    out = subprocess.run([sys.executable, "-m", "grader", "check", str(REFERENCE), *QUICK],
-                         capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr
-    assert "sandbox:" not in out.stdout
-
-
 @pytest.mark.skipif(os.geteuid() != 0, reason="as another user, permissions decide")
 def test_a_hidden_set_the_controller_could_read_is_refused_in_one_line():
     folder = Path(tempfile.mkdtemp(prefix="grader-test-hidden-"))
