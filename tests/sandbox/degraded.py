@@ -17,6 +17,7 @@ cannot do it (:func:`simulation_works`).
 
 from __future__ import annotations
 
+import atexit
 import ctypes
 import errno
 import functools
@@ -179,6 +180,7 @@ def reachable_python() -> str:
     if base is None:
         return ""
     folder = Path(tempfile.mkdtemp(prefix="grader-test-python-"))
+    atexit.register(shutil.rmtree, folder, True)  # whichever test made it
     os.chmod(folder, 0o755)
     venv = folder / "venv"
     if subprocess.run([base, "-m", "venv", "--without-pip", str(venv)],
