@@ -5,8 +5,14 @@ what was asked for: ``--json`` (the machine-readable result), ``--report DIR`` (
 self-contained HTML file with plots), ``--junit FILE`` (one test case per task),
 ``--replays`` (an animated GIF per world scenario, embedded in the report).
 
-A file that cannot be graded (a syntax error, a compile error) is "not graded", which
-is not a score of 0: exit status 1, as for a total below --fail-under.
+Exit status: 0 when the file was graded (whatever its score), 1 when ``--fail-under``
+is not met or the file could not be graded, 2 for a usage error (missing file, bad
+scenario folder, unknown task, a hidden scenario set the controller could read), with
+one line on stderr; 3 if the grader itself failed (a bug of ours, or a sandbox this
+machine cannot give: the message says so).
+
+Where this machine's sandbox is degraded (no namespaces, no Landlock, an old Landlock
+ABI), the console says what did not hold, after the table.
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ from grader.commands.usage import (
     existing_controller,
 )
 from grader.config.errors import ConfigError
+from grader.sandbox.host import SandboxError, hidden_set_exposed
 from grader.sandbox.limits import default_run_as
 
 PROG = "salamander-grader check"
@@ -95,6 +102,11 @@ def run(args: argparse.Namespace) -> int:
     try:
         path = _validate(args)
         limits = limits_from_args(args, run_as=default_run_as())
+        if args.scenarios is not None:
+            exposed = hidden_set_exposed(Path(args.scenarios), limits.confine_files,
+                                         limits.run_as)
+            if exposed:
+                raise UsageError(f"refusing to grade with {args.scenarios}: {exposed}")
     except (UsageError, ValueError) as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return exit_codes.USAGE
@@ -114,12 +126,20 @@ def run(args: argparse.Namespace) -> int:
     except KeyError as exc:
         print(f"{PROG}: error: {exc.args[0] if exc.args else exc}", file=sys.stderr)
         return exit_codes.USAGE
+    except SandboxError as exc:  # the machine's, or ours: never the controller's
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return exit_codes.INTERNAL
     except Exception:  # a bug of ours: say so, and where, without pretending a score
         print(f"{PROG}: internal error: the grader failed, not your controller. "
               "Please report this with the traceback below.", file=sys.stderr)
         traceback.print_exc(file=sys.stderr)
         return exit_codes.INTERNAL
     print_console(report)
+    degraded = report.degraded_sandbox
+    if degraded:
+        print("sandbox: degraded on this machine; what did not hold:")
+        for note in degraded:
+            print(f"  - {note}")
     try:
         written = write_outputs(report, json_path=args.json, report_dir=args.report,
                                 junit_path=args.junit)
