@@ -8,6 +8,7 @@ bring its own constants, points and tolerances, or only its own scenarios.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -76,6 +77,7 @@ def load_assignment(path: str | Path) -> Assignment:
             weights={k: float(v) for k, v in weights.items()},
             tolerances=tolerances,
             options=options,
+            visibility=str(raw.get("visibility", "visible")),
         )
     for tid, task in tasks.items():
         for pre in task.prerequisites:
@@ -195,6 +197,24 @@ def require_every_part_shown(config: GradingConfig, task_ids: list[str] | None =
                           f"without them by setting in {ASSIGNMENT_FILE}: {fix}")
 
 
+def _is_public(path: Path, scenario: Scenario, public_dir: Path) -> bool:
+    """Whether the students have the scenario: the public set (the one the grader ships
+    and ``bundle`` gives them) holds a file of that name with the same bytes, and the
+    same trace if it names one. Anything else is hidden, an edited copy included."""
+    try:
+        if path.resolve().parent == public_dir.resolve():
+            return True
+        twin = public_dir / path.name
+        if not (twin.is_file() and twin.read_bytes() == path.read_bytes()):
+            return False
+        if scenario.reference_trace is None:
+            return True
+        theirs = public_dir / scenario.reference_trace.relative_to(path.parent.resolve())
+        return theirs.is_file() and theirs.read_bytes() == scenario.reference_trace.read_bytes()
+    except (OSError, ValueError):
+        return False
+
+
 def load_config(directory: str | Path | None = None) -> GradingConfig:
     """The assignment and every scenario of ``directory`` (default: the shipped set)."""
     d = Path(directory) if directory is not None else default_scenarios_dir()
@@ -204,12 +224,16 @@ def load_config(directory: str | Path | None = None) -> GradingConfig:
     default = default_scenarios_dir() / ASSIGNMENT_FILE
     assignment = load_assignment(own if own.is_file() else default)
     scenarios: dict[str, Scenario] = {}
+    public = default_scenarios_dir()
     for f in sorted(d.glob("*.yaml")) + sorted(d.glob("*.yml")):
         if f.name == ASSIGNMENT_FILE:
             continue
         if f.stem in scenarios:
             raise ConfigError(f, f"a second scenario named {f.stem!r}")
-        scenarios[f.stem] = load_scenario(f, list(assignment.tasks))
+        scenario = load_scenario(f, list(assignment.tasks))
+        if not _is_public(f, scenario, public):
+            scenario = replace(scenario, hidden=True)
+        scenarios[f.stem] = scenario
     if not scenarios:
         raise ConfigError(d, "the folder holds no scenario files (*.yaml)")
     for tid in assignment.tasks:

@@ -16,6 +16,11 @@ from grader.world.robot_model import EYE_RANGE
 #: Webots' eyes see the floor and read less.
 EYE_RANGE_M = EYE_RANGE
 
+#: who sees a task's result on Gradescope, in Gradescope's own words: ``visible`` (at
+#: once), ``hidden`` (the staff only), ``after_due_date``, ``after_published`` (once
+#: the grades are published)
+VISIBILITIES: tuple[str, ...] = ("visible", "hidden", "after_due_date", "after_published")
+
 @dataclass(frozen=True)
 class Constants:
     """The handout's constants, under the handout's names."""
@@ -57,6 +62,8 @@ class TaskConfig:
     tolerances: dict[str, float]
     #: the task's own options (declared in its module's spec, grader.tasks.spec), defaults filled in
     options: dict[str, Any] = field(default_factory=dict)
+    #: who sees the task's result on Gradescope (one of :data:`VISIBILITIES`)
+    visibility: str = "visible"
 
     def option(self, name: str) -> Any:
         """A task option's value; KeyError names the task for an undeclared one."""
@@ -121,6 +128,9 @@ class Scenario:
     #: walking chaotic, so world runs that judge the legs or the walk into the water
     #: hold it (see docs/grading.md).
     hold_body: str = "never"
+    #: a scenario the students do not have (not one of the public set's files, byte for
+    #: byte): its scripted values, positions and timings never reach their feedback
+    hidden: bool = False
 
     @property
     def is_bench(self) -> bool:
@@ -139,3 +149,14 @@ class GradingConfig:
         """Scenarios feeding any of ``task_ids``, in name order."""
         wanted = set(task_ids)
         return [s for _, s in sorted(self.scenarios.items()) if wanted & set(s.feeds)]
+
+    @property
+    def hidden_scenarios(self) -> tuple[str, ...]:
+        """Names of the scenarios the students do not have, in name order."""
+        return tuple(name for name, s in sorted(self.scenarios.items()) if s.hidden)
+
+    def tasks_fed_by_hidden(self) -> tuple[str, ...]:
+        """Tasks any hidden scenario feeds, in rubric order: their findings may rest on
+        what only the hidden scenario scripts."""
+        fed = {t for s in self.scenarios.values() if s.hidden for t in s.feeds}
+        return tuple(t for t in self.assignment.tasks if t in fed)

@@ -14,6 +14,7 @@ from typing import Any
 import jsonschema
 
 from grader.config.errors import ConfigError
+from grader.config.model import VISIBILITIES
 from grader.config.yaml_source import YamlDocument
 from grader.tasks.registry import TASK_SPECS
 from grader.world.gait_mode import HOLD_BODY_CHOICES
@@ -53,6 +54,7 @@ def _task_schema(task_id: str) -> dict[str, Any]:
     props: dict[str, Any] = {
         "title": {"type": "string", "minLength": 1},
         "points": _NONNEG,
+        "visibility": {"enum": list(VISIBILITIES)},
         "prerequisites": {"type": "array", "items": {"enum": list(TASK_SPECS)}},
         "weights": {
             "type": "object",

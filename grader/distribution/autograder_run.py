@@ -59,7 +59,12 @@ def main(argv: list[str] | None = None) -> int:
         run_as = default_run_as() if args.run_as is None else args.run_as
         report = _grade(root / "submission", config, replace(GRADESCOPE_LIMITS,
                                                              run_as=run_as))
-        write_results(gradescope_results(report), results)
+        from grader.reports.redaction import redact_hidden
+
+        # students never see a hidden scenario's scripts, in any test's feedback
+        shown = redact_hidden(report, config.hidden_scenarios, config.tasks_fed_by_hidden())
+        write_results(gradescope_results(shown, task_visibility={
+            tid: task.visibility for tid, task in config.assignment.tasks.items()}), results)
         print(f"graded {report.controller}: {report.score:g}/{report.max_score:g} "
               f"(gradable: {report.gradable}) in {time.perf_counter() - started:.1f} s")
     except BaseException as exc:  # always a valid results.json, whatever failed

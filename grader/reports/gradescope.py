@@ -23,10 +23,13 @@ from typing import Any
 import jsonschema
 
 from grader.reports.atomic import write_text_atomic
+from grader.reports.formatting import humanize
 from grader.reports.gradescope_schema import GRADESCOPE_RESULTS_SCHEMA
 from grader.reports.markdown import escape_md, summary_markdown, task_markdown
 from grader.reports.model import GradeReport
 from grader.reports.plain import to_plain
+from grader.reports.plots import render_png
+from grader.tasks.result import TaskResult
 
 COULD_NOT_GRADE = (
     "**The autograder could not grade this submission** because of a problem in the "
@@ -35,32 +38,48 @@ COULD_NOT_GRADE = (
 )
 
 
+#: the most plot bytes (PNG, before base64) one results.json carries; later plots are
+#: left out (the HTML report has them all)
+MAX_PLOT_BYTES = 1_500_000
+
+
 def gradescope_results(
     report: GradeReport,
     *,
     visibility: str = "visible",
     stdout_visibility: str = "hidden",
+    task_visibility: dict[str, str] | None = None,
+    plots: bool = True,
 ) -> dict[str, Any]:
-    """The results.json content for a graded (or ungradable) submission."""
+    """The results.json content for a graded (or ungradable) submission.
+
+    ``task_visibility``: task id -> Gradescope visibility of its test (``visibility``
+    for the others). A report graded on hidden scenarios must be given here as students
+    may see it (:func:`grader.reports.redaction.redact_hidden`). ``plots`` embeds each
+    task's plots in its feedback.
+    """
     tests: list[dict[str, Any]] = []
+    budget = [MAX_PLOT_BYTES if plots else 0]
     for i, task in enumerate(report.tasks, 1):
-        tests.append(
-            {
-                "name": f"{task.title or task.id} ({task.id})",
-                "number": str(i),
-                "score": _points(task.score),
-                "max_score": _points(task.max_score),
-                "status": "passed" if task.status == "passed" else "failed",
-                "output": task_markdown(task),
-                "output_format": "md",
-                "visibility": visibility,
-                "extra_data": {
-                    "task_id": task.id,
-                    "status": task.status,
-                    "codes": [d.code for d in task.diagnostics],
-                },
-            }
-        )
+        test: dict[str, Any] = {
+            "name": task.title or humanize(task.id),
+            "number": str(i),
+            "score": _points(task.score),
+            "max_score": _points(task.max_score),
+            "output": task_markdown(task, images=_plots(task, budget)),
+            "output_format": "md",
+            "visibility": (task_visibility or {}).get(task.id, visibility),
+            "extra_data": {
+                "task_id": task.id,
+                "status": task.status,
+                "codes": [d.code for d in task.diagnostics],
+            },
+        }
+        # Gradescope knows passed and failed only: partial credit is neither, so it is
+        # left to Gradescope to show from the score and max_score, never as "failed"
+        if task.status in _STATUS:
+            test["status"] = _STATUS[task.status]
+        tests.append(test)
     if not report.gradable and not tests:
         tests.append(
             {
@@ -88,6 +107,26 @@ def gradescope_results(
         },
         "tests": tests,
     }
+
+
+_STATUS = {"passed": "passed", "failed": "failed", "error": "failed"}
+
+
+def _plots(task: TaskResult, budget: list[int]) -> list[tuple[str, bytes]]:
+    """The task's plots as PNG, while the budget lasts; a plot that cannot be drawn is
+    left out (the HTML report says why)."""
+    out = []
+    for figure in task.figures:
+        if budget[0] <= 0:
+            break
+        try:
+            png = render_png(figure)
+        except Exception:  # one bad plot must not cost the student the feedback
+            continue
+        if len(png) <= budget[0]:
+            out.append((figure.title, png))
+        budget[0] -= len(png)
+    return out
 
 
 def could_not_grade_results(

@@ -8,9 +8,16 @@ student prints can become a link, an image, a heading or markup in the rendered 
 
 from __future__ import annotations
 
+import base64
 import re
 
-from grader.reports.formatting import format_measurements, format_score, format_value
+from grader.reports.formatting import (
+    format_score,
+    humanize,
+    measured_and_expected,
+    parts_rows,
+    readable_metrics,
+)
 from grader.reports.model import GradeReport
 from grader.tasks.result import TaskResult
 
@@ -39,8 +46,11 @@ def escape_md(text: object) -> str:
     return s.replace("://", "\\://").replace("\n", "  \n")
 
 
-def task_markdown(task: TaskResult, *, include_metrics: bool = True) -> str:
-    """Feedback for one task: score and verdict, what it checks, findings, numbers."""
+def task_markdown(task: TaskResult, *, include_metrics: bool = True,
+                  images: list[tuple[str, bytes]] | None = None) -> str:
+    """Feedback for one task: score and verdict, what it checks, findings (each with its
+    measured and expected values side by side), its parts, numbers and ``images``
+    ((title, PNG bytes), embedded as data URIs)."""
     lines = [
         f"**{escape_md(format_score(task.score, task.max_score))} points: "
         f"{_STATUS_LABEL.get(task.status, escape_md(task.status))}**",
@@ -51,25 +61,38 @@ def task_markdown(task: TaskResult, *, include_metrics: bool = True) -> str:
     if task.diagnostics:
         for d in task.diagnostics:
             label = _SEVERITY_LABEL.get(d.severity, "Finding")
-            item = f"- **{label}** `{_code(d.code)}`: {escape_md(d.message)}"
-            numbers = []
-            if d.measured:
-                numbers.append("measured " + escape_md(format_measurements(d.measured)))
-            if d.expected:
-                numbers.append("expected " + escape_md(format_measurements(d.expected)))
             # a hard line break ("  " at the end) keeps the numbers under their finding
-            lines.append(item + ("  " if numbers else ""))
-            if numbers:
-                lines.append("  " + "; ".join(numbers))
+            rows = measured_and_expected(d.measured, d.expected)
+            lines.append(f"- **{label}: {escape_md(humanize(_code(d.code)))}.** "
+                         f"{escape_md(d.message)}")
+            for quantity, measured, expected in rows:
+                sides = [f"measured {measured}" if measured else "",
+                         f"expected {expected}" if expected else ""]
+                lines.append("    - " + escape_md(f"{quantity}: "
+                                                 f"{', '.join(x for x in sides if x)}"))
         lines.append("")
     elif task.status == "passed":
         lines += ["Everything this task checks is right.", ""]
-    if include_metrics and task.metrics:
-        lines.append("Measured values:")
-        lines.append("")
-        for k, v in task.metrics.items():
-            lines.append(f"- {escape_md(k)}: {escape_md(format_value(v))}")
-        lines.append("")
+    if include_metrics:
+        parts = parts_rows(task.score, task.max_score, task.metrics)
+        if parts:
+            lines += ["Parts:", ""]
+            lines += ["- " + escape_md(f"{name}: {earned} of {of} points, {verdict}")
+                      for name, earned, of, verdict in parts]
+            lines.append("")
+        numbers = readable_metrics(task.metrics)
+        if numbers:
+            lines += ["Measured values:", ""]
+            for quantity, values in numbers:
+                if len(values) == 1:
+                    lines.append("- " + escape_md(f"{quantity}: {values[0]}"))
+                else:
+                    lines.append("- " + escape_md(f"{quantity}:"))
+                    lines += ["    - " + escape_md(v) for v in values]
+            lines.append("")
+    for title, png in images or []:
+        data = base64.b64encode(png).decode("ascii")
+        lines += [f"![{escape_md(title)}](data:image/png;base64,{data})", ""]
     return "\n".join(lines).rstrip() + "\n"
 
 

@@ -25,7 +25,9 @@ def test_graded_results_validate_with_one_test_per_task(graded: GradeReport) -> 
     validate(data)
     assert [t["number"] for t in data["tests"]] == ["1", "2", "3", "4"]
     assert [t["extra_data"]["task_id"] for t in data["tests"]] == [t.id for t in graded.tasks]
-    assert [t["status"] for t in data["tests"]] == ["passed", "failed", "failed", "failed"]
+    # partial credit (swim_legs, 4/10) is neither passed nor failed: no status, so that
+    # Gradescope shows it from its points, never as a failed (red) test
+    assert [t.get("status") for t in data["tests"]] == ["passed", None, "failed", "failed"]
     assert [t["score"] for t in data["tests"]] == [25.0, 4.0, 0.0, 0.0]
     assert data["score"] == pytest.approx(29.0)
     assert all(t["output_format"] == "md" and t["visibility"] == "visible" for t in data["tests"])
@@ -36,8 +38,8 @@ def test_graded_results_validate_with_one_test_per_task(graded: GradeReport) -> 
 def test_feedback_names_the_diagnostics_and_escapes_student_text(graded: GradeReport) -> None:
     data = gradescope_results(graded)
     legs, avoid = data["tests"][1]["output"], data["tests"][2]["output"]
-    assert "`legs_wrong_angle`" in legs and "4/10 points: partial credit" in legs
-    assert "`turns_toward_obstacle`" in avoid and "`wall_contact`" in avoid
+    assert "legs wrong angle" in legs and "4/10 points: partial credit" in legs
+    assert "turns toward obstacle" in avoid and "wall contact" in avoid
     assert "<script>" not in avoid and "&lt;script&gt;" in avoid
     assert "http://" not in avoid  # no autolink to student-chosen URLs
 

@@ -7,9 +7,10 @@ from grader.reports.model import GradeReport
 def test_task_feedback_has_verdict_findings_and_numbers(graded: GradeReport) -> None:
     text = task_markdown(graded.task("swim_legs"))
     assert text.startswith("**4/10 points: partial credit**")
-    assert "- **Problem** `legs_wrong_angle`:" in text
-    assert "measured leg\\_angle\\_rad=0.5; expected leg\\_angle\\_rad=-1.571" in text
-    assert "nan\\_metric: n/a" in text
+    assert "- **Problem: legs wrong angle.**" in text
+    # measured and expected side by side, the quantity in words with its unit
+    assert "    - leg angle (rad): measured 0.5, expected -1.571" in text
+    assert "- nan metric: n/a" in text
 
 
 def test_passed_task_without_findings_says_so(graded: GradeReport) -> None:
