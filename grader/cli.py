@@ -12,6 +12,7 @@ from grader.commands import batch as batch_command
 from grader.commands import bundle as bundle_command
 from grader.commands import check as check_command
 from grader.commands import gradescope as gradescope_command
+from grader.commands import rubric as rubric_command
 from grader.commands import run as run_command
 from grader.commands import scenarios as scenarios_command
 
@@ -21,6 +22,7 @@ COMMANDS = {
     "gradescope": gradescope_command,
     "bundle": bundle_command,
     "run": run_command,
+    "rubric": rubric_command,
     "scenarios": scenarios_command,
 }
 

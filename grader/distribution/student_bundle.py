@@ -2,20 +2,29 @@
 
 ``salamander/`` (the controller template and its README), ``wheels/`` (the grader, to
 ``pip install``), ``requirements.txt`` (the pinned dependencies), ``scenarios/`` (the
-public scenario set, the one inside the grader) and a ``README.md`` for students.
-Never the reference solution, never a hidden scenario set: the bundle takes no
-scenario option at all, and refuses files that look like the reference.
+public scenario set, the one inside the grader, with the course's ``assignment.yaml``
+when one is given: its points, tolerances and options, so that a student's ``check
+--scenarios scenarios`` scores out of what the course grades) and a ``README.md`` for
+students. Never the reference solution, never a hidden scenario: the bundle takes an
+assignment file, never a scenario, and refuses files that look like the reference.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
 import tempfile
 import zipfile
 from pathlib import Path
 
 import grader
-from grader.config import default_scenarios_dir
+from grader.config import (
+    ConfigError,
+    default_scenarios_dir,
+    load_config,
+    require_every_part_shown,
+)
+from grader.config.loader import ASSIGNMENT_FILE
 from grader.distribution.gradescope_zip import FORBIDDEN_NAMES, scenario_files
 from grader.distribution.wheel import (
     DistributionError,
@@ -31,7 +40,9 @@ STUDENT_README = """# Salamander coursework: your files
   same six TODO blocks and names). Write one of the two; the grader compiles a `.c` file
   with the system's C compiler (gcc or clang: `cc --version` must work).
 * `wheels/`: the grader, the same one that marks your work.
-* `scenarios/`: the public scenarios it runs (a hidden set may be used for marking).
+* `scenarios/`: the public scenarios it runs and the course's rubric
+  (`scenarios/assignment.yaml`: points, tolerances, options); a hidden set may be used
+  for marking, with the same rubric.
 
 ## Install the grader (Python 3.11 or newer)
 
@@ -44,9 +55,13 @@ pip install wheels/salamander_grader-*.whl
 ## Check your controller
 
 ```sh
-salamander-grader check salamander/salamander.py --report report
-salamander-grader check salamander/salamander.c --report report   # or the C one
+salamander-grader check salamander/salamander.py --scenarios scenarios --report report
+salamander-grader check salamander/salamander.c --scenarios scenarios --report report  # C
+salamander-grader rubric --scenarios scenarios   # what is graded, for how many points
 ```
+
+`--scenarios scenarios` grades with the course's rubric, out of the points the course
+marks out of.
 
 It prints a score, a status and the first finding per task, and writes
 `report/report.html` (opens offline) with every finding and plots of your commands
@@ -58,8 +73,15 @@ its own folder: keep everything it needs next to it.
 """
 
 
-def build_student_bundle(out: str | os.PathLike[str], *, wheel: Path | None = None) -> Path:
-    """Write the students' zip to ``out``; ``wheel`` reuses a built one."""
+def build_student_bundle(out: str | os.PathLike[str], *, wheel: Path | None = None,
+                         assignment: str | os.PathLike[str] | None = None) -> Path:
+    """Write the students' zip to ``out``; ``wheel`` reuses a built one.
+
+    ``assignment``: the course's ``assignment.yaml`` (or a folder holding one, such as
+    the hidden set's), shipped in place of the public set's; ConfigError when it does
+    not load or cannot grade the public scenarios.
+    """
+    course = _course_assignment(assignment)
     # grader/data/student_template: a link to the repository's student_template/ in a
     # checkout, a copy in an installed grader
     template = Path(grader.__file__).resolve().parent / "data" / "student_template"
@@ -81,9 +103,34 @@ def build_student_bundle(out: str | os.PathLike[str], *, wheel: Path | None = No
                         raise DistributionError(f"{path} looks like the reference solution")
                     zf.write(path, "salamander/" + str(path.relative_to(template)))
             for path, name in scenario_files(default_scenarios_dir()):
-                zf.write(path, name)
+                if course is not None and path.name == ASSIGNMENT_FILE:
+                    zf.writestr(name, course)
+                else:
+                    zf.write(path, name)
         partial.replace(target)
     return target
+
+
+def _course_assignment(assignment: str | os.PathLike[str] | None) -> str | None:
+    """The course's assignment.yaml text, checked to grade the public scenarios as the
+    students will run them (every task fed, every part it pays for shown)."""
+    if assignment is None:
+        return None
+    path = Path(assignment)
+    if path.is_dir():
+        path = path / ASSIGNMENT_FILE
+    if not path.is_file():
+        raise ConfigError(path, "no such assignment file")
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp) / "scenarios"
+        shutil.copytree(default_scenarios_dir(), folder)
+        shutil.copyfile(path, folder / ASSIGNMENT_FILE)
+        try:
+            require_every_part_shown(load_config(folder))
+        except ConfigError as exc:  # name the course's file, not our copy of it
+            raise ConfigError(path, str(exc).replace(str(folder / ASSIGNMENT_FILE), "")
+                              .replace(str(folder), "the public scenarios")) from None
+    return path.read_text()
 
 
 def _check_wheel(wheel: Path) -> None:

@@ -52,6 +52,20 @@ DESCRIPTION = (
     "controllers pass or fail by chance would be unfair."
 )
 
+#: what each part checks, in the handout's terms (the rubric's words)
+PART_MEANINGS: dict[str, str] = {
+    "switch_elevation": "on the stand, the commands switch to swimming when the GPS elevation "
+        "sinks below WATER_LEVEL - 0.015 and back when it rises above WATER_LEVEL - 0.003 "
+        "(switch_rows, mode_feature_rad)",
+    "legs_parked_at_switch": "at the switch to swimming the legs are parked backward "
+        "(park_angle_rad)",
+    "phase_handover": "at the switch back to walking the legs carry on without a jump: phase = "
+        "target_angle[6] (handover_jump_rad)",
+    "reached_water": "started on the slope, the robot reaches the water (reach_water_within_s)",
+    "mode_transition": "it switches to swimming once in the water",
+    "swims_on": "it swims on in the water (min_swim_s, min_swim_distance_m)",
+    "avoids_walls": "it touches no island or wall (max_wall_contacts)",
+}
 SPEC = TaskSpec(
     id="amphibious_course",
     title="Amphibious course",
@@ -85,6 +99,7 @@ SPEC = TaskSpec(
         "max_wall_contacts": (0.0, "control steps in contact with a wall or island"),
     },
     world_parts=("reached_water", "mode_transition", "swims_on", "avoids_walls"),
+    part_meanings=PART_MEANINGS,
 )
 
 #: rows (of the template's 32 ms; the same time at any control step) after the switch to

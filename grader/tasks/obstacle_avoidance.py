@@ -43,6 +43,18 @@ AVOIDANCE_OPTIONS: dict[str, TaskOption] = {
         meaning="points taken for an on/off (if-based) response; 0: an advisory note"),
 }
 
+#: what each part checks, in the handout's terms (the rubric's words)
+PART_MEANINGS: dict[str, str] = {
+    "zero_when_clear": "spine_offset is 0 when both eyes see nothing (clear_offset_rad)",
+    "turns_away": "spine_offset is positive for an obstacle on the left and negative for one on "
+        "the right (min_response_rad)",
+    "grows_with_nearness": "the bend is at least as large when the obstacle is nearer "
+        "(growth_min_rad)",
+    "all_joints": "the offset is added to all six body joints (joint_ratio_min)",
+    "world_avoids_walls": "swimming among walls, the robot never touches one (max_wall_contacts)",
+    "walking_avoids_walls": "walking towards a wall, the robot does not touch it "
+        "(max_wall_contacts; chance with the handout's body)",
+}
 SPEC = TaskSpec(
     id="obstacle_avoidance",
     title="Obstacle avoidance",
@@ -69,6 +81,7 @@ SPEC = TaskSpec(
     },
     options=AVOIDANCE_OPTIONS,
     world_parts=("world_avoids_walls", "walking_avoids_walls"),
+    part_meanings=PART_MEANINGS,
 )
 
 

@@ -52,3 +52,5 @@ class TaskSpec:
     #: the parts only a world (closed-loop, not bench) run can show; a scenario set that
     #: gives them weight must have a world scenario feeding the task
     world_parts: tuple[str, ...] = ()
+    #: component name -> what the part checks, in the handout's terms (the rubric's words)
+    part_meanings: dict[str, str] = field(default_factory=dict)

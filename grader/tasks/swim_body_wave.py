@@ -32,6 +32,16 @@ DESCRIPTION = (
     "waveform. In open water the wave must push the robot forward."
 )
 
+#: what each part checks, in the handout's terms (the rubric's words)
+PART_MEANINGS: dict[str, str] = {
+    "match": "the six body commands follow the reference wave point by point (match_nrmse)",
+    "frequency": "the wave's frequency is FREQUENCY (frequency_rel)",
+    "direction": "the wave travels from head to tail: phase decreases",
+    "wavelength": "neighbouring joints lag by 2*pi/L (lag_deg)",
+    "amplitude": "the mean amplitude is SWIM_AMPL (amplitude_rel)",
+    "envelope": "the amplitude grows along the body as (i/L + b)/(1 + b) (envelope_abs)",
+    "swims_forward": "the wave pushes the robot forward in open water (min_swim_speed_bl_s)",
+}
 SPEC = TaskSpec(
     id="swim_body_wave",
     title="Swimming: body wave",
@@ -56,6 +66,7 @@ SPEC = TaskSpec(
         "min_swim_speed_bl_s": (0.10, "forward speed in swim_open_water (BL/s)"),
     },
     world_parts=("swims_forward",),
+    part_meanings=PART_MEANINGS,
 )
 
 

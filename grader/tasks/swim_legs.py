@@ -33,6 +33,13 @@ DESCRIPTION = (
     "position: Python's % in place of math.fmod is accepted."
 )
 
+#: what each part checks, in the handout's terms (the rubric's words)
+PART_MEANINGS: dict[str, str] = {
+    "parked": "each leg holds one angle while swimming (park_fraction)",
+    "angle": "the legs point backward, 0 modulo 2*pi (park_angle_rad)",
+    "turns": "the legs step one full turn per wave cycle, as phase - fmod(phase, 2*pi) does "
+        "(turns_per_cycle_tol)",
+}
 SPEC = TaskSpec(
     id="swim_legs",
     title="Swimming: legs",
@@ -43,6 +50,7 @@ SPEC = TaskSpec(
         "park_angle_rad": (0.35, "distance from the backward angle (0 mod 2*pi)"),
         "turns_per_cycle_tol": (0.25, "error allowed on full turns per wave cycle"),
     },
+    part_meanings=PART_MEANINGS,
 )
 
 

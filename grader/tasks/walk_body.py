@@ -22,6 +22,15 @@ DESCRIPTION = (
     "joints in phase (no (2*pi/L)*i term), amplitude WALK_AMPL, frequency FREQUENCY."
 )
 
+#: what each part checks, in the handout's terms (the rubric's words)
+PART_MEANINGS: dict[str, str] = {
+    "match": "the six body commands follow the reference standing wave point by point "
+        "(match_nrmse)",
+    "frequency": "the body moves at FREQUENCY (frequency_rel)",
+    "in_phase": "all six joints move in phase: a standing wave (phase_deg)",
+    "amplitude": "each joint's amplitude is WALK_AMPL times its WALK_BODY_PROFILE factor "
+        "(amplitude_rel)",
+}
 SPEC = TaskSpec(
     id="walk_body",
     title="Walking: body",
@@ -33,6 +42,7 @@ SPEC = TaskSpec(
         "phase_deg": (20.0, "phase error allowed between joints (degrees)"),
         "match_nrmse": (0.25, "RMS error against the reference / reference RMS"),
     },
+    part_meanings=PART_MEANINGS,
 )
 
 

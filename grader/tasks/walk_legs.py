@@ -77,6 +77,17 @@ WALK_LEGS_OPTIONS: dict[str, TaskOption] = {
         check=_known_gaits),
 }
 
+#: what each part checks, in the handout's terms (the rubric's words)
+PART_MEANINGS: dict[str, str] = {
+    "rotating": "all four legs turn continuously",
+    "direction": "the legs turn in the walking direction: their targets decrease like phase",
+    "frequency": "the legs turn FREQUENCY times a second (frequency_rel)",
+    "gait": "the legs are not all in phase, and use a required gait if required_gaits names any "
+        "(gait_phase_deg)",
+    "walks_forward": "on flat land, body held straight, the robot walks forward "
+        "(min_walk_speed_bl_s)",
+    "upright": "the robot stays upright while walking (min_up_z)",
+}
 SPEC = TaskSpec(
     id="walk_legs",
     title="Walking: legs",
@@ -98,6 +109,7 @@ SPEC = TaskSpec(
     },
     options=WALK_LEGS_OPTIONS,
     world_parts=("walks_forward", "upright"),
+    part_meanings=PART_MEANINGS,
 )
 
 

@@ -70,3 +70,67 @@ def test_the_bundle_ships_the_c_template_and_the_wheel_the_c_api(tmp_path, grade
     for header in ("robot.h", "motor.h", "distance_sensor.h", "gps.h", "keyboard.h", "types.h"):
         assert f"grader/sandbox/runtimes/c_api/include/webots/{header}" in inner
     assert "grader/sandbox/runtimes/c_api/src/webots_api.c" in inner
+
+
+COURSE_TASKS = """  swim_body_wave: {points: 30}
+  swim_legs: {points: 15, tolerances: {park_angle_rad: 0.3}}
+  walk_body: {}
+  walk_legs: {required_gaits: [trot]}
+  obstacle_avoidance: {visibility: after_due_date}
+  amphibious_course: {}"""
+
+
+def _course_set(tmp_path: Path) -> Path:
+    """A hidden set as an instructor makes one: own scenarios, own rubric."""
+    from tests.bench_only import SHIPPED_TASKS
+
+    hidden = tmp_path / "hidden"
+    hidden.mkdir()
+    for p in default_scenarios_dir().glob("*.yaml"):
+        (hidden / p.name).write_bytes(b"# HIDDEN-SET-7f3a\n" + p.read_bytes())
+    shipped = (default_scenarios_dir() / "assignment.yaml").read_text()
+    assert SHIPPED_TASKS in shipped
+    (hidden / "assignment.yaml").write_text(shipped.replace(SHIPPED_TASKS, COURSE_TASKS))
+    return hidden
+
+
+def test_the_bundle_carries_the_courses_rubric_so_check_scores_out_of_the_same(
+        tmp_path, grader_wheel):
+    from grader.config import load_config
+    from grader.grading import grade
+
+    hidden = _course_set(tmp_path)
+    bundle = build_student_bundle(tmp_path / "student.zip", wheel=grader_wheel,
+                                  assignment=hidden)
+    with zipfile.ZipFile(bundle) as zf:
+        zf.extractall(tmp_path / "student")
+        assert not any(b"HIDDEN-SET-7f3a" in zf.read(n) for n in zf.namelist()
+                       if not n.endswith("assignment.yaml"))
+        assert "--scenarios scenarios" in zf.read("README.md").decode()
+    local = load_config(tmp_path / "student" / "scenarios").assignment
+    course = load_config(hidden).assignment
+    assert local.max_score() == course.max_score() == 110
+    assert load_config().assignment.tasks["swim_body_wave"].points == 25  # the shipped one
+    for tid, task in course.tasks.items():
+        mine = local.tasks[tid]
+        assert (mine.points, mine.weights, mine.tolerances, mine.options, mine.visibility) \
+            == (task.points, task.weights, task.tolerances, task.options, task.visibility)
+    assert local.tasks["swim_body_wave"].points == 30
+    # and the student's check grades out of the course's points
+    report = grade(REFERENCE, tmp_path / "student" / "scenarios", ["swim_legs"], jobs=1)
+    assert (report.score, report.max_score) == (15.0, 15.0)
+
+
+def test_a_rubric_that_cannot_grade_the_public_scenarios_is_refused(tmp_path, capsys,
+                                                                    monkeypatch, grader_wheel):
+    import grader.distribution.student_bundle as sb
+
+    monkeypatch.setattr(sb, "build_wheel", lambda dest: grader_wheel)
+    bad = tmp_path / "assignment.yaml"
+    bad.write_text((default_scenarios_dir() / "assignment.yaml").read_text().replace(
+        "  swim_legs: {}", "  swim_legs: {pionts: 15}"))
+    assert cli.main(["bundle", "--out", str(tmp_path / "s.zip"),
+                     "--assignment", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert str(bad) in err and "pionts" in err and "Traceback" not in err
+    assert not (tmp_path / "s.zip").exists()

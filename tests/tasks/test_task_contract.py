@@ -54,6 +54,11 @@ def test_its_parts_are_its_specs_components(task_id):
     assert d.components == tuple(d.spec.weights)
     assert d.description and d.grade is not None
     assert set(d.spec.world_parts) <= set(d.spec.weights)  # the parts only a world shows
+    # every part says what it checks (the rubric prints it), and only parts do
+    assert set(d.spec.part_meanings) == set(d.spec.weights)
+    assert all(m.strip() for m in d.spec.part_meanings.values())
+    assert all(m.strip() for _, m in d.spec.tolerances.values())
+    assert all(o.meaning.strip() for o in d.spec.options.values())
 
 
 @pytest.mark.parametrize("task_id", TASK_IDS)
