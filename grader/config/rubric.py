@@ -65,7 +65,8 @@ def rubric_keys(assignment: Assignment) -> list[RubricKey]:
         keys.append(RubricKey(tid, "visibility", task.visibility,
                               "who sees the task's result on Gradescope"))
         keys.append(RubricKey(tid, "prerequisites", _value(list(task.prerequisites)),
-                              "tasks this one builds on: one that fails is named as the task to fix first"))
+                              "tasks this one builds on: one that fails is named as the "
+                              "task to fix first"))
         for name, weight in task.weights.items():
             advisory = " (advisory: reported, no points)" if weight == 0 else \
                 f" ({points[name]:.3g} points)"
