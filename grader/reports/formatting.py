@@ -43,10 +43,10 @@ def format_value(value: Any) -> str:
         items = [format_value(v) for v in value[:MAX_ITEMS]]
         more = f", … ({len(value)} items)" if len(value) > MAX_ITEMS else ""
         return "[" + ", ".join(items) + more + "]"
-    if isinstance(value, dict):
-        parts = [f"{k}={format_value(v)}" for k, v in list(value.items())[:MAX_ITEMS]]
+    if isinstance(value, dict):  # a record: its keys in words, no braces
+        parts = [f"{humanize(k)} {format_value(v)}" for k, v in list(value.items())[:MAX_ITEMS]]
         more = ", …" if len(value) > MAX_ITEMS else ""
-        return "{" + ", ".join(parts) + more + "}"
+        return "(" + ", ".join(parts) + more + ")"
     return str(value)
 
 
@@ -84,8 +84,18 @@ def measured_and_expected(measured: dict[str, Any], expected: dict[str, Any]
     measured keys first, then the expected ones that were not measured ("" where a side
     has no value)."""
     keys = list(measured) + [k for k in expected if k not in measured]
-    return [(humanize(k), format_value(measured[k]) if k in measured else "",
-             format_value(expected[k]) if k in expected else "") for k in keys]
+    return [(humanize(k), _shown(measured[k]) if k in measured else "",
+             _shown(expected[k]) if k in expected else "") for k in keys]
+
+
+def _shown(value: Any) -> str:
+    """A measured or expected value; a name of ours (a part, a feature) in words."""
+    value = to_plain(value)
+    if isinstance(value, str):
+        return humanize(value)
+    if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+        return "; ".join(format_value(v)[1:-1] for v in value[:MAX_ITEMS])
+    return format_value(value)
 
 
 #: metrics a writer shows as the task's parts, not as numbers
@@ -94,7 +104,7 @@ PART_KEYS = ("components", "not_judged")
 
 def describe_record(record: dict[str, Any]) -> str:
     """One line for a record of numbers (a bench segment, a mode switch), keys in words."""
-    return ", ".join(f"{humanize(k)} {format_value(v)}" for k, v in record.items())
+    return format_value(record)[1:-1]
 
 
 def readable_metrics(metrics: dict[str, Any]) -> list[tuple[str, list[str]]]:
@@ -141,7 +151,8 @@ def parts_rows(task_score: float, task_max: float, metrics: dict[str, Any]
                      humanize(verdict) + (f" — {why}" if why else "")))
     whole = max(task_max - points_parts, 0.0)
     if whole > 1e-9:
-        got = min(max(task_score - earned_parts, 0.0), whole)
+        # rounded: the parts' points are sums of thirds and sevenths
+        got = round(min(max(task_score - earned_parts, 0.0), whole), 4)
         rows.append(("the whole (every part right)", format_value(got), format_value(whole),
                      "given" if got >= whole - 1e-9 else "in part" if got > 0 else "not given"))
     return rows

@@ -20,7 +20,16 @@ from pathlib import Path
 from typing import Any
 
 from grader.reports.atomic import write_text_atomic
-from grader.reports.formatting import first_diagnostic, format_score, format_value
+from grader.reports.formatting import (
+    describe_record,
+    first_diagnostic,
+    format_score,
+    format_value,
+    humanize,
+    measured_and_expected,
+    parts_rows,
+    readable_metrics,
+)
 from grader.reports.model import GradeReport
 from grader.reports.plots import render_png
 from grader.tasks.result import Diagnostic, Figure, TaskResult
@@ -49,19 +58,23 @@ STATUS_TEXT = {
     "error": "could not be checked",
 }
 
+_SEVERITY = {"error": "problem", "warning": "warning", "info": "note"}
+
 _CSS = """
 body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;margin:0 auto;
 max-width:1000px;padding:1rem 1.5rem;color:#222;line-height:1.45}
 h1{margin-bottom:.2rem}h2{border-bottom:2px solid #ddd;padding-bottom:.2rem;margin-top:2.2rem}
 code{background:#f3f3f3;padding:0 .25em;border-radius:3px}
-table{border-collapse:collapse;margin:.5rem 0}td,th{border:1px solid #ddd;padding:.25rem .5rem;
-text-align:left;vertical-align:top}th{background:#f6f6f6}td.num{text-align:right}
-.wide{overflow-x:auto}.msg{white-space:pre-wrap;max-width:28rem;font-family:monospace;
-font-size:.85em}
+table{border-collapse:collapse;margin:.5rem 0;max-width:100%}
+td,th{border:1px solid #ddd;padding:.25rem .5rem;text-align:left;vertical-align:top}
+td{overflow-wrap:break-word}th{background:#f6f6f6;color:#222;white-space:nowrap}
+td.num{text-align:right}
+.wide{overflow-x:auto;max-width:100%}.wide table{font-size:.9em}
+.msg{white-space:pre-wrap;max-width:28rem;font-family:monospace;font-size:.85em}
 .badge{display:inline-block;padding:.05rem .5rem;border-radius:.8rem;font-size:.85em;
-color:#fff;vertical-align:middle}
-.passed{background:#1e8449}.partial{background:#b9770e}.failed{background:#c0392b}
-.error{background:#7b241c}
+vertical-align:middle;white-space:nowrap}
+.badge.passed{background:#1a7340;color:#fff}.badge.partial{background:#8a5a00;color:#fff}
+.badge.failed{background:#c0392b;color:#fff}.badge.error{background:#7b241c;color:#fff}
 .total{font-size:1.6rem;font-weight:bold;margin:.5rem 0}
 .ungradable{border:3px solid #c0392b;background:#fdedec;padding:.8rem 1rem;margin:1rem 0}
 .diag{border-left:4px solid #c0392b;padding:.2rem .8rem;margin:.6rem 0;background:#fafafa}
@@ -69,6 +82,7 @@ color:#fff;vertical-align:middle}
 .sev{font-weight:bold;text-transform:uppercase;font-size:.75em;margin-right:.4em}
 figure{margin:1rem 0}figure img{max-width:100%;height:auto;border:1px solid #eee}
 figcaption{color:#555;font-size:.9em}.plot-error{color:#c0392b}
+figure.replay img{width:100%;max-width:960px}
 footer{margin-top:3rem;color:#666;font-size:.85em}
 """
 
@@ -147,7 +161,8 @@ def _summary(report: GradeReport) -> str:
         )
         for t in report.tasks:
             d = first_diagnostic(t.diagnostics)
-            finding = f"<code>{esc(d.code)}</code> {esc(_shorten(d.message, 160))}" if d else ""
+            finding = (f"<strong>{esc(humanize(d.code))}</strong>: "
+                       f"{esc(_shorten(d.message, 160))}" if d else "")
             out.append(
                 f'<tr><td><a href="#{anchor(t.id)}">{esc(t.title or t.id)}</a></td>'
                 f'<td class="num">{esc(format_score(t.score, t.max_score))}</td>'
@@ -183,14 +198,14 @@ def _task_section(number: int, task: TaskResult) -> str:
             if task.status == "passed"
             else "<p>No findings were reported.</p>"
         )
-    parts = task.metrics.get("components")
-    if isinstance(parts, dict) and parts:
+    parts = parts_rows(task.score, task.max_score, task.metrics)
+    if parts:
         out.append("<h3>Parts</h3>")
-        out.append(_components_table(task, parts, task.metrics.get("not_judged", {})))
-    numbers = {k: v for k, v in task.metrics.items() if k not in ("components", "not_judged")}
+        out.append(_parts_table(parts))
+    numbers = readable_metrics(task.metrics)
     if numbers:
         out.append("<h3>Numbers</h3>")
-        out.append(_key_value_table(numbers))
+        out.append(_numbers_table(numbers))
     if task.figures:
         out.append("<h3>Plots</h3>")
         out += [_figure(f) for f in task.figures]
@@ -200,17 +215,16 @@ def _task_section(number: int, task: TaskResult) -> str:
 
 def _diagnostic(d: Diagnostic) -> str:
     out = [
-        f'<div class="diag sev-{esc(d.severity)}"><p><span class="sev">{esc(d.severity)}</span>'
-        f"<code>{esc(d.code)}</code> {esc(d.message)}</p>"
+        f'<div class="diag sev-{esc(d.severity)}"><p><span class="sev">'
+        f"{esc(_SEVERITY.get(d.severity, d.severity))}</span>"
+        f"<strong>{esc(humanize(d.code))}.</strong> {esc(d.message)}</p>"
     ]
-    keys = list(d.measured) + [k for k in d.expected if k not in d.measured]
-    if keys:
+    rows = measured_and_expected(d.measured, d.expected)
+    if rows:
         out.append("<table><tr><th>quantity</th><th>measured</th><th>expected</th></tr>")
-        for k in keys:
-            m = format_value(d.measured[k]) if k in d.measured else ""
-            e = format_value(d.expected[k]) if k in d.expected else ""
+        for quantity, m, e in rows:
             out.append(
-                f'<tr><td>{esc(k)}</td><td class="num">{esc(m)}</td>'
+                f'<tr><td>{esc(quantity)}</td><td class="num">{esc(m)}</td>'
                 f'<td class="num">{esc(e)}</td></tr>'
             )
         out.append("</table>")
@@ -218,36 +232,22 @@ def _diagnostic(d: Diagnostic) -> str:
     return "\n".join(out)
 
 
-def _components_table(task: TaskResult, parts: dict[str, Any], not_judged: dict[str, str]
-                      ) -> str:
-    """The task's parts: points, points earned and the verdict (why, if not judged), and
-    the share given only when every part is right."""
-    rows = []
-    earned_parts = points_parts = 0.0
-    for name, part in parts.items():
-        if not isinstance(part, dict):
-            continue
-        verdict = str(part.get("verdict", "passed" if part.get("passed") else "failed"))
-        why = not_judged.get(name, "") if isinstance(not_judged, dict) else ""
-        cls = ("pass" if part.get("passed") else "fail" if verdict.startswith("failed")
-               else "info")
-        earned_parts += float(part.get("earned", 0.0) or 0.0)
-        points_parts += float(part.get("points", 0.0) or 0.0)
-        rows.append(
-            f'<tr class="part-{cls}"><td><code>{esc(name)}</code></td>'
-            f'<td class="num">{esc(format_value(part.get("earned", "")))}</td>'
-            f'<td class="num">{esc(format_value(part.get("points", "")))}</td>'
-            f"<td>{esc(verdict)}{' — ' + esc(why) if why else ''}</td></tr>")
-    whole = max(task.max_score - points_parts, 0.0)
-    if whole > 1e-9:
-        got = min(max(task.score - earned_parts, 0.0), whole)
-        rows.append(
-            f'<tr><td>the whole (every part right)</td><td class="num">{esc(format_value(got))}'
-            f'</td><td class="num">{esc(format_value(whole))}</td>'
-            f"<td>{'given' if got >= whole - 1e-9 else 'in part' if got > 0 else 'not given'}"
-            "</td></tr>")
+def _parts_table(rows: list[tuple[str, str, str, str]]) -> str:
+    """The task's parts: points earned, of how many, and the verdict (why, if not
+    judged), then the share given only when every part is right."""
+    body = "".join(
+        f'<tr><td>{esc(name)}</td><td class="num">{esc(earned)}</td>'
+        f'<td class="num">{esc(of)}</td><td>{esc(verdict)}</td></tr>'
+        for name, earned, of, verdict in rows)
     return ('<div class="wide"><table class="parts"><tr><th>part</th><th>earned</th>'
-            f'<th>of</th><th>verdict</th></tr>{"".join(rows)}</table></div>')
+            f"<th>of</th><th>verdict</th></tr>{body}</table></div>")
+
+
+def _numbers_table(numbers: list[tuple[str, list[str]]]) -> str:
+    rows = "".join(
+        f'<tr><td>{esc(quantity)}</td><td class="num">'
+        f'{"<br>".join(esc(v) for v in values)}</td></tr>' for quantity, values in numbers)
+    return f'<div class="wide"><table><tr><th>quantity</th><th>value</th></tr>{rows}</table></div>'
 
 
 def _key_value_table(values: dict[str, Any]) -> str:
@@ -288,8 +288,8 @@ def _controller_output(scenarios: list[dict[str, Any]]) -> str:
 def _scenarios(scenarios: list[dict[str, Any]]) -> str:
     keys = [k for k in SCENARIO_COLUMNS if any(k in s for s in scenarios)]
     keys += sorted({k for s in scenarios for k in s} - set(SCENARIO_COLUMNS)
-                   - {"controller_output"})
-    head = "".join(f"<th>{esc(SCENARIO_COLUMNS.get(k, k))}</th>" for k in keys)
+                   - {"controller_output", "replay_path"})
+    head = "".join(f"<th>{esc(SCENARIO_COLUMNS.get(k, humanize(k)))}</th>" for k in keys)
     rows = []
     for s in scenarios:
         cells = []
@@ -300,6 +300,8 @@ def _scenarios(scenarios: list[dict[str, Any]]) -> str:
                 cells.append(f'<td class="msg">{esc(text)}</td>')
             elif isinstance(value, str):
                 cells.append(f"<td>{esc(value)}</td>")
+            elif isinstance(value, dict):
+                cells.append(f"<td>{esc(describe_record(value))}</td>")
             else:
                 text = "" if value is None and k not in s else format_value(value)
                 cells.append(f'<td class="num">{esc(text)}</td>')
@@ -324,7 +326,8 @@ def _replays(replays: dict[str, Path]) -> str:
             continue
         b64 = base64.b64encode(data).decode("ascii")
         out.append(
-            f'<figure><img alt="replay of {esc(name)}" src="data:image/gif;base64,{b64}">'
+            f'<figure class="replay"><img alt="replay of {esc(name)}" '
+            f'src="data:image/gif;base64,{b64}">'
             f"<figcaption>{esc(name)}</figcaption></figure>"
         )
     out.append("</section>")

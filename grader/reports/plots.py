@@ -171,8 +171,10 @@ def _draw_timeseries(frame: _Frame, spec: Figure) -> None:
     fig, cols = frame.figure, frame.cols
     styler = _Styler()
     slots = _slot_labels(spec)
+    shared = all(label is not None for label in slots.values())
     handles: dict[str, Line2D] = {}
     for i, (ax, panel) in enumerate(zip(frame.axes, spec.panels, strict=False)):
+        own: dict[str, Line2D] = {}
         # reference first so the student's line is drawn on top of it
         for slot, s in sorted(_slots(panel), key=lambda item: item[1].role != "reference"):
             x, y = _thin(s.x, s.y)
@@ -181,6 +183,10 @@ def _draw_timeseries(frame: _Frame, spec: Figure) -> None:
             # two panels are the same kind of line and get one colour and one legend entry
             (line,) = ax.plot(x, y, label=label, **styler.style(Series(label, x, y, s.role)))
             handles.setdefault(label, line)
+            own.setdefault(label, line)
+        if not shared and own:  # labels of its own: the panel's legend sits inside it
+            ax.legend(list(own.values()), list(own), loc="best", fontsize=8,
+                      framealpha=0.85, ncol=min(len(own), 3))
         if not panel or all(len(np.asarray(s.x)) == 0 for s in panel):
             ax.text(0.5, 0.5, "no data", transform=ax.transAxes, ha="center", va="center")
         if i < len(spec.panel_titles):
@@ -193,7 +199,7 @@ def _draw_timeseries(frame: _Frame, spec: Figure) -> None:
     for ax in frame.axes:
         ax.relim()
         ax.autoscale_view()
-    if handles:
+    if handles and shared:
         fig.legend(
             list(handles.values()),
             list(handles),
@@ -225,23 +231,58 @@ def _slot_labels(spec: Figure) -> dict[Slot, str | None]:
 
     Shared when the panels agree once the panel title is taken out of the label
     ("motor_1 (yours)", "motor_2 (yours)" -> "yours"); the role name when the labels
-    are only the panel titles; otherwise the series keep their own (different) labels.
+    are only the panel titles; otherwise (a label that is not its panel's title with a
+    word added) the series keep their own labels, whole.
     """
-    generic: dict[Slot, set[str]] = {}
+    generic: dict[Slot, set[str | None]] = {}
     for i, panel in enumerate(spec.panels):
         title = spec.panel_titles[i] if i < len(spec.panel_titles) else ""
         for slot, s in _slots(panel):
-            name = s.label.replace(title, "") if title else s.label
-            generic.setdefault(slot, set()).add(name.strip(" ()-:,"))
+            generic.setdefault(slot, set()).add(_without_title(s.label, title))
     out: dict[Slot, str | None] = {}
     for (role, k), names in generic.items():
         if names == {""}:
             out[(role, k)] = _ROLE_NAMES.get(role, role) + (f" {k + 1}" if k else "")
-        elif len(names) == 1:
+        elif len(names) == 1 and None not in names:
             out[(role, k)] = next(iter(names))
         else:
             out[(role, k)] = None
     return out
+
+
+def _without_title(label: str, title: str) -> str | None:
+    """``label`` less its panel's ``title`` ("motor_1 (yours)" -> "yours"), or None when
+    the label does not hold the title (it is then its own, to keep whole)."""
+    if not title or title not in label:
+        return None
+    rest = label.replace(title, "", 1).strip(" -:,")
+    if rest.startswith("(") and rest.endswith(")") and _balanced(rest[1:-1]):
+        rest = rest[1:-1].strip()
+    return rest if _balanced(rest) else None
+
+
+def _balanced(text: str) -> bool:
+    depth = 0
+    for ch in text:
+        depth += {"(": 1, ")": -1, "[": 1, "]": -1}.get(ch, 0)
+        if depth < 0:
+            return False
+    return depth == 0
+
+
+def legend_labels(spec: Figure) -> list[list[str]]:
+    """The legend entries of a time-series figure: one list for the whole figure when the
+    panels share their labels (drawn above the panels), else one list per panel (drawn
+    inside it), in drawing order."""
+    slots = _slot_labels(spec)
+    shared = all(label is not None for label in slots.values())
+    per_panel = []
+    for panel in spec.panels:
+        ordered = sorted(_slots(panel), key=lambda item: item[1].role != "reference")
+        per_panel.append([slots[slot] or s.label for slot, s in ordered])
+    if shared:
+        return [list(dict.fromkeys(label for labels in per_panel for label in labels))]
+    return per_panel
 
 
 def _draw_path(frame: _Frame, spec: Figure) -> None:

@@ -19,7 +19,7 @@ import numpy as np
 from grader.analysis.legs import LegMotion, circular_distance, leg_motion, relative_phases
 from grader.tasks.context import LEGS, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
-from grader.tasks.figures import joints_figure, path_figure
+from grader.tasks.figures import joints_figure, leg_reference, path_figure
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
 from grader.tasks.spec import NUMBER, TaskOption, TaskSpec
@@ -224,8 +224,10 @@ def grade(ctx: TaskContext) -> TaskResult:
     _direction(card, w, rotating)
     _frequency(card, w, rotating)
     _gait(ctx, card, legs, rotating)
-    card.figures.append(joints_figure("Walk mode: leg targets", t, cmd, None, [6, 7, 8, 9],
-                                      caption="Raw targets (rad); one turn is 2*pi."))
+    card.figures.append(joints_figure(
+        "Walk mode: leg targets", t, cmd, leg_reference(ctx.assignment.constants, t, cmd),
+        [6, 7, 8, 9], caption="Raw targets (rad); one turn is 2*pi. Dashed: the handout's "
+        "trot [phase, phase+pi, phase+pi, phase], started where your motor_leg_1 starts."))
 
     for world in ctx.world_runs():
         speed = world.summary.get("forward_speed_bl_s")

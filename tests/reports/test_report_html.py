@@ -85,7 +85,7 @@ def test_a_section_per_task_with_verdict_findings_and_numbers(
             f'id="{anchor("obstacle_avoidance")}"'
         )
     ]
-    assert "partial credit" in legs and "legs_wrong_angle" in legs
+    assert "partial credit" in legs and "legs wrong angle" in legs
     assert "-1.571" in legs  # expected value next to the measured one
     assert "Fits each body joint" in text  # the description
     assert 'id="scenarios"' in text and "swim_pool" in text
@@ -132,11 +132,11 @@ def test_a_tasks_parts_are_a_table_of_points_and_verdicts() -> None:
     report.tasks = [task]
     text = render_html(report)
     parts = text.split('<table class="parts">', 1)[1].split("</table>", 1)[0]
-    assert "<code>switch_elevation</code>" in parts and "passed" in parts
+    assert "<td>switch elevation</td>" in parts and "passed" in parts
     assert "not judged" in parts and "walk_legs did not pass" in parts
     assert "the whole (every part right)" in parts and ">5<" in parts.replace(" ", "")
     assert "{&#x27;passed&#x27;" not in text and "{'passed'" not in text
-    assert "switch_count" in text
+    assert "switch count" in text
 
 
 def test_compiler_warnings_are_notes_and_a_compile_error_shows_the_compiler(ungradable):

@@ -104,12 +104,50 @@ def test_per_panel_labels_share_one_style_and_one_legend_entry() -> None:
     assert [t.get_text() for t in legend.get_texts()] == ["reference", "yours"]
 
 
-def test_different_signals_in_one_slot_keep_their_own_labels() -> None:
+def test_different_signals_in_one_slot_keep_their_own_labels_inside_their_panel() -> None:
     fig = draw(eyes_figure())
-    (legend,) = fig.legends
-    assert {"ds_left", "ds_right", "expected", "spine offset"} == {
-        t.get_text() for t in legend.get_texts()
-    }
+    assert not fig.legends  # no figure legend to overflow the figure
+    panels = [ax for ax in fig.axes if ax.get_visible()]
+    labels = [[t.get_text() for t in ax.get_legend().get_texts()] for ax in panels]
+    assert {x for panel in labels for x in panel} == {"ds_left", "ds_right", "expected",
+                                                      "spine offset"}
+    renderer = fig.canvas.get_renderer()
+    box = fig.bbox
+    for ax in panels:  # each legend inside the figure, whole
+        b = ax.get_legend().get_window_extent(renderer)
+        assert box.x0 <= b.x0 and b.x1 <= box.x1 and box.y0 <= b.y0 and b.y1 <= box.y1
+
+
+LABELS = [
+    # (panel titles, labels per panel): the tasks' own shapes of figure
+    (["eye readings (m)", "spine offset (rad)"],
+     [["eyeL_val", "eyeR_val"],
+      ["mean body command (yours)", "eyeR_val - eyeL_val (reference offset)"]]),
+    (["elevation (m)", "mode", "motor_leg_1 target (rad)"],
+     [["GPS elevation (scripted)", "switch to SWIM below", "switch to WALK above"],
+      ["mode of your commands (1 = swim)", "expected mode"], ["target_angle[6] (yours)"]]),
+    (["motor_1", "motor_2"], [["motor_1 (yours)", "motor_1 (reference)"],
+                              ["motor_2 (yours)", "motor_2 (reference)"]]),
+    (["motor_leg_1"], [["motor_leg_1 (yours)"]]),
+]
+
+
+@pytest.mark.parametrize(("titles", "labels"), LABELS)
+def test_every_legend_label_is_whole(titles, labels) -> None:
+    """No label cut in the middle of its brackets ("mean body command (yours"), and a
+    label kept whole unless the panel's title is what was taken out of it."""
+    t = np.linspace(0, 1, 20)
+    roles = ("student", "reference", "other")
+    spec = Figure("f", "timeseries", panel_titles=titles, panels=[
+        [Series(label, t, t, "reference" if "reference" in label or "expected" in label
+                or "switch" in label else roles[0]) for label in panel] for panel in labels])
+    entries = [x for group in plots.legend_labels(spec) for x in group]
+    every = {x for panel in labels for x in panel}
+    for entry in entries:
+        assert plots._balanced(entry), entry
+        assert entry in every or any(entry in x for x in every), entry
+    if len(titles) == 2 and titles[0] == "motor_1":
+        assert entries == ["reference", "yours"]
 
 
 def test_the_path_is_framed_on_the_path_not_the_arena() -> None:
