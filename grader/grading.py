@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from grader.config import (
+    ConfigError,
     GradingConfig,
     Scenario,
     load_config,
@@ -55,10 +56,13 @@ def scenario_world(scenario: Scenario) -> Any:
 
 
 def run_scenario(controller_path: str, scenario: Scenario,
-                 replay_dir: str | None = None, limits: Limits | None = None) -> ScenarioRun:
+                 replay_dir: str | None = None, limits: Limits | None = None,
+                 replay_as: str = "yours") -> ScenarioRun:
     """Run one scenario (in a worker process) and return its outcome as plain data.
 
-    ``limits``: the controller's (:class:`Limits`' defaults when None)."""
+    ``limits``: the controller's (:class:`Limits`' defaults when None). ``replay_as``:
+    whose run a replay shows (drawn on its frames, and in its file name unless
+    "yours")."""
     from grader.analysis.locomotion import run_summary
     from grader.episode import run_episode
     from grader.sandbox.controller_output import bounded
@@ -69,7 +73,9 @@ def run_scenario(controller_path: str, scenario: Scenario,
     if replay_dir is not None and not scenario.is_bench:
         from grader.world.replay import ReplayOptions
 
-        replay = ReplayOptions(path=Path(replay_dir) / f"{scenario.name}.gif")
+        suffix = "" if replay_as == "yours" else f".{replay_as}"
+        replay = ReplayOptions(path=Path(replay_dir) / f"{scenario.name}{suffix}.gif",
+                               label=f"{scenario.name}: {replay_as}")
     episode = run_episode(controller_path, spec, scenario.duration_s,  # type: ignore[arg-type]
                           sensor_script=to_sensor_script(scenario.sensors), seed=scenario.seed,
                           replay=replay, hold_body=scenario.hold_body, limits=limits)
@@ -133,11 +139,14 @@ def _ungradable_reason(runs: dict[str, ScenarioRun]) -> str | None:
 def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
           task_ids: list[str] | None = None, jobs: int | None = None,
           progress: Progress | None = None, replays: bool | str | Path = False,
-          config: GradingConfig | None = None, limits: Limits | None = None) -> GradeReport:
+          config: GradingConfig | None = None, limits: Limits | None = None,
+          replays_beside: str | Path | None = None) -> GradeReport:
     """Grade ``controller_path``; ConfigError for bad scenario files, KeyError for task ids.
 
     ``replays`` may be True (GIFs in a temporary folder next to nothing: pass a folder to
-    keep them) or a folder path.
+    keep them) or a folder path. ``replays_beside`` (with ``replays``): a controller (the
+    reference) run on each replayed scenario too, its replay beside the graded one's in
+    one animation; it costs a run per world scenario and changes no score.
     """
     started = time.perf_counter()
     loaded = config is None
@@ -200,6 +209,8 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                 runs[s.name] = fut.result()
                 if progress:
                     progress("done", s.name, len(runs), total)
+    if replays_beside is not None and replay_dir is not None:
+        _replays_beside(str(replays_beside), runs, replay_dir, limits)
     tasks = grade_runs(config, runs, wanted)
     in_language(tasks, language)
     reason = _ungradable_reason(runs)
@@ -221,6 +232,27 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     report.build = build
     report.wall_time_s = time.perf_counter() - started
     return report
+
+
+def _replays_beside(other: str, runs: dict[str, ScenarioRun], replay_dir: str,
+                    limits: Limits | None) -> None:
+    """Run ``other`` on each scenario that has a replay and make each replay the two runs
+    side by side (the graded one left). Its runs are for the pictures only."""
+    from grader.world.replay import side_by_side
+
+    _, _, unprepared = _prepare(other)
+    if unprepared is not None:
+        raise ConfigError(Path(other), "the controller to replay beside cannot run: "
+                          f"{unprepared.message}")
+    for name, run in sorted(runs.items()):
+        mine = run.summary.get("replay_path")
+        if not mine:
+            continue
+        theirs = run_scenario(other, run.scenario, replay_dir, limits,
+                              replay_as="reference").summary.get("replay_path")
+        if theirs:
+            run.summary["replay_path"] = side_by_side(
+                Path(mine), Path(theirs), Path(replay_dir) / f"{name}.beside.gif")
 
 
 def not_gradable(config: GradingConfig, task_ids: list[str], code: str, reason: str,

@@ -48,6 +48,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                         help="scenarios run at once (default: the number of cores)")
     parser.add_argument("--replays", action="store_true",
                         help="record a GIF of each world scenario into the report")
+    parser.add_argument("--replays-beside", metavar="CONTROLLER",
+                        help="with --replays: run CONTROLLER (e.g. the reference) on the "
+                             "same scenarios and show its replay beside each one")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
     add_limit_options(parser)
     return parser
@@ -59,6 +62,10 @@ def _validate(args: argparse.Namespace) -> Path:
         raise UsageError(f"--scenarios: not a folder: {args.scenarios}")
     if args.jobs is not None and args.jobs < 1:
         raise UsageError(f"--jobs must be 1 or more, not {args.jobs}")
+    if args.replays_beside is not None:
+        if not args.replays:
+            raise UsageError("--replays-beside needs --replays")
+        existing_controller(args.replays_beside)
     check_output_folders(args, ("json", "junit"))
     return path
 
@@ -100,7 +107,8 @@ def run(args: argparse.Namespace) -> int:
         with staged_controller(path) as staged:  # alone: its folder's other files stay private
             report = grade(staged, scenarios_dir=args.scenarios, task_ids=args.tasks,
                            jobs=args.jobs, progress=_ProgressLine(not args.quiet),
-                           replays=replays, limits=limits)
+                           replays=replays, limits=limits,
+                           replays_beside=args.replays_beside if args.replays else None)
         report.controller = str(path)
     except ConfigError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)

@@ -25,8 +25,8 @@ from grader.world import robot_model as m
 from grader.world.body_state import BodyState, read_body_state
 from grader.world.bullet import pb
 from grader.world.gait_mode import HOLD_BODY_CHOICES, GaitModeRule
-from grader.world.recording import N_MOTORS, WALK, Recording
-from grader.world.replay import GifRecorder, ReplayOptions
+from grader.world.recording import MODE_NAMES, N_MOTORS, WALK, Recording
+from grader.world.replay import GifRecorder, ReplayOptions, Scene
 from grader.world.robot import MAX_VELOCITIES, MOTOR_LIMITS, SalamanderBody, clamp_to_limits
 from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
 from grader.world.water import Water
@@ -136,7 +136,9 @@ class Simulation:
         self._k = 0
         self._physics_k = 0
         self._targets = np.zeros(N_MOTORS)
-        self.gif = (GifRecorder(self.replay_options, c) if self.replay_options else None)
+        self.gif = (GifRecorder(self.replay_options, c,
+                                Scene.of(self.spec.arena, self.robot.id))
+                    if self.replay_options else None)
         self.time = 0.0
         readings = self._read_sensors()
         self.mode_rule.update(readings.gps[2])
@@ -340,7 +342,8 @@ class Simulation:
         rec.n = k + 1
         if self.gif is not None:
             yaw = math.atan2(*(head[:2] - rec.spine[k, 5, :2])[::-1])
-            self.gif.maybe_capture(self.time, rec.com_pos[k], yaw)
+            self.gif.maybe_capture(self.time, rec.com_pos[k], yaw,
+                                   MODE_NAMES.get(int(rec.mode[k])))
 
     # -- for plots ----------------------------------------------------------------------
     def arena_outline(self) -> list[dict]:
