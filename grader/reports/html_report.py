@@ -70,7 +70,8 @@ td,th{border:1px solid #ddd;padding:.25rem .5rem;text-align:left;vertical-align:
 td{overflow-wrap:break-word}th{background:#f6f6f6;color:#222;white-space:nowrap}
 td.num{text-align:right}
 .wide{overflow-x:auto;max-width:100%}.wide table{font-size:.9em}
-.msg{white-space:pre-wrap;max-width:28rem;font-family:monospace;font-size:.85em}
+.msg{white-space:pre-wrap;max-width:18rem;font-family:monospace;font-size:.85em}
+table.runs{font-size:.8em}table.runs th{white-space:normal}
 .badge{display:inline-block;padding:.05rem .5rem;border-radius:.8rem;font-size:.85em;
 vertical-align:middle;white-space:nowrap}
 .badge.passed{background:#1a7340;color:#fff}.badge.partial{background:#8a5a00;color:#fff}
@@ -309,7 +310,8 @@ def _scenarios(scenarios: list[dict[str, Any]]) -> str:
     return (
         '<section id="scenarios"><h2>Scenario runs</h2>'
         "<p>One row per simulated run. BL/s: body lengths per second.</p>"
-        f'<div class="wide"><table><tr>{head}</tr>{"".join(rows)}</table></div></section>'
+        f'<div class="wide"><table class="runs"><tr>{head}</tr>{"".join(rows)}</table></div>'
+        "</section>"
     )
 
 
