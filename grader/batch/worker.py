@@ -29,13 +29,17 @@ from typing import Any
 
 from grader.batch.discovery import Submission
 from grader.config import GradingConfig, load_config
+from grader.reports.html_report import write_html_report
 from grader.reports.model import GradeReport
 from grader.reports.outputs import write_outputs
+from grader.reports.redaction import redact_hidden
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import pin_to
 from grader.tasks.scoring import ENDING_CODES
 
 OUTCOME = "outcome.json"
+#: a student's whole report, for the staff, when a hidden scenario was graded
+STAFF_HTML = "staff-report.html"
 
 
 def grade_submission(sub: Submission, work: Path, scenarios: str | None,
@@ -57,7 +61,13 @@ def grade_submission(sub: Submission, work: Path, scenarios: str | None,
         report = grade_with_probe(controller, config, task_ids, limits)
         report.controller = sub.label
         out = work / "report"
-        write_outputs(report, json_path=out / "report.json", report_dir=out)
+        # report.html is what a student may be shown: a hidden scenario's scripts never in
+        # it; the staff keep everything (report.json, and staff-report.html beside it)
+        shown = redact_hidden(report, config.hidden_scenarios, config.tasks_fed_by_hidden())
+        write_outputs(report, json_path=out / "report.json")
+        write_outputs(shown, report_dir=out)
+        if shown is not report:
+            write_html_report(report, out / STAFF_HTML)
         outcome = {"ok": True, "report": report.to_dict()}
     except BaseException as exc:  # every failure of ours becomes a row
         outcome = {"ok": False,

@@ -40,7 +40,7 @@ COULD_NOT_GRADE = (
 
 #: the most plot bytes (PNG, before base64) one results.json carries; later plots are
 #: left out (the HTML report has them all)
-MAX_PLOT_BYTES = 1_500_000
+MAX_PLOT_BYTES = 1_000_000
 
 
 def gradescope_results(
