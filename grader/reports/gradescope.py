@@ -59,14 +59,15 @@ def gradescope_results(
     task's plots in its feedback.
     """
     tests: list[dict[str, Any]] = []
-    budget = [MAX_PLOT_BYTES if plots else 0]
+    budget = MAX_PLOT_BYTES if plots else 0
     for i, task in enumerate(report.tasks, 1):
+        images, budget = _plots(task, budget)
         test: dict[str, Any] = {
             "name": task.title or humanize(task.id),
             "number": str(i),
             "score": _points(task.score),
             "max_score": _points(task.max_score),
-            "output": task_markdown(task, images=_plots(task, budget)),
+            "output": task_markdown(task, images=images),
             "output_format": "md",
             "visibility": (task_visibility or {}).get(task.id, visibility),
             "extra_data": {
@@ -112,21 +113,21 @@ def gradescope_results(
 _STATUS = {"passed": "passed", "failed": "failed", "error": "failed"}
 
 
-def _plots(task: TaskResult, budget: list[int]) -> list[tuple[str, bytes]]:
-    """The task's plots as PNG, while the budget lasts; a plot that cannot be drawn is
-    left out (the HTML report says why)."""
+def _plots(task: TaskResult, budget: int) -> tuple[list[tuple[str, bytes]], int]:
+    """The task's plots as PNG while ``budget`` (bytes) lasts, and what is left of it; a
+    plot that cannot be drawn is left out (the HTML report says why)."""
     out = []
     for figure in task.figures:
-        if budget[0] <= 0:
+        if budget <= 0:
             break
         try:
             png = render_png(figure)
         except Exception:  # one bad plot must not cost the student the feedback
             continue
-        if len(png) <= budget[0]:
+        if len(png) <= budget:
             out.append((figure.title, png))
-        budget[0] -= len(png)
-    return out
+        budget -= len(png)
+    return out, budget
 
 
 def could_not_grade_results(

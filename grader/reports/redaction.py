@@ -17,7 +17,7 @@ whole feedback. Pure data in, pure data out: the writers render the result.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import replace
 
 from grader.reports.model import GradeReport
@@ -76,7 +76,7 @@ def redact_hidden(report: GradeReport, hidden_scenarios: Iterable[str],
     )
 
 
-def _diagnostic(d: Diagnostic, strict: bool, text) -> Diagnostic:  # type: ignore[no-untyped-def]
+def _diagnostic(d: Diagnostic, strict: bool, text: Callable[[str, bool], str]) -> Diagnostic:
     cause = d.cause
     if cause is not None:
         cause = Cause(kind=cause.kind, summary=text(cause.summary, strict),
