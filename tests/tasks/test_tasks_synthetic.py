@@ -102,6 +102,22 @@ def test_bang_bang_is_advisory(config):
     assert note and note[0].severity == "info"
 
 
+def test_the_walking_legs_are_plotted_against_the_handouts_trot(config):
+    """The reference lies on the right legs (a whole turn apart is the same position) and
+    apart from legs all in phase."""
+    import numpy as np
+
+    def leg_gap(student: Student) -> list[float]:
+        (fig,) = [f for f in grade(config, student, "walk_legs").figures
+                  if f.title == "Walk mode: leg targets"]
+        assert [[s.role for s in p] for p in fig.panels] == [["student", "reference"]] * 4
+        return [float(np.max(np.abs(p[0].y - p[1].y))) for p in fig.panels]
+
+    assert max(leg_gap(Student())) < 0.05
+    in_phase = leg_gap(Student(walk_legs=lambda j, p: p))
+    assert in_phase[0] < 0.05 and min(in_phase[1], in_phase[2]) > 3.0
+
+
 def test_figures_carry_commands_and_reference(config):
     r = grade(config, Student(), "swim_body_wave")
     fig = r.figures[0]
