@@ -147,9 +147,12 @@ def overlay_planes(rgb: np.ndarray, zbuf: np.ndarray, view: tuple[float, ...],
     h, w = zbuf.shape
     # PyBullet's matrices are column-major (OpenGL's)
     pv = np.asarray(proj, float).reshape(4, 4).T @ np.asarray(view, float).reshape(4, 4).T
-    inv = np.linalg.inv(pv)
-    x = ((np.arange(w) + 0.5) / w * 2.0 - 1.0)[None, :]
-    y = (1.0 - (np.arange(h) + 0.5) / h * 2.0)[:, None]
+    inv = np.linalg.inv(pv).astype(np.float32)
+    pv = pv.astype(np.float32)
+    # float32 is precision enough for a picture, at half the cost of float64
+    x = ((np.arange(w) + 0.5) / w * 2.0 - 1.0)[None, :].astype(np.float32)
+    y = (1.0 - (np.arange(h) + 0.5) / h * 2.0)[:, None].astype(np.float32)
+    zbuf = zbuf.astype(np.float32)
 
     def unproject(z: float | np.ndarray) -> list[np.ndarray]:
         p = [inv[r, 0] * x + inv[r, 1] * y + (inv[r, 2] * z + inv[r, 3]) for r in range(4)]
