@@ -95,6 +95,8 @@ def _shown(value: Any) -> str:
         return humanize(value)
     if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
         return "; ".join(format_value(v)[1:-1] for v in value[:MAX_ITEMS])
+    if isinstance(value, list) and value and all(isinstance(v, str) for v in value):
+        return ", ".join(humanize(v) for v in value[:MAX_ITEMS])
     return format_value(value)
 
 

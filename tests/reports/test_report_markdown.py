@@ -49,7 +49,8 @@ def test_feedback_has_no_raw_internals() -> None:
             measured={"switches": [{"to": "swim", "t_s": 1.92, "elevation_m": -0.0003}],
                       "component": "legs_parked_at_switch"},
             expected={"switches": [{"to": "swim", "t_s": 2.496, "elevation_m": -0.0157}],
-                      "tolerance_rows": 2})],
+                      "tolerance_rows": 2,
+                      "failed_prerequisites": ["swim_body_wave", "walk_legs"]})],
         metrics={"components": {"switch_elevation": {"earned": 0, "points": 0.7143,
                                                       "passed": False, "verdict": "failed"},
                                 "phase_handover": {"earned": 0.3, "points": 0.7143,
@@ -68,4 +69,5 @@ def test_feedback_has_no_raw_internals() -> None:
     assert "    - switches: measured to swim, t (s) 1.92, elevation (m) -0.0003, " \
            "expected to swim, t (s) 2.496, elevation (m) -0.0157" in text.replace("\\", "")
     assert "- switch elevation: 0 of 0.7143 points, failed" in text
+    assert "failed prerequisites: expected swim body wave, walk legs" in text
     assert "- phase handover: 0.3 of 0.7143 points, not judged — walk legs did not pass" in text
