@@ -2,15 +2,18 @@
 
 ``salamander/`` (the controller template and its README), ``wheels/`` (the grader, to
 ``pip install``), ``requirements.txt`` (the pinned dependencies), ``scenarios/`` (the
-public scenario set, the one inside the grader, with the course's ``assignment.yaml``
-when one is given: its points, tolerances and options, so that a student's ``check
---scenarios scenarios`` scores out of what the course grades) and a ``README.md`` for
-students. Never the reference solution, never a hidden scenario: the bundle takes an
-assignment file, never a scenario, and refuses files that look like the reference.
+public scenario set, the one inside the grader) and a ``README.md`` for students. Given
+the course's ``assignment.yaml`` (its points, tolerances and options), the bundle ships
+it in ``scenarios/`` and inside the wheel, as the assignment the installed grader grades
+with by default: a student's plain ``check`` scores out of what the course grades.
+Never the reference solution, never a hidden scenario: the bundle takes an assignment
+file, never a scenario, and refuses files that look like the reference.
 """
 
 from __future__ import annotations
 
+import base64
+import hashlib
 import os
 import shutil
 import tempfile
@@ -55,13 +58,13 @@ pip install wheels/salamander_grader-*.whl
 ## Check your controller
 
 ```sh
-salamander-grader check salamander/salamander.py --scenarios scenarios --report report
-salamander-grader check salamander/salamander.c --scenarios scenarios --report report  # C
-salamander-grader rubric --scenarios scenarios   # what is graded, for how many points
+salamander-grader check salamander/salamander.py --report report
+salamander-grader check salamander/salamander.c --report report   # or the C one
+salamander-grader rubric   # what is graded, for how many points
 ```
 
-`--scenarios scenarios` grades with the course's rubric, out of the points the course
-marks out of.
+The grader in `wheels/` grades with the course's rubric (`scenarios/assignment.yaml`),
+out of the points the course marks out of.
 
 It prints a score, a status and the first finding per task, and writes
 `report/report.html` (opens offline) with every finding and plots of your commands
@@ -92,6 +95,8 @@ def build_student_bundle(out: str | os.PathLike[str], *, wheel: Path | None = No
     with tempfile.TemporaryDirectory() as tmp:
         wheel = wheel or build_wheel(Path(tmp))
         _check_wheel(wheel)
+        if course is not None:  # the grader the students install grades by it by default
+            wheel = _with_file(wheel, WHEEL_ASSIGNMENT, course.encode(), Path(tmp) / "course")
         partial = target.with_name(f".{target.name}.partial")
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as zf:
             zf.writestr("README.md", STUDENT_README)
@@ -131,6 +136,32 @@ def _course_assignment(assignment: str | os.PathLike[str] | None) -> str | None:
             raise ConfigError(path, str(exc).replace(str(folder / ASSIGNMENT_FILE), "")
                               .replace(str(folder), "the public scenarios")) from None
     return path.read_text()
+
+
+#: where the grader's wheel carries the assignment it grades with by default
+WHEEL_ASSIGNMENT = "grader/data/scenarios/assignment.yaml"
+
+
+def _with_file(wheel: Path, member: str, data: bytes, folder: Path) -> Path:
+    """A copy of ``wheel`` in ``folder`` with ``member`` replaced by ``data``, and its
+    RECORD line (hash and size) to match, so that pip installs it as any other."""
+    folder.mkdir(parents=True, exist_ok=True)
+    out = folder / wheel.name
+    digest = base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
+    with zipfile.ZipFile(wheel) as src, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as dst:
+        names = src.namelist()
+        records = [n for n in names if n.endswith(".dist-info/RECORD")]
+        if member not in names or len(records) != 1:
+            raise DistributionError(f"the wheel {wheel.name} has no {member} to replace")
+        for info in src.infolist():
+            if info.filename not in (member, records[0]):
+                dst.writestr(info, src.read(info.filename))
+        dst.writestr(src.getinfo(member), data)
+        lines = [f"{member},sha256={digest},{len(data)}"
+                 if line.rsplit(",", 2)[0] == member else line
+                 for line in src.read(records[0]).decode().splitlines()]
+        dst.writestr(src.getinfo(records[0]), "\n".join(lines) + "\n")
+    return out
 
 
 def _check_wheel(wheel: Path) -> None:

@@ -3,6 +3,9 @@ reference solution nor a hidden scenario set."""
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
@@ -106,7 +109,7 @@ def test_the_bundle_carries_the_courses_rubric_so_check_scores_out_of_the_same(
         zf.extractall(tmp_path / "student")
         assert not any(b"HIDDEN-SET-7f3a" in zf.read(n) for n in zf.namelist()
                        if not n.endswith("assignment.yaml"))
-        assert "--scenarios scenarios" in zf.read("README.md").decode()
+        wheel = next(n for n in zf.namelist() if n.startswith("wheels/"))
     local = load_config(tmp_path / "student" / "scenarios").assignment
     course = load_config(hidden).assignment
     assert local.max_score() == course.max_score() == 110
@@ -119,6 +122,20 @@ def test_the_bundle_carries_the_courses_rubric_so_check_scores_out_of_the_same(
     # and the student's check grades out of the course's points
     report = grade(REFERENCE, tmp_path / "student" / "scenarios", ["swim_legs"], jobs=1)
     assert (report.score, report.max_score) == (15.0, 15.0)
+    # the grader they install grades by the course's rubric with no option at all
+    target = tmp_path / "installed"
+    done = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
+                           "--no-index", "--target", str(target),
+                           str(tmp_path / "student" / wheel)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    probe = subprocess.run(
+        [sys.executable, "-c", "import grader.config as c; a = c.load_config().assignment; "
+         "print(c.__file__, a.max_score(), a.tasks['walk_legs'].option('required_gaits'))"],
+        capture_output=True, text=True, cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(target)})
+    assert probe.returncode == 0, probe.stderr
+    where, total, gaits = probe.stdout.split(" ", 2)
+    assert where.startswith(str(target)) and float(total) == 110 and "trot" in gaits
 
 
 def test_a_rubric_that_cannot_grade_the_public_scenarios_is_refused(tmp_path, capsys,
