@@ -171,7 +171,7 @@ def _draw_timeseries(frame: _Frame, spec: Figure) -> None:
     fig, cols = frame.figure, frame.cols
     styler = _Styler()
     slots = _slot_labels(spec)
-    shared = all(label is not None for label in slots.values())
+    shared = _shared(slots)
     handles: dict[str, Line2D] = {}
     for i, (ax, panel) in enumerate(zip(frame.axes, spec.panels, strict=False)):
         own: dict[str, Line2D] = {}
@@ -251,10 +251,11 @@ def _slot_labels(spec: Figure) -> dict[Slot, str | None]:
 
 
 def _without_title(label: str, title: str) -> str | None:
-    """``label`` less its panel's ``title`` ("motor_1 (yours)" -> "yours"), or None when
-    the label does not hold the title (it is then its own, to keep whole)."""
+    """``label`` less its panel's ``title`` ("motor_1 (yours)" -> "yours"); the label
+    whole when it does not hold the title; None when what is left would not be whole
+    (its brackets unbalanced)."""
     if not title or title not in label:
-        return None
+        return label.strip()
     rest = label.replace(title, "", 1).strip(" -:,")
     if rest.startswith("(") and rest.endswith(")") and _balanced(rest[1:-1]):
         rest = rest[1:-1].strip()
@@ -270,12 +271,23 @@ def _balanced(text: str) -> bool:
     return depth == 0
 
 
+#: the most entries a legend above the panels holds: one row of the figure's width
+SHARED_LEGEND_MAX = 5
+
+
+def _shared(slots: dict[Slot, str | None]) -> bool:
+    """One legend above the panels: every slot has one label, and they fit one row.
+    Otherwise each panel's legend sits inside it."""
+    labels = set(slots.values())
+    return None not in labels and len(labels) <= SHARED_LEGEND_MAX
+
+
 def legend_labels(spec: Figure) -> list[list[str]]:
     """The legend entries of a time-series figure: one list for the whole figure when the
     panels share their labels (drawn above the panels), else one list per panel (drawn
     inside it), in drawing order."""
     slots = _slot_labels(spec)
-    shared = all(label is not None for label in slots.values())
+    shared = _shared(slots)
     per_panel = []
     for panel in spec.panels:
         ordered = sorted(_slots(panel), key=lambda item: item[1].role != "reference")

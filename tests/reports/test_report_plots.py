@@ -104,18 +104,50 @@ def test_per_panel_labels_share_one_style_and_one_legend_entry() -> None:
     assert [t.get_text() for t in legend.get_texts()] == ["reference", "yours"]
 
 
+def _inside(fig: MplFigure, legend) -> bool:
+    box, b = fig.bbox, legend.get_window_extent(fig.canvas.get_renderer())
+    return box.x0 <= b.x0 and b.x1 <= box.x1 and box.y0 <= b.y0 and b.y1 <= box.y1
+
+
 def test_different_signals_in_one_slot_keep_their_own_labels_inside_their_panel() -> None:
     fig = draw(eyes_figure())
-    assert not fig.legends  # no figure legend to overflow the figure
+    assert not fig.legends  # one slot, two signals: each panel says which is which
     panels = [ax for ax in fig.axes if ax.get_visible()]
-    labels = [[t.get_text() for t in ax.get_legend().get_texts()] for ax in panels]
-    assert {x for panel in labels for x in panel} == {"ds_left", "ds_right", "expected",
-                                                      "spine offset"}
-    renderer = fig.canvas.get_renderer()
-    box = fig.bbox
-    for ax in panels:  # each legend inside the figure, whole
-        b = ax.get_legend().get_window_extent(renderer)
-        assert box.x0 <= b.x0 and b.x1 <= box.x1 and box.y0 <= b.y0 and b.y1 <= box.y1
+    labels = {t.get_text() for ax in panels for t in ax.get_legend().get_texts()}
+    assert labels == {"ds_left", "ds_right", "expected", "spine offset"}
+    assert all(_inside(fig, ax.get_legend()) for ax in panels)
+
+
+def test_labels_each_in_a_slot_of_their_own_share_one_legend_above_the_panels() -> None:
+    """As the avoidance task's eye figure: whole labels, one legend, inside the figure."""
+    titles, labels = LABELS[0]
+    t = np.linspace(0, 1, 20)
+    spec = Figure("eyes", "timeseries", panel_titles=titles, panels=[
+        [Series(x, t, t, "reference" if "reference" in x else
+                "student" if "yours" in x else "other") for x in panel] for panel in labels])
+    fig = draw(spec)
+    (legend,) = fig.legends
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "eyeL_val", "eyeR_val", "eyeR_val - eyeL_val (reference offset)",
+        "mean body command (yours)"]
+    assert _inside(fig, legend)
+
+
+def test_a_figure_with_many_labels_puts_each_panels_legend_inside_it() -> None:
+    """The mode-switch figure's six labels would not fit above it: each panel keeps its
+    own legend, inside the figure."""
+    titles, labels = LABELS[1]
+    t = np.linspace(0, 1, 20)
+    spec = Figure("mode switch", "timeseries", panel_titles=titles, panels=[
+        [Series(x, t, t, "reference" if "switch" in x or "expected" in x else "student")
+         for x in panel] for panel in labels])
+    fig = draw(spec)
+    assert not fig.legends
+    panels = [ax for ax in fig.axes if ax.get_visible()]
+    texts = [[t.get_text() for t in ax.get_legend().get_texts()] for ax in panels]
+    assert sorted(x for panel in texts for x in panel) == sorted(
+        x for panel in labels for x in panel)
+    assert all(_inside(fig, ax.get_legend()) for ax in panels)
 
 
 LABELS = [
