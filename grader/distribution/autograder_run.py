@@ -67,7 +67,12 @@ def main(argv: list[str] | None = None) -> int:
             raise PermissionError(f"refusing to grade with {scenarios}: {exposed}")
         report = _grade(root / "submission", config, replace(GRADESCOPE_LIMITS,
                                                              run_as=run_as))
-        write_results(gradescope_results(report), results)
+        from grader.reports.redaction import redact_hidden
+
+        # students never see a hidden scenario's scripts, in any test's feedback
+        shown = redact_hidden(report, config.hidden_scenarios, config.tasks_fed_by_hidden())
+        write_results(gradescope_results(shown, task_visibility={
+            tid: task.visibility for tid, task in config.assignment.tasks.items()}), results)
         print(f"graded {report.controller}: {report.score:g}/{report.max_score:g} "
               f"(gradable: {report.gradable}) in {time.perf_counter() - started:.1f} s")
         if report.scenarios:  # (nothing ran for a submission without a controller)

@@ -19,7 +19,7 @@ import numpy as np
 from grader.analysis.legs import LegMotion, circular_distance, leg_motion, relative_phases
 from grader.tasks.context import LEGS, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
-from grader.tasks.figures import joints_figure, path_figure
+from grader.tasks.figures import joints_figure, leg_reference, path_figure
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import Scorecard
 from grader.tasks.spec import NUMBER, TaskOption, TaskSpec
@@ -77,6 +77,17 @@ WALK_LEGS_OPTIONS: dict[str, TaskOption] = {
         check=_known_gaits),
 }
 
+#: what each part checks, in the handout's terms (the rubric's words)
+PART_MEANINGS: dict[str, str] = {
+    "rotating": "all four legs turn continuously",
+    "direction": "the legs turn in the walking direction: their targets decrease like phase",
+    "frequency": "the legs turn FREQUENCY times a second (frequency_rel)",
+    "gait": "the legs are not all in phase, and use a required gait if required_gaits names any "
+        "(gait_phase_deg)",
+    "walks_forward": "on flat land, body held straight, the robot walks forward "
+        "(min_walk_speed_bl_s)",
+    "upright": "the robot stays upright while walking (min_up_z)",
+}
 SPEC = TaskSpec(
     id="walk_legs",
     title="Walking: legs",
@@ -98,6 +109,7 @@ SPEC = TaskSpec(
     },
     options=WALK_LEGS_OPTIONS,
     world_parts=("walks_forward", "upright"),
+    part_meanings=PART_MEANINGS,
 )
 
 
@@ -212,8 +224,10 @@ def grade(ctx: TaskContext) -> TaskResult:
     _direction(card, w, rotating)
     _frequency(card, w, rotating)
     _gait(ctx, card, legs, rotating)
-    card.figures.append(joints_figure("Walk mode: leg targets", t, cmd, None, [6, 7, 8, 9],
-                                      caption="Raw targets (rad); one turn is 2*pi."))
+    card.figures.append(joints_figure(
+        "Walk mode: leg targets", t, cmd, leg_reference(ctx.assignment.constants, t, cmd),
+        [6, 7, 8, 9], caption="Raw targets (rad); one turn is 2*pi. Dashed: the handout's "
+        "trot [phase, phase+pi, phase+pi, phase], started where your motor_leg_1 starts."))
 
     for world in ctx.world_runs():
         speed = world.summary.get("forward_speed_bl_s")

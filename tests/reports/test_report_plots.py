@@ -104,12 +104,82 @@ def test_per_panel_labels_share_one_style_and_one_legend_entry() -> None:
     assert [t.get_text() for t in legend.get_texts()] == ["reference", "yours"]
 
 
-def test_different_signals_in_one_slot_keep_their_own_labels() -> None:
+def _inside(fig: MplFigure, legend) -> bool:
+    box, b = fig.bbox, legend.get_window_extent(fig.canvas.get_renderer())
+    return box.x0 <= b.x0 and b.x1 <= box.x1 and box.y0 <= b.y0 and b.y1 <= box.y1
+
+
+def test_different_signals_in_one_slot_keep_their_own_labels_inside_their_panel() -> None:
     fig = draw(eyes_figure())
+    assert not fig.legends  # one slot, two signals: each panel says which is which
+    panels = [ax for ax in fig.axes if ax.get_visible()]
+    labels = {t.get_text() for ax in panels for t in ax.get_legend().get_texts()}
+    assert labels == {"ds_left", "ds_right", "expected", "spine offset"}
+    assert all(_inside(fig, ax.get_legend()) for ax in panels)
+
+
+def test_labels_each_in_a_slot_of_their_own_share_one_legend_above_the_panels() -> None:
+    """As the avoidance task's eye figure: whole labels, one legend, inside the figure."""
+    titles, labels = LABELS[0]
+    t = np.linspace(0, 1, 20)
+    spec = Figure("eyes", "timeseries", panel_titles=titles, panels=[
+        [Series(x, t, t, "reference" if "reference" in x else
+                "student" if "yours" in x else "other") for x in panel] for panel in labels])
+    fig = draw(spec)
     (legend,) = fig.legends
-    assert {"ds_left", "ds_right", "expected", "spine offset"} == {
-        t.get_text() for t in legend.get_texts()
-    }
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "eyeL_val", "eyeR_val", "eyeR_val - eyeL_val (reference offset)",
+        "mean body command (yours)"]
+    assert _inside(fig, legend)
+
+
+def test_a_figure_with_many_labels_puts_each_panels_legend_inside_it() -> None:
+    """The mode-switch figure's six labels would not fit above it: each panel keeps its
+    own legend, inside the figure."""
+    titles, labels = LABELS[1]
+    t = np.linspace(0, 1, 20)
+    spec = Figure("mode switch", "timeseries", panel_titles=titles, panels=[
+        [Series(x, t, t, "reference" if "switch" in x or "expected" in x else "student")
+         for x in panel] for panel in labels])
+    fig = draw(spec)
+    assert not fig.legends
+    panels = [ax for ax in fig.axes if ax.get_visible()]
+    texts = [[t.get_text() for t in ax.get_legend().get_texts()] for ax in panels]
+    assert sorted(x for panel in texts for x in panel) == sorted(
+        x for panel in labels for x in panel)
+    assert all(_inside(fig, ax.get_legend()) for ax in panels)
+
+
+LABELS = [
+    # (panel titles, labels per panel): the tasks' own shapes of figure
+    (["eye readings (m)", "spine offset (rad)"],
+     [["eyeL_val", "eyeR_val"],
+      ["mean body command (yours)", "eyeR_val - eyeL_val (reference offset)"]]),
+    (["elevation (m)", "mode", "motor_leg_1 target (rad)"],
+     [["GPS elevation (scripted)", "switch to SWIM below", "switch to WALK above"],
+      ["mode of your commands (1 = swim)", "expected mode"], ["target_angle[6] (yours)"]]),
+    (["motor_1", "motor_2"], [["motor_1 (yours)", "motor_1 (reference)"],
+                              ["motor_2 (yours)", "motor_2 (reference)"]]),
+    (["motor_leg_1"], [["motor_leg_1 (yours)"]]),
+]
+
+
+@pytest.mark.parametrize(("titles", "labels"), LABELS)
+def test_every_legend_label_is_whole(titles, labels) -> None:
+    """No label cut in the middle of its brackets ("mean body command (yours"), and a
+    label kept whole unless the panel's title is what was taken out of it."""
+    t = np.linspace(0, 1, 20)
+    roles = ("student", "reference", "other")
+    spec = Figure("f", "timeseries", panel_titles=titles, panels=[
+        [Series(label, t, t, "reference" if "reference" in label or "expected" in label
+                or "switch" in label else roles[0]) for label in panel] for panel in labels])
+    entries = [x for group in plots.legend_labels(spec) for x in group]
+    every = {x for panel in labels for x in panel}
+    for entry in entries:
+        assert plots._balanced(entry), entry
+        assert entry in every or any(entry in x for x in every), entry
+    if len(titles) == 2 and titles[0] == "motor_1":
+        assert entries == ["reference", "yours"]
 
 
 def test_the_path_is_framed_on_the_path_not_the_arena() -> None:
