@@ -11,8 +11,10 @@ stack into file and line, the undefined-behaviour sanitizer's report, ``main`` r
 
 from __future__ import annotations
 
+import os
 import re
 import shutil
+import stat
 import subprocess
 from pathlib import Path
 
@@ -36,6 +38,8 @@ _UBSAN = re.compile(r"^(?P<file>[^\s:]+):(?P<line>\d+):(?P<col>\d+): runtime err
                     re.MULTILINE)
 _UBSAN_FRAME = re.compile(r"^\s*#\d+ 0x[0-9a-f]+\s+\((?P<module>[^+)]+)\+(?P<off>0x[0-9a-f]+)\)",
                           re.MULTILINE)
+#: characters of a sanitizer's "runtime error" line kept (as for a Python exception's)
+RUNTIME_ERROR_CHARS = 300
 _ASSERT = re.compile(r"^.*Assertion `.*' failed\.$", re.MULTILINE)
 
 
@@ -45,23 +49,56 @@ def calls_robot_init(text: str) -> bool:
     return bool(_INIT_CALL.search(_COMMENT_OR_STRING.sub(" ", text)))
 
 
+#: the largest source file read (a controller is a few kB; the compiler reads no more)
+MAX_SOURCE_BYTES = 4 * 1024 * 1024
+
+
 def controller_sources(controller: Path) -> dict[str, bytes]:
     """The files compiled for ``controller``: it, its folder's helper ``.c`` files (those
     that do not call ``wb_robot_init``: another controller is not a helper), and the
-    folder's headers, by name relative to the folder."""
-    controller = controller.resolve()
+    folder's headers, by name relative to the folder.
+
+    Names are checked (:func:`c_build.check_name`), and a file is read only if it is the
+    folder's own: a regular file, or a symbolic link to one in the same folder. A link
+    that leads out of the folder (to the reference, a hidden scenario, /dev/stdin) is
+    refused with its name: the grader, not the confined compiler, reads these files.
+    """
+    controller = Path(os.path.abspath(controller))
     folder = controller.parent
-    sources = {controller.name: controller.read_bytes()}
+    sources = {controller.name: _read_own(controller, folder)}
     for path in sorted(folder.iterdir()):
-        if path == controller or not path.is_file() or path.name.startswith("."):
+        if path.name == controller.name or path.name.startswith(".") \
+                or path.suffix not in (".c", ".h"):
             continue
-        if path.suffix == ".h":
-            sources[path.name] = path.read_bytes()
-        elif path.suffix == ".c":
-            data = path.read_bytes()
-            if not calls_robot_init(data.decode("utf-8", "replace")):
-                sources[path.name] = data
+        if not (path.is_file() or path.is_symlink()):
+            continue
+        data = _read_own(path, folder)
+        if path.suffix == ".h" or not calls_robot_init(data.decode("utf-8", "replace")):
+            sources[path.name] = data
     return sources
+
+
+def _read_own(path: Path, folder: Path) -> bytes:
+    """The bytes of ``path``, a regular file of ``folder`` (PrepareError otherwise)."""
+    c_build.check_name(path.name)
+    if path.is_symlink():
+        target = Path(os.path.realpath(path))
+        if target.parent != Path(os.path.realpath(folder)):
+            raise PrepareError(f"{path.name} is a symbolic link to a file outside its folder; "
+                               f"submit the file itself")
+        path = target
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC)
+    except OSError as exc:
+        raise PrepareError(f"cannot read {path.name}: {exc.strerror}") from None
+    with os.fdopen(fd, "rb") as f:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise PrepareError(f"{path.name} is not a regular file; submit the file itself")
+        data = f.read(MAX_SOURCE_BYTES + 1)
+    if len(data) > MAX_SOURCE_BYTES:
+        raise PrepareError(f"{path.name} is larger than {MAX_SOURCE_BYTES >> 20} MB: not a "
+                           f"controller's source")
+    return data
 
 
 class CRuntime:
@@ -72,7 +109,7 @@ class CRuntime:
     suffixes = (".c",)
 
     def prepare(self, source: Path) -> Prepared:
-        source = Path(source).resolve()
+        source = Path(os.path.abspath(source))
         try:
             sources = controller_sources(source)
         except OSError as exc:
@@ -121,7 +158,7 @@ class CRuntime:
         extra = ""
         failed = _ASSERT.findall(facts.log)
         if sig == 6 and failed:
-            extra = f": {failed[-1].strip()}"
+            extra = f": {_clean(failed[-1].strip(), RUNTIME_ERROR_CHARS)}"
         trace = "\n".join(f'  File "{f}", line {line}, in {fn}' for f, line, fn in places)
         msg = f"the controller crashed with {name} ({why}){where}{extra} at {facts.at}"
         traceback = f"{name}{where}\n{trace}" if trace else ""
@@ -132,7 +169,8 @@ class CRuntime:
         from grader.sandbox.process import Ending
 
         assert isinstance(ending, Ending)
-        file, line, what = Path(found["file"]).name, found["line"], found["what"].strip()
+        file, line = Path(found["file"]).name[:100], found["line"][:12]
+        what = _clean(found["what"].strip(), RUNTIME_ERROR_CHARS)
         tail = facts.log[found.start():]
         offsets = [int(m["off"], 16) for m in _UBSAN_FRAME.finditer(tail)
                    if Path(m["module"]).name == c_build.PROGRAM_NAME]
@@ -141,6 +179,12 @@ class CRuntime:
         msg = f"runtime error: {what} ({file}, line {line}) at {facts.at}"
         return Ending("error", msg, traceback=f"{file}:{line}: runtime error: {what}\n{trace}",
                       sim_time_s=ending.sim_time_s)
+
+
+def _clean(text: str, limit: int) -> str:
+    """A line the program printed, made safe for a message: printable, at most ``limit``."""
+    cut = text[:limit] + ("..." if len(text) > limit else "")
+    return "".join(ch if ch.isprintable() else " " for ch in cut)
 
 
 def report_frames(value: object) -> list[int]:

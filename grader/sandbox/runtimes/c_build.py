@@ -24,7 +24,16 @@ The build, as a course that teaches this handout in C wants it:
   wb_gps_get_speed``) warn under ``-Wextra``, and that is not the student's doing.
 
 Compiler messages name the student's files as they are in the submission (sources are
-copied to a temporary folder and compiled by their relative names).
+copied to a private build folder and compiled as ``./NAME``, so that no name is read as an
+option).
+
+The compile itself is untrusted (:mod:`.c_compile`: confined, bounded, killed whole).
+On top of its confinement: every file it includes is listed (``-H``) and a build that
+includes anything but the student's own files, our headers and the C library's is
+refused without its output (this holds on a kernel without Landlock too); at most
+``MAX_ERRORS`` errors and ``OUTPUT_CHARS`` characters of messages are kept; a program
+larger than ``MAX_PROGRAM_BYTES`` is refused; a compile stopped by the clock is not
+cached, so that a busy machine's failure is not kept for good.
 """
 
 from __future__ import annotations
@@ -41,7 +50,10 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
+from grader.sandbox.controller_output import bounded
+from grader.sandbox.runtimes import c_compile
 from grader.sandbox.runtimes.base import PrepareError
+from grader.sandbox.scratch import make_scratch
 
 API_DIR = Path(__file__).resolve().parent / "c_api"
 INCLUDE_DIR = API_DIR / "include"
@@ -54,10 +66,17 @@ COMMON_FLAGS = ("-g", "-O0", "-fno-omit-frame-pointer", "-ffp-contract=off")
 STUDENT_FLAGS = ("-Wall", "-Wextra", "-fsanitize=undefined", "-fno-sanitize-recover=all")
 GCC_ONLY_FLAGS = ("-fsanitize=bounds-strict",)
 LINK_FLAGS = ("-no-pie", "-lm")
-#: gold links the sanitizer's runtime 3-4x faster than the default linker (most of a
-#: build's time); used when the system has it
-#: a compile taking longer than this is stopped (an include of /dev/zero, a huge file)
+#: a compile taking longer than this is stopped (an include of /dev/zero, a huge file);
+#: such a build is not cached (on a busy machine it may succeed the next time)
 COMPILE_TIMEOUT_S = 30.0
+#: what one compile of a student's files may use (time, memory, file size, output)
+BOUNDS = c_compile.Bounds(wall_s=COMPILE_TIMEOUT_S)
+#: errors the compiler reports before it stops (48 kB of stray '@' is 48 000 errors)
+MAX_ERRORS = 20
+#: characters of compiler output kept in the report and the cache (head and tail)
+OUTPUT_CHARS = 16_000
+#: the largest program cached and copied into every run
+MAX_PROGRAM_BYTES = 32 * 1024 * 1024
 PROGRAM_NAME = "controller"
 _RECORD = "build.json"
 
@@ -103,6 +122,8 @@ def _is_gcc(identity: str) -> bool:
     return "clang" not in identity.lower()
 
 
+#: gold links the sanitizer's runtime 3-4x faster than the default linker (most of a
+#: build's time); used when the system has it
 @cache
 def link_flags() -> tuple[str, ...]:
     return (*LINK_FLAGS, "-fuse-ld=gold") if shutil.which("ld.gold") else LINK_FLAGS
@@ -154,9 +175,16 @@ def _publish(staged: Path, final: Path) -> None:
     os.replace(staged, final)
 
 
-def build(sources: dict[str, bytes]) -> Build:
+def build(sources: dict[str, bytes], *, run_as: tuple[int, int] | None = None) -> Build:
     """Compile ``sources`` (relative name -> bytes: the ``.c`` files and the headers beside
-    them, the controller first) into a program."""
+    them, the controller first) into a program.
+
+    The compile is confined and bounded (:mod:`.c_compile`); ``run_as``: the user it runs
+    as, default "nobody" when the grader is root. Only the grader writes the cache, after
+    the compile, and only a build whose result does not depend on the machine's load.
+    """
+    for name in sources:
+        check_name(name)
     cc, identity = compiler()
     flags = student_flags(identity)
     library = _library(cc, identity)
@@ -167,36 +195,160 @@ def build(sources: dict[str, bytes]) -> Build:
     found = _load(entry)
     if found is not None:
         return found
-    with tempfile.TemporaryDirectory(prefix="salamander-cbuild-") as tmp:
-        work = Path(tmp) / "src"
-        for name, data in sources.items():
-            target = work / name
-            target.parent.mkdir(parents=True, exist_ok=True)
-            target.write_bytes(data)
-        out_dir = Path(tmp) / key
-        out_dir.mkdir()
-        program = out_dir / PROGRAM_NAME
-        compiled = [name for name in sources if name.endswith(".c")]
-        command = [cc, *flags, "-isystem", str(INCLUDE_DIR), *compiled, str(library),
-                   *link_flags(), "-o", str(program)]
-        try:
-            proc = subprocess.run(command, cwd=work, capture_output=True, text=True,
-                                  errors="replace", timeout=COMPILE_TIMEOUT_S,
-                                  env={**os.environ, "LC_ALL": "C", "LANG": "C"})
-            output, ok = _clean_paths(proc.stdout + proc.stderr, work, tmp), proc.returncode == 0
-        except subprocess.TimeoutExpired:
-            output, ok = f"the compiler did not finish within {COMPILE_TIMEOUT_S:g} s", False
-        warnings = tuple(line for line in output.splitlines() if ": warning: " in line)
-        error = "" if ok else first_error(output)
-        record = {"ok": ok, "output": output, "warnings": list(warnings), "error": error}
-        (out_dir / _RECORD).write_text(json.dumps(record))
-        if ok:
-            os.chmod(program, 0o755)
-        with contextlib.suppress(OSError):  # another process published the same key first
-            _publish(out_dir, entry)
-    loaded = _load(entry)
-    assert loaded is not None
-    return loaded
+    user = compile_user() if run_as is None else run_as
+    scratch = make_scratch("cbuild")
+    try:
+        built, cacheable, program = _compile(cc, flags, library, sources, scratch, user)
+        if cacheable:
+            out_dir = scratch / "record"
+            out_dir.mkdir()
+            record = {"ok": built.ok, "output": built.output, "warnings": list(built.warnings),
+                      "error": built.error}
+            if built.ok:
+                assert program is not None
+                shutil.copyfile(program, out_dir / PROGRAM_NAME)  # ours, not the user's
+                os.chmod(out_dir / PROGRAM_NAME, 0o755)
+            (out_dir / _RECORD).write_text(json.dumps(record))
+            with contextlib.suppress(OSError):  # another process published the same key
+                _publish(out_dir, entry)
+            loaded = _load(entry)
+            if loaded is not None:
+                return loaded
+        return built
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+
+def compile_user() -> tuple[int, int] | None:
+    """(uid, gid) of "nobody" when the grader is root (then a compile without Landlock
+    still reads only what every user may), else None: the grader's own user."""
+    if os.geteuid() != 0:
+        return None
+    import pwd
+
+    try:
+        entry = pwd.getpwnam("nobody")
+    except KeyError:
+        return 65534, 65534
+    return entry.pw_uid, entry.pw_gid
+
+
+def check_name(name: str) -> None:
+    """PrepareError unless ``name`` can be given to the compiler as nothing but a file.
+
+    Every file is passed as ``./NAME``, so no name is read as an option or a response
+    file; these names are refused anyway, with the reason, since a student who named a
+    file so meant something else, and another tool (make, a shell) would misread it.
+    """
+    base = name.rsplit("/", 1)[-1]
+    if base.startswith(("-", "@")):
+        what = "an option" if base[0] == "-" else "a file of options (a response file)"
+        raise PrepareError(f"{name!r}: a C file's name may not start with {base[0]!r} (the "
+                           f"compiler would read it as {what}); rename it")
+    if not name or any(not ch.isprintable() for ch in name) or ".." in name.split("/"):
+        raise PrepareError(f"{name!r}: a C file's name may not hold a control character "
+                           f"(a newline, a tab) or '..'; rename it")
+
+
+def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, bytes],
+             scratch: Path, user: tuple[int, int] | None) -> tuple[Build, bool, Path | None]:
+    """(the build, whether it may be cached, the program in ``scratch``) of ``sources``.
+
+    ``scratch`` gets a folder the compile may read and write: the student's files, copies
+    of our headers and library, the compiler's temporary files, the program.
+    """
+    root = scratch / "b"
+    work, include, tmp, out = root / "src", root / "include", root / "tmp", root / "out"
+    for folder in (work, include / "webots", tmp, out):
+        folder.mkdir(parents=True)
+    for name, data in sources.items():
+        target = work / name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(data)
+    for header in INCLUDE_DIR.glob("webots/*.h"):
+        shutil.copyfile(header, include / "webots" / header.name)
+    lib_copy = root / library.name
+    shutil.copyfile(library, lib_copy)
+    if user is not None:  # the compiler's user enters ``scratch`` and owns its folder
+        os.chmod(scratch, 0o711)
+        for path in (root, *root.rglob("*")):
+            os.chown(path, *user)
+    program = out / PROGRAM_NAME
+    compiled = [f"./{name}" for name in sources if name.endswith(".c")]
+    command = [cc, *flags, "-H", f"-fmax-errors={MAX_ERRORS}", "-isystem", str(include),
+               *compiled, str(lib_copy), *link_flags(), "-o", str(program)]
+    env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "LC_ALL": "C", "LANG": "C",
+           "TMPDIR": str(tmp), "HOME": str(tmp)}
+    bounds = BOUNDS
+    ran = c_compile.run_compiler(command, root, cwd=work,
+                                 read_paths=c_compile.toolchain_read_paths(cc), run_as=user,
+                                 bounds=bounds, env=env)
+    if ran.confinement_failed:  # ours, never the student's
+        raise RuntimeError(f"the grader could not confine the C compiler: "
+                           f"{ran.confinement_failed}")
+    output = _clean_paths(ran.output.replace(str(lib_copy), "(the grader's Webots library)"),
+                          root)
+    included, output = split_includes(output)
+    allowed = [str(root), *(p for p in c_compile.toolchain_read_paths(cc) if p != "/dev/null")]
+    foreign = [p for p in included if not _may_include(p, root, work, allowed)]
+    if foreign:
+        return Build(ok=False, program=None, output="", warnings=(),
+                     error=f"your files include {foreign[0]}, which is not part of your "
+                           f"submission: a controller may include its own files, the Webots "
+                           f"headers and the C library's headers only"), True, None
+    output = bounded(output, OUTPUT_CHARS)
+    if ran.dropped:
+        output += (f"\n[... {ran.dropped} more bytes of compiler output left out; the first "
+                   f"errors are the ones to fix ...]")
+    warnings = tuple(line for line in output.splitlines() if ": warning: " in line)[:50]
+    if ran.returncode is None:
+        return Build(ok=False, program=None, output=output, warnings=warnings,
+                     error=f"the compiler did not finish within {bounds.wall_s:g} s (a "
+                           f"huge file, a macro that expands without end, or a busy "
+                           f"machine: try again)"), False, None
+    if ran.returncode != 0:
+        killed = _KILLED.search(output)
+        cacheable = not (killed and killed["signal"] in ("Killed", "CPU time limit exceeded"))
+        return Build(ok=False, program=None, output=output, warnings=warnings,
+                     error=first_error(output, bounds)), cacheable, None
+    size = program.stat().st_size if program.is_file() else 0
+    if not 0 < size <= MAX_PROGRAM_BYTES:
+        return Build(ok=False, program=None, output=output, warnings=warnings,
+                     error=f"the compiled program is {size / 2**20:.0f} MB, more than the "
+                           f"{MAX_PROGRAM_BYTES / 2**20:.0f} MB a controller may be (a huge "
+                           f"array with an initial value, or .skip / .incbin in assembly?)"
+                     ), True, None
+    return Build(ok=True, program=program, output=output, warnings=warnings), True, program
+
+
+#: a line of ``-H``: one dot per level of inclusion, then the file's path
+_INCLUDE_LINE = re.compile(r"^\.+ (.+)$", re.MULTILINE)
+
+
+def split_includes(output: str) -> tuple[list[str], str]:
+    """(the files the compiler included, by ``-H``; the output without ``-H``'s lines)."""
+    included, rest = [], []
+    guards = False  # in -H's closing list of "Multiple include guards may be useful for:"
+    for line in output.splitlines():
+        found = _INCLUDE_LINE.match(line)
+        if found:
+            included.append(found[1])
+        elif line == "Multiple include guards may be useful for:":
+            guards = True
+        elif not (guards and ": " not in line):
+            guards = False
+            rest.append(line)
+    return included, "".join(f"{line}\n" for line in rest)
+
+
+def _may_include(path: str, root: Path, work: Path, allowed: list[str]) -> bool:
+    """Whether an included file is the student's, ours (a copy in ``root``) or the C
+    library's (beneath one of the ``allowed`` folders: the toolchain's)."""
+    if path.startswith("webots/"):  # our headers (the path was shortened for the student)
+        path = str(root / "include" / path)
+    real = os.path.realpath(os.path.join(work, path))
+    return any(real == folder or real.startswith(folder.rstrip("/") + "/")
+               for folder in allowed)
 
 
 def _load(entry: Path) -> Build | None:
@@ -212,23 +364,49 @@ def _load(entry: Path) -> Build | None:
                  error=record["error"])
 
 
-def _clean_paths(text: str, work: Path, tmp: str) -> str:
-    """The compiler's output with our temporary folders and headers' folder taken out."""
-    text = text.replace(f"{work}/", "").replace(str(work), ".")
-    text = text.replace(f"{INCLUDE_DIR}/", "")
-    text = re.sub(re.escape(tmp) + r"/[^\s:]*", "(build)", text)
-    text = re.sub(r"/tmp/cc\w+\.o", "(object)", text)
+def _clean_paths(text: str, root: Path) -> str:
+    """The compiler's output with the build folder taken out of its paths: the student's
+    files by their names, our headers as ``webots/robot.h``, objects as "(object)"."""
+    work = root / "src"
+    text = re.sub(re.escape(f"{work}/") + r"(?:\./)?", "", text).replace(str(work), ".")
+    text = re.sub(r"(?<![\w/])\./(?=[^\s/:]+\.[ch]\b)", "", text)  # ./salamander.c
+    text = text.replace(f"{root}/include/", "")
+    text = re.sub(re.escape(f"{root}/tmp/") + r"cc\w+\.o", "(object)", text)
+    text = re.sub(re.escape(f"{root}/tmp/") + r"cc\w+\.s", "(assembly)", text)
+    text = re.sub(re.escape(str(root)) + r"/[^\s:]*", "(build)", text)
     return text
 
 
 _UNDEFINED = re.compile(r"undefined reference to [`'‘]([A-Za-z_]\w*)['’]")
 _MISSING_HEADER = re.compile(r"^(\S+?:\d+:\d+): fatal error: ([^:]+): No such file or directory",
                              re.MULTILINE)
+_MULTIPLE = re.compile(r"multiple definition of [`'‘]([A-Za-z_]\w*)['’]")
+_OUT_OF_MEMORY = re.compile(r"^(?:(?P<program>[\w.+-]+): out of memory allocating|virtual "
+                            r"memory exhausted)", re.MULTILINE)
+_KILLED = re.compile(r"fatal error: (?P<signal>[\w ]+?) signal terminated program "
+                     r"(?P<program>[\w.+-]+)")
+_LINKER = re.compile(r"^\S*\bld(?:\.gold|\.bfd|\.lld)?: (?:error: )?")
 _ERROR = re.compile(r"^(\S+?:\d+:\d+): (?:fatal )?error: (.*)$", re.MULTILINE)
 
 
-def first_error(output: str) -> str:
-    """The first error, in the student's terms."""
+def first_error(output: str, bounds: c_compile.Bounds | None = None) -> str:
+    """The first error, in the student's terms (the compiler's words where it has them)."""
+    bounds = bounds or c_compile.Bounds()
+    memory = _OUT_OF_MEMORY.search(output)
+    killed = _KILLED.search(output)
+    why = "a macro that expands without end, a huge file, or an #include of a device?"
+    if memory:
+        return (f"the compiler ({memory['program'] or 'cc1'}) ran out of memory (its limit is "
+                f"{bounds.memory_bytes >> 20} MB): {why}")
+    if killed and killed["signal"] in ("Killed", "CPU time limit exceeded"):
+        return (f"the compiler ({killed['program']}) was stopped after {bounds.cpu_s} s of "
+                f"CPU: {why}")
+    if (killed and killed["signal"] == "File size limit exceeded") \
+            or "'File too large'" in output:
+        program = killed["program"] if killed else "as"
+        return (f"the compiler ({program}) was stopped: it would write a file "
+                f"larger than {bounds.file_size_bytes >> 20} MB (a huge array with an initial "
+                f"value, or .skip / .incbin in assembly?)")
     missing = _MISSING_HEADER.search(output)
     if missing:
         where, header = missing.groups()
@@ -240,6 +418,21 @@ def first_error(output: str) -> str:
     error = _ERROR.search(output)
     if error:
         return f"{error.group(1)}: error: {error.group(2)}"
+    twice = list(dict.fromkeys(_MULTIPLE.findall(output)))
+    if twice:
+        webots = [n for n in twice if n.startswith("wb_")]
+        own = [n for n in twice if not n.startswith("wb_")]
+        parts = [f"multiple definition of `{n}`" for n in twice]
+        if webots:
+            parts.append(f"{', '.join(webots)} {'is' if len(webots) == 1 else 'are'} Webots' "
+                         f"own (the grader's library defines {'it' if len(webots) == 1 else 'them'}"
+                         f"): call {'it' if len(webots) == 1 else 'them'}, do not define "
+                         f"{'it' if len(webots) == 1 else 'them'} in your files")
+        if own:
+            parts.append(f"{', '.join(own)} {'is' if len(own) == 1 else 'are'} defined in "
+                         f"two of your files (or twice): define each function once; in a "
+                         f"header, declare it or make it static inline")
+        return "; ".join(parts)
     names = list(dict.fromkeys(_UNDEFINED.findall(output)))
     if names:
         webots = [n for n in names if n.startswith("wb_")]
@@ -256,4 +449,7 @@ def first_error(output: str) -> str:
                          + " used but not defined in your files")
         return "; ".join(parts)
     lines = [line for line in output.splitlines() if line.strip()]
+    linker = [line for line in lines if _LINKER.match(line) and "returned 1" not in line]
+    if linker:
+        return _LINKER.sub("the linker: ", linker[0], count=1)
     return lines[-1] if lines else "the compiler failed without a message"
