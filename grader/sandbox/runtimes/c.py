@@ -70,7 +70,7 @@ def controller_sources(controller: Path) -> dict[str, bytes]:
         if path.name == controller.name or path.name.startswith(".") \
                 or path.suffix not in (".c", ".h"):
             continue
-        if not (path.is_file() or path.is_symlink()):
+        if path.is_dir() and not path.is_symlink():
             continue
         data = _read_own(path, folder)
         if path.suffix == ".h" or not calls_robot_init(data.decode("utf-8", "replace")):

@@ -149,7 +149,8 @@ def _library(cc: str, identity: str) -> Path:
     archive = cache_root() / "lib" / f"libwebots-grader-{key}.a"
     if archive.is_file():
         return archive
-    with tempfile.TemporaryDirectory(prefix="salamander-clib-") as tmp:
+    tmp = make_scratch("clib")
+    try:
         objects = []
         for src in LIBRARY_SOURCES:
             obj = Path(tmp) / f"{src.stem}.o"
@@ -164,6 +165,8 @@ def _library(cc: str, identity: str) -> Path:
         staged = Path(tmp) / archive.name
         subprocess.run([ar, "rcs", str(staged), *objects], check=True, capture_output=True)
         _publish(staged, archive)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     return archive
 
 
@@ -196,7 +199,7 @@ def build(sources: dict[str, bytes], *, run_as: tuple[int, int] | None = None) -
     if found is not None:
         return found
     user = compile_user() if run_as is None else run_as
-    scratch = make_scratch("cbuild")
+    scratch = make_scratch("cbuild", _build_parent(user))
     try:
         built, cacheable, program = _compile(cc, flags, library, sources, scratch, user)
         if cacheable:
@@ -231,6 +234,18 @@ def compile_user() -> tuple[int, int] | None:
     except KeyError:
         return 65534, 65534
     return entry.pw_uid, entry.pw_gid
+
+
+def _build_parent(user: tuple[int, int] | None) -> str | None:
+    """Where the build folder goes: the temporary directory, unless the compiler's user
+    could not reach it (a root grader's private TMPDIR): then /tmp."""
+    parent = tempfile.gettempdir()
+    if user is None:
+        return None
+    folders = [Path(parent).resolve(), *Path(parent).resolve().parents]
+    if all(folder.stat().st_mode & 0o001 for folder in folders):
+        return None
+    return "/tmp"
 
 
 def check_name(name: str) -> None:
@@ -383,7 +398,8 @@ _MISSING_HEADER = re.compile(r"^(\S+?:\d+:\d+): fatal error: ([^:]+): No such fi
 _MULTIPLE = re.compile(r"multiple definition of [`'‘]([A-Za-z_]\w*)['’]")
 _OUT_OF_MEMORY = re.compile(r"^(?:(?P<program>[\w.+-]+): out of memory allocating|virtual "
                             r"memory exhausted)", re.MULTILINE)
-_KILLED = re.compile(r"fatal error: (?P<signal>[\w ]+?) signal terminated program "
+_KILLED = re.compile(r"(?:fatal|internal compiler) error: (?P<signal>[\w ]+?) signal "
+                     r"terminated program "
                      r"(?P<program>[\w.+-]+)")
 _LINKER = re.compile(r"^\S*\bld(?:\.gold|\.bfd|\.lld)?: (?:error: )?")
 _ERROR = re.compile(r"^(\S+?:\d+:\d+): (?:fatal )?error: (.*)$", re.MULTILINE)

@@ -112,7 +112,8 @@ def run_compiler(argv: list[str], build_dir: Path, *, cwd: Path, read_paths: lis
         "seccomp": True,
     }
     if LANDLOCK:
-        limits["confine"] = {"read": [*read_paths, str(build_dir)], "write": [str(build_dir)]}
+        limits["confine"] = {"read": [*read_paths, str(build_dir)],
+                             "write": [str(build_dir), "/dev/null"]}
     if run_as:
         limits["run_as"] = list(run_as)
     command = [sys.executable, "-I", "-S", "-B", str(BOOTSTRAP), str(CONFINE_DIR),

@@ -1,0 +1,1 @@
+echo ESCAPED > /tmp/salamander-escaped
