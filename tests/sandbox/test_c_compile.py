@@ -210,17 +210,23 @@ def test_an_include_of_the_graders_files_is_refused_and_quotes_nothing(
 
 
 @pytest.mark.parametrize("landlock", [True, False], ids=["landlock", "no-landlock"])
-def test_an_incbin_of_a_hidden_file_does_not_assemble(tmp_path, request, landlock):
+@pytest.mark.parametrize("name", ["incbin_secret.c", "include_asm_secret.c"])
+@pytest.mark.parametrize("readable", [True, False], ids=["world-readable", "private"])
+def test_an_assembly_of_a_hidden_file_is_refused(tmp_path, open_tmp, request, landlock, name,
+                                                  readable):
     if landlock and not CONFINED:
         pytest.skip("needs Landlock")
     if not landlock:
-        if os.geteuid() != 0:  # the TA's own user compiles: it may read the TA's files
-            pytest.skip("without Landlock only the switch to nobody (a root grader) holds")
         request.getfixturevalue("no_landlock")
-    secret = hidden_file(tmp_path)
-    error = refused(staged(tmp_path, "incbin_secret.c", secret))
+    secret = hidden_file(open_tmp if readable else tmp_path)
+    if readable:  # as a Gradescope zip's source/scenarios is: nobody may read it
+        os.chmod(secret, 0o644)
+        os.chmod(secret.parent, 0o755)
+    error = refused(staged(tmp_path, name, secret))
+    said = error.message + error.details
     assert error.message.startswith("salamander.c does not compile: ")
-    assert "hidden_scenario_token" not in error.message + error.details
+    assert "hidden_scenario_token" not in said and "4242" not in said
+    assert str(secret) in error.message  # the student is told which file
 
 
 def test_a_runtime_error_line_is_cut_to_300_characters():

@@ -43,6 +43,7 @@ import hashlib
 import json
 import os
 import re
+import shlex
 import shutil
 import subprocess
 import tempfile
@@ -284,14 +285,16 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
         shutil.copyfile(header, include / "webots" / header.name)
     lib_copy = root / library.name
     shutil.copyfile(library, lib_copy)
+    program = out / PROGRAM_NAME
+    compiled = [f"./{name}" for name in sources if name.endswith(".c")]
+    wrapper = _assembler_wrapper(root / "bin")
+    command = [cc, *flags, "-H", f"-fmax-errors={MAX_ERRORS}", "-isystem", str(include),
+               *([f"-B{wrapper.parent}/"] if wrapper else []),
+               *compiled, str(lib_copy), *link_flags(), "-o", str(program)]
     if user is not None:  # the compiler's user enters ``scratch`` and owns its folder
         os.chmod(scratch, 0o711)
         for path in (root, *root.rglob("*")):
             os.chown(path, *user)
-    program = out / PROGRAM_NAME
-    compiled = [f"./{name}" for name in sources if name.endswith(".c")]
-    command = [cc, *flags, "-H", f"-fmax-errors={MAX_ERRORS}", "-isystem", str(include),
-               *compiled, str(lib_copy), *link_flags(), "-o", str(program)]
     env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "LC_ALL": "C", "LANG": "C",
            "TMPDIR": str(tmp), "HOME": str(tmp)}
     bounds = BOUNDS
@@ -305,7 +308,13 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
                           root)
     included, output = split_includes(output)
     allowed = [str(root), *(p for p in c_compile.toolchain_read_paths(cc) if p != "/dev/null")]
-    foreign = [p for p in included if not _may_include(p, root, work, allowed)]
+    named = [*included, *_assembled(tmp), *_DIAGNOSTIC_FILE.findall(output)]
+    foreign = [p for p in named if not _may_include(p, root, work, allowed)]
+    if ran.dropped and not (c_compile.LANDLOCK and _landlock()):  # unlisted: refused
+        return Build(ok=False, program=None, output="", warnings=(),
+                     error=f"the compiler printed more than {bounds.output_bytes >> 10} kB "
+                           f"of messages, too many for the grader to check which files it "
+                           f"read; fix the first warnings and errors"), True, None
     if foreign:
         return Build(ok=False, program=None, output="", warnings=(),
                      error=f"your files include {foreign[0]}, which is not part of your "
@@ -336,6 +345,42 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
     return Build(ok=True, program=program, output=output, warnings=warnings), True, program
 
 
+def _assembler_wrapper(folder: Path) -> Path | None:
+    """An ``as`` that runs the system's with ``--MD``: every file an assembly reads
+    (``.include``, ``.incbin``) is then listed, as ``-H`` lists the C includes. None if
+    there is no ``as`` on the PATH (the compiler's own is used, unlisted)."""
+    real = shutil.which("as")
+    if real is None:
+        return None
+    folder.mkdir()
+    wrapper = folder / "as"
+    wrapper.write_text(f'#!/bin/sh\nexec {shlex.quote(real)} --MD "$TMPDIR/as-$$.d" "$@"\n')
+    os.chmod(wrapper, 0o755)
+    return wrapper
+
+
+def _assembled(tmp: Path) -> list[str]:
+    """The files the assembler read, from the wrapper's ``--MD`` lists."""
+    files: list[str] = []
+    for listing in tmp.glob("as-*.d"):
+        text = listing.read_text(errors="replace").replace("\\\n", " ")
+        for line in text.splitlines():
+            _, _, deps = line.partition(": ")
+            files.extend(deps.split())
+    return files
+
+
+@cache
+def _landlock() -> bool:
+    from grader.sandbox.webots import _grader_confine
+
+    return _grader_confine.abi_version() > 0
+
+
+#: the file a diagnostic is about ("x.c:3:1: error", "x.s: Assembler messages:",
+#: "In file included from x.h:2"), as the compiler named it
+_DIAGNOSTIC_FILE = re.compile(r"^(?:In file included from |\s+from )?([^\s:(<][^:\n]*?)"
+                              r"(?::\d+(?::\d+)?[:,]| Assembler messages:)", re.MULTILINE)
 #: a line of ``-H``: one dot per level of inclusion, then the file's path
 _INCLUDE_LINE = re.compile(r"^\.+ (.+)$", re.MULTILINE)
 
