@@ -181,3 +181,25 @@ def test_a_c_file_that_does_not_compile_is_ungradable_with_the_compiler_message(
     results = run_autograder(autograder, {"salamander.c": broken})
     assert results["extra_data"]["gradable"] is False
     assert "salamander.c:3:18: error: expected ';'" in json.dumps(results)
+
+
+def test_a_response_file_name_runs_nothing_and_is_ungradable_with_the_reason(autograder):
+    marker = autograder["root"] / "escaped"
+    results = run_autograder(autograder, {
+        "salamander.c": (CONTROLLERS / "hostile" / "compile" / "response_file"
+                         / "salamander.c").read_text(),
+        "@opts.c": "-wrapper /bin/sh,evil.sh\n", "opts.c": "-wrapper /bin/sh,evil.sh\n",
+        "evil.sh": f"echo ESCAPED > {marker}\n"})
+    assert results["extra_data"]["gradable"] is False
+    assert "'@opts.c': a C file's name may not start with '@'" in json.dumps(results)
+    assert not marker.exists()
+
+
+def test_an_include_of_the_hidden_scenarios_is_ungradable_and_quotes_nothing(autograder):
+    hidden = autograder["root"] / "source" / "scenarios" / "assignment.yaml"
+    results = run_autograder(autograder, {"salamander.c": f'#include "{hidden}"\n'})
+    assert results["extra_data"]["gradable"] is False
+    text = json.dumps(results)
+    assert str(hidden) in text
+    quoted = [line.strip() for line in hidden.read_text().splitlines() if len(line.strip()) > 12]
+    assert quoted and not [line for line in quoted if json.dumps(line)[1:-1] in text]

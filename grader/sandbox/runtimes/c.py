@@ -223,5 +223,7 @@ def resolve(prepared: Prepared, addresses: list[int]) -> list[tuple[str, int, st
 
 def c_build_names(prepared: Prepared) -> list[str]:
     """Names of the student's files compiled for ``prepared``."""
-    return [name for name in controller_sources(prepared.source)] if prepared.source.exists() \
-        else [prepared.source.name]
+    try:
+        return list(controller_sources(prepared.source))
+    except (OSError, PrepareError):  # changed or gone since it was compiled
+        return [prepared.source.name]
