@@ -1,17 +1,18 @@
-"""Bootstrap of a compile: confine this process, then run the compiler below it.
+"""The process a compile runs in: confined, then the compiler's supervisor.
 
-Run by the grader (:mod:`grader.sandbox.runtimes.c_compile`) as
-``python -I -S -B _compile_child.py CONFINE_DIR LIMITS CC ARG...`` (LIMITS: a dict in
-``marshal`` format, as hex), in its own session, stdin on ``/dev/null``, with a clean
-environment and its working folder the private build folder. Standard library only.
+:func:`supervise` runs in a child forked by the grader (:mod:`.c_compile`), in its own
+session, stdin on ``/dev/null``, stdout and stderr on the grader's pipe, no other file
+descriptor, its working folder the private build folder. (A fork, not a new
+interpreter: the grader has every module it needs loaded already, and a Python start-up
+cost a third of a compile.) It never returns:
 
-1. confine this process with the run-time sandbox's own code
-   (``_grader_confine``, imported from CONFINE_DIR), in its order: Landlock (read the
-   build folder, the toolchain; write the build folder only), the user switch when the
-   grader is root, the resource limits (CPU, address space, file size, processes), the
-   seccomp filter; every step is inherited by the compiler and what it starts (``cc1``,
-   ``as``, ``collect2``, ``ld``);
-2. start the compiler as a child and stay as its supervisor: when the grader dies
+1. confine this process with the run-time sandbox's own code (``webots/_grader_confine``),
+   in its order: Landlock (read the build folder and the toolchain, write the build folder
+   only), the user switch when the grader is root (no capability kept: every file the
+   compile needs is readable by that user), the seccomp filter. Every step is inherited
+   by the compiler and what it starts (``cc1``, ``as``, ``collect2``, ``ld``);
+2. start the compiler as a child, with the resource limits (CPU, address space, file
+   size, processes) set in that child, and stay as its supervisor: when the grader dies
    (the parent-death signal) or asks (SIGTERM), kill this whole process group, so that
    no compiler process outlives the grader;
 3. exit with the compiler's status (a signal as 128 + its number).
@@ -22,10 +23,13 @@ running the compiler.
 
 from __future__ import annotations
 
-import marshal
+import ctypes
 import os
+import resource  # noqa: F401  (loaded before Landlock: set_limits imports it)
 import signal
-import sys
+from typing import NoReturn
+
+from grader.sandbox.webots import _grader_confine, _grader_seccomp
 
 MARK = "salamander-grader compile confinement failed: "
 _PR_SET_PDEATHSIG = 1
@@ -35,32 +39,27 @@ def _kill_group(*_: object) -> None:
     os.killpg(0, signal.SIGKILL)
 
 
-def main() -> None:
-    confine_dir, limits_hex, *argv = sys.argv[1:]
-    parent = os.getppid()
-    sys.path.insert(0, confine_dir)
+def _confine(limits: dict) -> None:
+    if limits.get("confine"):
+        _grader_confine.confine(limits["confine"]["read"], limits["confine"]["write"])
+    if limits.get("run_as"):
+        uid, gid = limits["run_as"]
+        _grader_confine.become_user(int(uid), int(gid), keep_read_search=False)
+    elif os.geteuid() != 0:
+        _grader_confine.drop_capabilities()
+    if limits.get("seccomp"):
+        _grader_seccomp.install()
+
+
+def supervise(limits: dict, argv: list[str], env: dict[str, str], parent: int) -> NoReturn:
+    """Confine this (forked) process, run ``argv`` below it, exit with its status."""
     try:
-        import ctypes
-        import resource  # noqa: F401  (the same: set_limits imports it)
-
-        import _grader_confine
-        import _grader_seccomp  # (imported before Landlock closes its folder)
-
-        limits = marshal.loads(bytes.fromhex(limits_hex))
-        if limits.get("confine"):
-            limits["landlock"] = _grader_confine.confine(limits["confine"]["read"],
-                                                         limits["confine"]["write"])
-        if limits.get("run_as"):  # every file it needs is readable by that user: no
-            uid, gid = limits["run_as"]  # capability is kept
-            _grader_confine.become_user(int(uid), int(gid), keep_read_search=False)
-        elif os.geteuid() != 0:
-            _grader_confine.drop_capabilities()
-        _grader_confine.set_limits(limits)
-        if limits.get("seccomp"):
-            _grader_seccomp.install()
-    except Exception as exc:
-        print(f"{MARK}{exc}", flush=True)
+        _confine(limits)
+    except Exception as exc:  # any failure: run nothing
+        os.write(1, f"{MARK}{exc}\n".encode())
         os._exit(70)
+    for number in (signal.SIGINT, signal.SIGQUIT, signal.SIGCHLD, signal.SIGHUP):
+        signal.signal(number, signal.SIG_DFL)  # the grader's handlers are not ours
     signal.signal(signal.SIGTERM, _kill_group)
     ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
     if os.getppid() != parent:  # the grader died before the signal was asked for
@@ -71,15 +70,17 @@ def main() -> None:
         # it, and so does a write to a grader that is gone
         for number in (signal.SIGTERM, signal.SIGPIPE, signal.SIGXFSZ):
             signal.signal(number, signal.SIG_DFL)
-        try:
-            os.execv(argv[0], argv)
+        try:  # the limits here, not in the supervisor: it is a copy of the grader, whose
+            _grader_confine.set_limits(limits)  # address space may exceed the compiler's
+            os.execve(argv[0], argv, env)
         except OSError as exc:
-            print(f"{MARK}cannot run {argv[0]}: {exc.strerror}", flush=True)
+            os.write(1, f"{MARK}cannot run {argv[0]}: {exc.strerror}\n".encode())
         os._exit(70)
-    _, status = os.waitpid(pid, 0)
+    while True:
+        try:
+            _, status = os.waitpid(pid, 0)
+            break
+        except InterruptedError:
+            continue
     code = os.waitstatus_to_exitcode(status)
     os._exit(code if code >= 0 else 128 - code)
-
-
-if __name__ == "__main__":
-    main()

@@ -287,10 +287,13 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
     shutil.copyfile(library, lib_copy)
     program = out / PROGRAM_NAME
     compiled = [f"./{name}" for name in sources if name.endswith(".c")]
-    wrapper = _assembler_wrapper(root / "bin")
+    if len(compiled) == 1:  # one assembly: its list, one file
+        listing = [f"-Wa,--MD,{tmp}/as-0.d"]
+    else:  # one list per assembly, by an ``as`` of ours on the compiler's search path
+        wrapper = _assembler_wrapper(root / "bin")
+        listing = [f"-B{wrapper.parent}/"] if wrapper else []
     command = [cc, *flags, "-H", f"-fmax-errors={MAX_ERRORS}", "-isystem", str(include),
-               *([f"-B{wrapper.parent}/"] if wrapper else []),
-               *compiled, str(lib_copy), *link_flags(), "-o", str(program)]
+               *listing, *compiled, str(lib_copy), *link_flags(), "-o", str(program)]
     if user is not None:  # the compiler's user enters ``scratch`` and owns its folder
         os.chmod(scratch, 0o711)
         for path in (root, *root.rglob("*")):
@@ -346,9 +349,10 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
 
 
 def _assembler_wrapper(folder: Path) -> Path | None:
-    """An ``as`` that runs the system's with ``--MD``: every file an assembly reads
-    (``.include``, ``.incbin``) is then listed, as ``-H`` lists the C includes. None if
-    there is no ``as`` on the PATH (the compiler's own is used, unlisted)."""
+    """An ``as`` that runs the system's with ``--MD`` to a file of its own: every file an
+    assembly reads (``.include``, ``.incbin``) is then listed, as ``-H`` lists the C
+    includes (``-Wa,--MD,FILE`` would make every assembly of a build write one file).
+    None if there is no ``as`` on the PATH (the compiler's own is used, unlisted)."""
     real = shutil.which("as")
     if real is None:
         return None

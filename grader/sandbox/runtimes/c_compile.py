@@ -1,9 +1,9 @@
 """Running the C compiler on a student's files: confined, bounded, and never outliving us.
 
 A compile reads untrusted files, so it is treated like a run (see the threat model in
-docs/teaching-assistants.md). :func:`run_compiler` starts the compiler through the
-bootstrap ``_compile_child.py``, which applies the run-time sandbox's own confinement
-(``webots/_grader_confine.py``) before the compiler starts:
+docs/teaching-assistants.md). :func:`run_compiler` forks a child that applies the
+run-time sandbox's own confinement (``webots/_grader_confine.py``, see
+``_compile_child.py``) and then starts the compiler below it:
 
 * its own session and process group, stdin on ``/dev/null``, no controlling terminal
   (``#include "/dev/stdin"`` or ``"/dev/tty"`` reads nothing from a TA's terminal);
@@ -21,20 +21,14 @@ bootstrap ``_compile_child.py``, which applies the run-time sandbox's own confin
 from __future__ import annotations
 
 import contextlib
-import marshal
 import os
 import select
 import signal
-import subprocess
-import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from grader.sandbox.runtimes import _compile_child
-
-BOOTSTRAP = Path(_compile_child.__file__).resolve()
-CONFINE_DIR = Path(__file__).resolve().parents[1] / "webots"
 
 #: what every compile may read besides its build folder: the toolchain and the C
 #: library's files (world-readable system folders; never /tmp, /home, /root, /opt,
@@ -116,38 +110,49 @@ def run_compiler(argv: list[str], build_dir: Path, *, cwd: Path, read_paths: lis
                              "write": [str(build_dir), "/dev/null"]}
     if run_as:
         limits["run_as"] = list(run_as)
-    command = [sys.executable, "-I", "-S", "-B", str(BOOTSTRAP), str(CONFINE_DIR),
-               marshal.dumps(limits).hex(), *argv]
-    proc = subprocess.Popen(command, cwd=cwd, env=env, stdin=subprocess.DEVNULL,
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            close_fds=True, start_new_session=True)
-    assert proc.stdout is not None
+    read_end, write_end = os.pipe()
+    null = os.open(os.devnull, os.O_RDONLY)
+    parent = os.getpid()
+    pid = os.fork()
+    if pid == 0:  # the child: never returns to the grader's code
+        try:
+            os.setsid()
+            os.dup2(null, 0)
+            os.dup2(write_end, 1)
+            os.dup2(write_end, 2)
+            os.closerange(3, 1 << 20)
+            os.chdir(cwd)
+            _compile_child.supervise(limits, argv, env, parent)
+        finally:
+            os._exit(70)
+    os.close(write_end)
+    os.close(null)
     kept = bytearray()
     dropped = 0
     deadline = time.monotonic() + bounds.wall_s
     timed_out = False
-    fd = proc.stdout.fileno()
     try:
         while True:
             left = deadline - time.monotonic()
             if left <= 0:
                 timed_out = True
                 break
-            ready, _, _ = select.select([fd], [], [], left)
+            ready, _, _ = select.select([read_end], [], [], left)
             if not ready:
                 continue
-            chunk = os.read(fd, 65536)
+            chunk = os.read(read_end, 65536)
             if not chunk:  # every writer is gone: the compile is over
                 break
-            room = bounds.output_bytes - len(kept)
-            kept += chunk[:max(room, 0)]
-            dropped += max(len(chunk) - max(room, 0), 0)
+            room = max(bounds.output_bytes - len(kept), 0)
+            kept += chunk[:room]
+            dropped += max(len(chunk) - room, 0)
     finally:
         # the whole group: cc1, as, collect2, ld, and anything they left behind
         with contextlib.suppress(ProcessLookupError, PermissionError):
-            os.killpg(proc.pid, signal.SIGKILL)
-        proc.stdout.close()
-        code = proc.wait()
+            os.killpg(pid, signal.SIGKILL)
+        os.close(read_end)
+        _, status = os.waitpid(pid, 0)
+    code = os.waitstatus_to_exitcode(status)
     text = kept.decode("utf-8", "replace")
     if timed_out:
         return CompilerRun(None, text, dropped)
