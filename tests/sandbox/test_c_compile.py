@@ -378,3 +378,19 @@ def test_a_build_leaves_no_folder_behind(open_tmp, monkeypatch):
     monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
     refused(staged(tmp_path, "define_webots.c"))
     assert not list(tmp_path.glob("salamander-cbuild-*"))
+
+
+def test_a_compile_out_of_processes_blames_the_machine_and_is_not_cached(tmp_path,
+                                                                         monkeypatch):
+    # (gcc retries a refused fork for 15 s: the compiler's words are played here)
+    said = ("gcc: fatal error: cannot execute '/usr/lib/gcc/x86_64-linux-gnu/12/cc1': vfork: "
+            "Resource temporarily unavailable\ncompilation terminated.\n")
+    monkeypatch.setattr(c_compile, "run_compiler",
+                        lambda *a, **k: c_compile.CompilerRun(1, said))
+    builds = Path(os.environ["SALAMANDER_GRADER_C_CACHE"]) / "builds"
+    before = sorted(builds.iterdir()) if builds.is_dir() else []
+    path = staged(tmp_path, "define_webots.c")
+    path.write_text(path.read_text() + "/* a source of its own: not in the cache */\n")
+    error = refused(path)
+    assert "the machine is out of processes (busy), not a fault of these files" in error.message
+    assert (sorted(builds.iterdir()) if builds.is_dir() else []) == before

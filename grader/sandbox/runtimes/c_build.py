@@ -210,7 +210,9 @@ def build(sources: dict[str, bytes], *, run_as: tuple[int, int] | None = None) -
                       "error": built.error}
             if built.ok:
                 assert program is not None
-                shutil.copyfile(program, out_dir / PROGRAM_NAME)  # ours, not the user's
+                os.replace(program, out_dir / PROGRAM_NAME)
+                # the grader's, not the compiler's user's (who could change it)
+                os.chown(out_dir / PROGRAM_NAME, os.geteuid(), os.getegid())
                 os.chmod(out_dir / PROGRAM_NAME, 0o755)
             (out_dir / _RECORD).write_text(json.dumps(record))
             with contextlib.suppress(OSError):  # another process published the same key
@@ -274,17 +276,25 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
     of our headers and library, the compiler's temporary files, the program.
     """
     root = scratch / "b"
-    work, include, tmp, out = root / "src", root / "include", root / "tmp", root / "out"
-    for folder in (work, include / "webots", tmp, out):
+    work, tmp, out = root / "src", root / "tmp", root / "out"
+    for folder in (work, tmp, out):
         folder.mkdir(parents=True)
     for name, data in sources.items():
         target = work / name
         target.parent.mkdir(parents=True, exist_ok=True)
         target.write_bytes(data)
-    for header in INCLUDE_DIR.glob("webots/*.h"):
-        shutil.copyfile(header, include / "webots" / header.name)
-    lib_copy = root / library.name
-    shutil.copyfile(library, lib_copy)
+    # our headers and library where they are, if the compiler's user may read them there
+    # (Landlock then allows them alone); else copies (the cache is private to the grader)
+    include = INCLUDE_DIR
+    if not _readable_by(INCLUDE_DIR / "webots" / "robot.h", user):
+        include = root / "include"
+        (include / "webots").mkdir(parents=True)
+        for header in INCLUDE_DIR.glob("webots/*.h"):
+            shutil.copyfile(header, include / "webots" / header.name)
+    lib_copy = library
+    if not _readable_by(library, user):
+        lib_copy = root / library.name
+        shutil.copyfile(library, lib_copy)
     program = out / PROGRAM_NAME
     compiled = [f"./{name}" for name in sources if name.endswith(".c")]
     if len(compiled) == 1:  # one assembly: its list, one file
@@ -301,18 +311,20 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
     env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "LC_ALL": "C", "LANG": "C",
            "TMPDIR": str(tmp), "HOME": str(tmp)}
     bounds = BOUNDS
+    ours = [str(include), str(lib_copy)]
     ran = c_compile.run_compiler(command, root, cwd=work,
-                                 read_paths=c_compile.toolchain_read_paths(cc), run_as=user,
-                                 bounds=bounds, env=env)
+                                 read_paths=[*c_compile.toolchain_read_paths(cc), *ours],
+                                 run_as=user, bounds=bounds, env=env)
     if ran.confinement_failed:  # ours, never the student's
         raise RuntimeError(f"the grader could not confine the C compiler: "
                            f"{ran.confinement_failed}")
     output = _clean_paths(ran.output.replace(str(lib_copy), "(the grader's Webots library)"),
-                          root)
+                          root, include)
     included, output = split_includes(output)
-    allowed = [str(root), *(p for p in c_compile.toolchain_read_paths(cc) if p != "/dev/null")]
+    allowed = [str(root), *ours,
+               *(p for p in c_compile.toolchain_read_paths(cc) if p != "/dev/null")]
     named = [*included, *_assembled(tmp), *_DIAGNOSTIC_FILE.findall(output)]
-    foreign = [p for p in named if not _may_include(p, root, work, allowed)]
+    foreign = [p for p in named if not _may_include(p, include, work, allowed)]
     if ran.dropped and not (c_compile.LANDLOCK and _landlock()):  # unlisted: refused
         return Build(ok=False, program=None, output="", warnings=(),
                      error=f"the compiler printed more than {bounds.output_bytes >> 10} kB "
@@ -335,7 +347,8 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
                            f"machine: try again)"), False, None
     if ran.returncode != 0:
         killed = _KILLED.search(output)
-        cacheable = not (killed and killed["signal"] in ("Killed", "CPU time limit exceeded"))
+        cacheable = not (killed and killed["signal"] in ("Killed", "CPU time limit exceeded")) \
+            and not _BUSY.search(output)
         return Build(ok=False, program=None, output=output, warnings=warnings,
                      error=first_error(output, bounds)), cacheable, None
     size = program.stat().st_size if program.is_file() else 0
@@ -405,11 +418,23 @@ def split_includes(output: str) -> tuple[list[str], str]:
     return included, "".join(f"{line}\n" for line in rest)
 
 
-def _may_include(path: str, root: Path, work: Path, allowed: list[str]) -> bool:
-    """Whether an included file is the student's, ours (a copy in ``root``) or the C
-    library's (beneath one of the ``allowed`` folders: the toolchain's)."""
+def _readable_by(path: Path, user: tuple[int, int] | None) -> bool:
+    """Whether ``user`` (None: the grader's own) may read ``path`` by its permissions."""
+    if user is None:
+        return True
+    try:
+        folders = [path.parent, *path.parent.parents]
+        return bool(path.stat().st_mode & 0o004) and all(
+            folder.stat().st_mode & 0o001 for folder in folders)
+    except OSError:
+        return False
+
+
+def _may_include(path: str, include: Path, work: Path, allowed: list[str]) -> bool:
+    """Whether an included file is the student's, ours (the headers in ``include``) or
+    the C library's (beneath one of the ``allowed`` folders: the toolchain's)."""
     if path.startswith("webots/"):  # our headers (the path was shortened for the student)
-        path = str(root / "include" / path)
+        path = str(include / path)
     real = os.path.realpath(os.path.join(work, path))
     return any(real == folder or real.startswith(folder.rstrip("/") + "/")
                for folder in allowed)
@@ -428,13 +453,13 @@ def _load(entry: Path) -> Build | None:
                  error=record["error"])
 
 
-def _clean_paths(text: str, root: Path) -> str:
+def _clean_paths(text: str, root: Path, include: Path) -> str:
     """The compiler's output with the build folder taken out of its paths: the student's
     files by their names, our headers as ``webots/robot.h``, objects as "(object)"."""
     work = root / "src"
     text = re.sub(re.escape(f"{work}/") + r"(?:\./)?", "", text).replace(str(work), ".")
     text = re.sub(r"(?<![\w/])\./(?=[^\s/:]+\.[ch]\b)", "", text)  # ./salamander.c
-    text = text.replace(f"{root}/include/", "")
+    text = text.replace(f"{include}/", "")
     text = re.sub(re.escape(f"{root}/tmp/") + r"cc\w+\.o", "(object)", text)
     text = re.sub(re.escape(f"{root}/tmp/") + r"cc\w+\.s", "(assembly)", text)
     text = re.sub(re.escape(str(root)) + r"/[^\s:]*", "(build)", text)
@@ -450,6 +475,9 @@ _OUT_OF_MEMORY = re.compile(r"^(?:(?P<program>[\w.+-]+): out of memory allocatin
 _KILLED = re.compile(r"(?:fatal|internal compiler) error: (?P<signal>[\w ]+?) signal "
                      r"terminated program "
                      r"(?P<program>[\w.+-]+)")
+#: a compiler that could not start cc1, as or ld (the process limit: a busy machine)
+_BUSY = re.compile(r"cannot execute '[^']*': (?:vfork|fork|posix_spawn)[^\n]*Resource "
+                   r"temporarily unavailable")
 _LINKER = re.compile(r"^\S*\bld(?:\.gold|\.bfd|\.lld)?: (?:error: )?")
 _ERROR = re.compile(r"^(\S+?:\d+:\d+): (?:fatal )?error: (.*)$", re.MULTILINE)
 
@@ -459,6 +487,9 @@ def first_error(output: str, bounds: c_compile.Bounds | None = None) -> str:
     bounds = bounds or c_compile.Bounds()
     memory = _OUT_OF_MEMORY.search(output)
     killed = _KILLED.search(output)
+    if _BUSY.search(output):
+        return ("the compiler could not start one of its programs: the machine is out of "
+                "processes (busy), not a fault of these files; try again")
     why = "a macro that expands without end, a huge file, or an #include of a device?"
     if memory:
         return (f"the compiler ({memory['program'] or 'cc1'}) ran out of memory (its limit is "

@@ -53,8 +53,9 @@ class Bounds:
     memory_bytes: int = 512 * 1024 * 1024
     #: largest file a compiler process may write (bytes): objects, the program
     file_size_bytes: int = 64 * 1024 * 1024
-    #: processes the compile may run at once besides the user's others
-    processes: int = 16
+    #: processes the compile may run besides the ones its user had when it started (a
+    #: compile runs five; the rest is room for a batch's other jobs of the same user)
+    processes: int = 64
     #: bytes of compiler output kept (the rest is read and dropped)
     output_bytes: int = 64 * 1024
 
