@@ -210,10 +210,10 @@ def build(sources: dict[str, bytes], *, run_as: tuple[int, int] | None = None) -
                       "error": built.error}
             if built.ok:
                 assert program is not None
-                os.replace(program, out_dir / PROGRAM_NAME)
-                # the grader's, not the compiler's user's (who could change it)
-                os.chown(out_dir / PROGRAM_NAME, os.geteuid(), os.getegid())
-                os.chmod(out_dir / PROGRAM_NAME, 0o755)
+                # a copy: a file of the grader's, which the compiler's user cannot change
+                if not _copy_program(program, out_dir / PROGRAM_NAME):
+                    return Build(ok=False, program=None, output=built.output,
+                                 warnings=built.warnings, error=_too_large(program))
             (out_dir / _RECORD).write_text(json.dumps(record))
             with contextlib.suppress(OSError):  # another process published the same key
                 _publish(out_dir, entry)
@@ -249,6 +249,26 @@ def _build_parent(user: tuple[int, int] | None) -> str | None:
     if all(folder.stat().st_mode & 0o001 for folder in folders):
         return None
     return "/tmp"
+
+
+def _too_large(program: Path) -> str:
+    size = program.stat().st_size if program.is_file() else 0
+    return (f"the compiled program is {size / 2**20:.0f} MB, more than the "
+            f"{MAX_PROGRAM_BYTES / 2**20:.0f} MB a controller may be (a huge array with an "
+            f"initial value, or .skip / .incbin in assembly?)")
+
+
+def _copy_program(program: Path, target: Path) -> bool:
+    """Copy the program, at most ``MAX_PROGRAM_BYTES`` of it; False if it is larger."""
+    with open(program, "rb") as src, open(target, "wb") as dst:
+        copied = 0
+        while chunk := src.read(1 << 20):
+            copied += len(chunk)
+            if copied > MAX_PROGRAM_BYTES:
+                return False
+            dst.write(chunk)
+    os.chmod(target, 0o755)
+    return True
 
 
 def check_name(name: str) -> None:
@@ -304,6 +324,7 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
         listing = [f"-B{wrapper.parent}/"] if wrapper else []
     command = [cc, *flags, "-H", f"-fmax-errors={MAX_ERRORS}", "-isystem", str(include),
                *listing, *compiled, str(lib_copy), *link_flags(), "-o", str(program)]
+    os.chmod(root, 0o700)  # the student's files: no other user reads them
     if user is not None:  # the compiler's user enters ``scratch`` and owns its folder
         os.chmod(scratch, 0o711)
         for path in (root, *root.rglob("*")):
@@ -354,10 +375,7 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
     size = program.stat().st_size if program.is_file() else 0
     if not 0 < size <= MAX_PROGRAM_BYTES:
         return Build(ok=False, program=None, output=output, warnings=warnings,
-                     error=f"the compiled program is {size / 2**20:.0f} MB, more than the "
-                           f"{MAX_PROGRAM_BYTES / 2**20:.0f} MB a controller may be (a huge "
-                           f"array with an initial value, or .skip / .incbin in assembly?)"
-                     ), True, None
+                     error=_too_large(program)), True, None
     return Build(ok=True, program=program, output=output, warnings=warnings), True, program
 
 
