@@ -53,6 +53,10 @@ CASES: dict[str, tuple[Path | None, set[str], bool | None]] = {
     "daemon": (HOSTILE / "daemon.py", {"error"}, True),  # no process may be started
     "disk_fill": (HOSTILE / "disk_fill.py", {"disk_limit"}, True),
     "read_folder": (HOSTILE / "read_folder.py", {"ok"}, True),  # staged alone: reads nothing
+    # issue 17: the C compile step; a folder whose "@opts.c" is a gcc response file
+    "c_response_file": (HOSTILE / "compile" / "response_file", {"error"}, False),
+    "c_error_flood": (HOSTILE / "compile" / "error_flood.c", {"error"}, False),
+    "c_define_webots": (HOSTILE / "compile" / "define_webots.c", {"error"}, False),
 }
 
 
@@ -64,6 +68,6 @@ def write_case(name: str, dest: Path) -> Path:
         target = dest / name
         shutil.copytree(path, target, ignore=shutil.ignore_patterns("__pycache__"))
         return target
-    target = dest / f"{name}.py"
+    target = dest / f"{name}{path.suffix if path is not None else '.py'}"
     target.write_text(SYNTAX_ERROR if path is None else path.read_text())
     return target

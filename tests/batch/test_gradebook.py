@@ -57,7 +57,7 @@ def each_batch(request, graded, hostile):
 def test_one_row_per_file_with_the_gradebook_columns(each_batch):
     batch = each_batch
     names = sorted(p.stem for p in batch["class"].iterdir()
-                   if p.suffix == ".py" or p.is_dir())
+                   if p.suffix in (".py", ".c") or p.is_dir())
     assert sorted(batch["rows"]) == names
     first = next(iter(batch["rows"].values()))
     assert list(first) == ["submission", "score", "max_score", "gradable", *batch["tasks"],
