@@ -4,8 +4,6 @@ Prints every task's points, parts (with their weights and the points each earns)
 tolerances and options, each with its value in the assignment and what it means. The
 assignment is the one a scenario set brings (``--scenarios DIR`` with an
 ``assignment.yaml``), else the shipped one: the same that ``check`` grades with.
-
-Exit status: 0 when printed, 2 on a bad assignment or option.
 """
 
 from __future__ import annotations
@@ -14,13 +12,16 @@ import argparse
 import sys
 from pathlib import Path
 
+from grader.commands import exit_codes
+
 PROG = "salamander-grader rubric"
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "rubric", help="print every task's points, parts, tolerances and options",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=exit_codes.plain(__doc__), epilog=exit_codes.EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--scenarios", metavar="DIR",
                         help="a scenario set whose assignment.yaml to print")
     parser.add_argument("--markdown", action="store_true",
@@ -42,6 +43,6 @@ def run(args: argparse.Namespace) -> int:
                                      else default_scenarios_dir() / ASSIGNMENT_FILE)
     except ConfigError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
+        return exit_codes.USAGE
     sys.stdout.write(rubric_markdown(assignment) if args.markdown else rubric_text(assignment))
-    return 0
+    return exit_codes.OK
