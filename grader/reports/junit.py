@@ -27,7 +27,7 @@ from __future__ import annotations
 import os
 import re
 import xml.etree.ElementTree as ET
-from datetime import UTC, datetime
+from datetime import datetime, timezone
 from pathlib import Path
 
 from grader.reports.atomic import write_bytes_atomic
@@ -61,7 +61,7 @@ def junit_xml(report: GradeReport, *, timestamp: datetime | None = None) -> byte
     n_fail = sum(c.find("failure") is not None for c in cases)
     n_err = sum(c.find("error") is not None for c in cases)
     time_s = f"{float(report.wall_time_s):.3f}"
-    when = (timestamp or datetime.now(UTC)).replace(microsecond=0, tzinfo=None)
+    when = (timestamp or datetime.now(timezone.utc)).replace(microsecond=0, tzinfo=None)
 
     root = ET.Element(
         "testsuites",
