@@ -24,6 +24,8 @@ from pathlib import Path
 import pytest
 import vermin
 
+from grader.distribution.wheel import oldest_python
+
 REPO = Path(__file__).resolve().parents[1]
 #: what runs where the grader is installed, and what a developer or CI runs
 SOURCE_DIRS = ("grader", "reference", "student_template", "tests", "benchmarks")
@@ -31,13 +33,6 @@ SOURCE_DIRS = ("grader", "reference", "student_template", "tests", "benchmarks")
 
 def _pyproject() -> str:
     return (REPO / "pyproject.toml").read_text()
-
-
-def oldest_python() -> tuple[int, int]:
-    """``requires-python``'s lower bound (read as text: tomllib is 3.11+)."""
-    found = re.search(r'^requires-python\s*=\s*">=\s*(\d+)\.(\d+)"', _pyproject(), re.M)
-    assert found, "pyproject.toml has no requires-python = \">=X.Y\""
-    return int(found[1]), int(found[2])
 
 
 def source_files() -> list[Path]:
@@ -55,7 +50,7 @@ def test_the_oldest_python_is_ubuntu_22_04s_and_ruff_targets_it() -> None:
 
 
 def test_no_source_file_needs_a_newer_python_than_it_declares() -> None:
-    oldest = oldest_python()
+    oldest = tuple(oldest_python())
     config = vermin.Config()
     config.set_eval_annotations(True)  # the annotations of a module without __future__
     config.set_verbose(3)  # line numbers in the explanation
@@ -82,23 +77,23 @@ def test_vermin_sees_a_3_11_only_member(tmp_path: Path) -> None:
     assert tuple(visitor.minimum_versions()[1]) == (3, 11)
 
 
-def _interpreter(version: tuple[int, int]) -> str | None:
+def _interpreter(version: tuple[int, ...]) -> str | None:
     """A ``python3.10`` on PATH (not a pyenv shim that may point elsewhere) or in pyenv."""
     name = f"python{version[0]}.{version[1]}"
-    candidates = [shutil.which(name)] + sorted(glob.glob(os.path.expanduser(
-        f"~/.pyenv/versions/{version[0]}.{version[1]}.*/bin/{name}")))
+    pyenv = os.path.expanduser(f"~/.pyenv/versions/{version[0]}.{version[1]}.*/bin/{name}")
+    candidates = [shutil.which(name), *sorted(glob.glob(pyenv))]
     for candidate in candidates:
         if not candidate:
             continue
         done = subprocess.run([candidate, "-c", "import sys; print(sys.version_info[:2])"],
                               capture_output=True, text=True, check=False)
-        if done.returncode == 0 and done.stdout.strip() == str(version):
+        if done.returncode == 0 and done.stdout.strip() == str(tuple(version)):
             return candidate
     return None
 
 
 def test_every_source_file_compiles_on_the_oldest_python() -> None:
-    oldest = oldest_python()
+    oldest = tuple(oldest_python())
     python = _interpreter(oldest)
     if python is None:
         pytest.skip(f"no Python {oldest[0]}.{oldest[1]} on this machine")

@@ -8,6 +8,7 @@ installed here, so that Gradescope grades with the numbers the TA checked
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 import sys
@@ -72,13 +73,82 @@ def build_wheel(dest: Path) -> Path:
     return target
 
 
+def declared_requirements() -> dict[str, str]:
+    """Each runtime dependency's requirement as pyproject.toml declares it (``numpy>=1.26``).
+
+    Read as text, not with tomllib, which Python 3.10 lacks.
+    """
+    text = (source_root() / "pyproject.toml").read_text()
+    block = re.search(r"^dependencies\s*=\s*\[(.*?)^\]", text, re.S | re.M)
+    declared = re.findall(r'"([^"]+)"', block[1]) if block else []
+    by_name = {re.split(r"[<>=!~ ;\[]", req, maxsplit=1)[0].lower(): req for req in declared}
+    missing = [name for name in RUNTIME_DEPENDENCIES if name not in by_name]
+    if missing:
+        raise DistributionError(f"pyproject.toml declares no {', '.join(missing)}")
+    return by_name
+
+
+def _version(text: str) -> tuple[int, ...]:
+    return tuple(int(part) for part in text.split(".") if part.isdigit())
+
+
+def oldest_python() -> tuple[int, ...]:
+    """The lower bound of the grader's own ``requires-python`` (``(3, 10)``)."""
+    text = (source_root() / "pyproject.toml").read_text()
+    found = re.search(r'^requires-python\s*=\s*">=\s*([0-9.]+)"', text, re.M)
+    if not found:
+        raise DistributionError("pyproject.toml has no requires-python = \">=X.Y\"")
+    return _version(found[1])
+
+
+#: the ``Requires-Python`` operators whose complement a marker can say
+_COMPLEMENT = {">=": "<", ">": "<=", "<": ">=", "<=": ">", "==": "!=", "!=": "=="}
+
+
+def _python_markers(requires_python: str | None, oldest: tuple[int, ...]
+                    ) -> tuple[str, str] | None:
+    """(where the pinned version installs, where it does not) as environment markers.
+
+    ``>=3.11`` gives ``python_full_version >= "3.11"`` and ``python_full_version <
+    "3.11"``; None when the package declares no bound, one that every Python from
+    ``oldest`` (the grader's ``requires-python``) meets, or one a marker cannot negate.
+    """
+    clauses = [c.strip() for c in (requires_python or "").split(",") if c.strip()]
+    parsed = [re.fullmatch(r"(>=|<=|==|!=|>|<)\s*([0-9][0-9.*]*)", c) for c in clauses]
+    if not clauses or not all(parsed):
+        return None
+    if all(m and m[1] == ">=" and _version(m[2]) <= oldest for m in parsed):
+        return None  # installs on every Python the grader runs on
+    inside = " and ".join(f'python_full_version {m[1]} "{m[2]}"' for m in parsed if m)
+    outside = " or ".join(f'python_full_version {_COMPLEMENT[m[1]]} "{m[2]}"'
+                          for m in parsed if m)
+    return inside, outside
+
+
 def pinned_requirements() -> str:
-    """``name==version`` lines for every runtime dependency, as installed here."""
+    """A requirements file: every runtime dependency pinned to the version installed here.
+
+    A pinned version that needs a newer Python than the one installing it (numpy 2.4
+    needs 3.11; Ubuntu 22.04's python3 is 3.10) cannot install there at all, so for that
+    Python the line falls back to pyproject's own requirement (``numpy>=1.26``), through
+    environment markers: the pin holds wherever it can install, and ``setup.sh`` prints
+    the versions it installed. PyBullet, whose numbers are the grade, declares no bound and
+    is pinned everywhere.
+    """
+    declared = declared_requirements()
+    oldest = oldest_python()
     lines = []
     for name in RUNTIME_DEPENDENCIES:
         try:
-            lines.append(f"{name}=={metadata.version(name)}")
+            version = metadata.version(name)
+            requires_python = metadata.metadata(name).get("Requires-Python")
         except metadata.PackageNotFoundError:
             raise DistributionError(f"{name} is not installed, so its version cannot be "
                                     f"pinned") from None
+        markers = _python_markers(requires_python, oldest)
+        if markers is None:
+            lines.append(f"{name}=={version}")
+        else:
+            lines.append(f"{name}=={version} ; {markers[0]}")
+            lines.append(f"{declared[name]} ; {markers[1]}")
     return "\n".join(lines) + "\n"

@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 
 from grader.distribution.gradescope_zip import build_autograder_zip
+from grader.distribution.wheel import pinned_requirements
 from grader.reports.gradescope import validation_errors
 from tests.bench_only import bench_only_set
 
@@ -101,7 +102,7 @@ def test_the_zip_has_what_gradescope_needs_and_never_the_reference(autograder):
     assert sorted(n for n in names if n.startswith("scenarios/")) == [
         f"scenarios/{name}.yaml" for name in BENCH]
     assert "pybullet==3.2.7" in requirements.splitlines()
-    assert all("==" in line for line in requirements.splitlines())
+    assert requirements == pinned_requirements()  # its lines: test_requirements.py
     with zipfile.ZipFile(autograder["root"] / "wheel" / wheel) as wz:
         inner = wz.namelist()
     for listing in (names, inner):
