@@ -8,6 +8,17 @@ the 10 motors for one control step of any number of 4 ms physics steps (Webots'
 sensors and writes one row of the :class:`Recording`, stamped with the time at the end of
 that step. A controller that steps 16 ms, or mixes 32 and 64 ms, gets a row per step it
 took, at the times it took them.
+
+On the bench (the robot on its stand, touching nothing, every reading the controller gets
+scripted: GPS position and speed, eyes) nothing the controller sees or the grading reads
+depends on the physics: the recording's targets are the controller's, its readings the
+script's. Such a run is not stepped: each joint follows Webots' ideal servo (the formula
+the motors are built to, see :mod:`grader.world.robot`) and the robot's pose is set from
+it, so the recording still shows the legs and spine moving as Webots moves them. The
+moment a controller asks for what only the physics answers (velocity control, or a
+target so far away that the servo is driven as velocity control), the run is rebuilt and
+replayed with stepping from its start, exactly as a stepped run would have gone, and
+stepped on from there: every grade and finding is the same either way.
 """
 
 from __future__ import annotations
@@ -22,12 +33,20 @@ import numpy as np
 from grader.world import arena as arena_mod
 from grader.world import contacts
 from grader.world import robot_model as m
+from grader.world.arena import Plane
 from grader.world.body_state import BodyState, read_body_state
 from grader.world.bullet import pb
 from grader.world.gait_mode import HOLD_BODY_CHOICES, GaitModeRule
 from grader.world.recording import N_MOTORS, WALK, Recording
 from grader.world.replay import GifRecorder, ReplayOptions
-from grader.world.robot import MAX_VELOCITIES, MOTOR_LIMITS, SalamanderBody, clamp_to_limits
+from grader.world.robot import (
+    FAR_TARGET,
+    MAX_VELOCITIES,
+    MOTOR_LIMITS,
+    WEBOTS_P,
+    SalamanderBody,
+    clamp_to_limits,
+)
 from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
 from grader.world.water import Water
 from grader.world.worlds import WorldSpec, get_world
@@ -43,6 +62,9 @@ SUBSTEPS = round(CONTROL_STEP / PHYSICS_STEP)
 SOLVER_ITERATIONS = 10
 #: The controller's WATER_LEVEL: the GPS rule's reference, whatever the world.
 CONTROLLER_WATER_LEVEL = 0.0
+#: Bench runs with every reading scripted follow the ideal servo instead of stepping
+#: (see the module docstring); False steps them as any other world.
+BENCH_WITHOUT_STEPPING = True
 
 
 class Simulation:
@@ -87,6 +109,14 @@ class Simulation:
         self._state: BodyState | None = None
         self.gif: GifRecorder | None = None
         self.replay_path = None
+        #: True while the run follows the ideal servo instead of stepping (bench runs)
+        self.kinematic = False
+        #: set once a kinematic run needed the physics: stepped from then on
+        self._must_step = False
+        #: (commanded, physics steps, velocities, sample offsets) of each step taken
+        #: while kinematic: what a replay with stepping drives
+        self._history: list[tuple[np.ndarray, int, Sequence[float] | None,
+                                  Sequence[int]]] = []
 
     # -- life cycle ---------------------------------------------------------------------
     def reset(self) -> SensorReadings:
@@ -138,10 +168,25 @@ class Simulation:
         self._targets = np.zeros(N_MOTORS)
         self.gif = (GifRecorder(self.replay_options, c) if self.replay_options else None)
         self.time = 0.0
+        self.kinematic = self._needs_no_stepping()
+        self._history = []
+        #: the joints' angles and velocities by the ideal servo, while kinematic
+        self._servo_q = [0.0] * N_MOTORS  # the joints start at 0
+        self._servo_caps = list(MAX_VELOCITIES)
+        self._servo_velocities: tuple[float, ...] | None = None
         readings = self._read_sensors()
         self.mode_rule.update(readings.gps[2])
         self._last_readings = readings
         return readings
+
+    def _needs_no_stepping(self) -> bool:
+        """A run on the stand that touches nothing, whose every reading is scripted."""
+        script, spec = self.sensor_script, self.spec
+        return (BENCH_WITHOUT_STEPPING and not self._must_step and spec.fixed_base
+                and spec.fluid is None
+                and not self.gui and self.replay_options is None
+                and script is not None and script.gps is not None and script.eyes is not None
+                and all(isinstance(p, Plane) and not p.solid for p in spec.arena.parts))
 
     def close(self) -> None:
         if self.client >= 0:
@@ -202,6 +247,10 @@ class Simulation:
         if self.hold_body == "always" or (self.hold_body == "walking"
                                           and self.mode_rule.mode == WALK):
             applied[:6] = 0.0
+        if self.kinematic:
+            if spinning is None and max(values) <= FAR_TARGET and min(values) >= -FAR_TARGET:
+                return self._step_kinematic(commanded, applied, n, velocities, sample_offsets)
+            self._replay_with_stepping()  # from here on the physics answers
         robot = self.robot
         robot.drive(applied, velocities)
         robot.tune_solver()
@@ -231,6 +280,59 @@ class Simulation:
                                       gps.gps_velocity)
         self._last_readings = readings
         return readings
+
+    def _step_kinematic(self, commanded: np.ndarray, applied: np.ndarray, n: int,
+                        velocities: Sequence[float] | None,
+                        sample_offsets: Sequence[int]) -> SensorReadings:
+        """One control step by the ideal servo: per 4 ms, ``v = clamp(P (target - q),
+        -cap, cap)`` and ``q += v dt``, as Webots' motor asks ODE's joint for ``v`` and
+        ODE reaches it (``WbMotor::computeCurrentDynamicVelocity``); the pose is then set
+        in PyBullet, kinematically, for the recording."""
+        self._history.append((commanded.copy(), n,
+                              None if velocities is None else tuple(velocities),
+                              tuple(sample_offsets)))
+        if velocities is not None and tuple(velocities) != self._servo_velocities:
+            # as SalamanderBody.set_velocities: |v| capped at maxVelocity, 0 holds
+            self._servo_velocities = tuple(velocities)
+            self._servo_caps = [max(min(abs(v), c), 1e-9)
+                                for v, c in zip(velocities, MAX_VELOCITIES, strict=True)]
+        targets, caps, q = applied.tolist(), self._servo_caps, self._servo_q
+        rate = [0.0] * N_MOTORS
+        gain, dt = WEBOTS_P, PHYSICS_STEP
+        samples: dict[int, SensorReadings] = {}
+        inside = {n - k for k in sample_offsets if k}
+        for step in range(1, n + 1):
+            for i in range(N_MOTORS):
+                v = gain * (targets[i] - q[i])
+                v = caps[i] if v > caps[i] else -caps[i] if v < -caps[i] else v
+                rate[i] = v
+                q[i] += v * dt
+            if step in inside:  # scripted readings: only the time matters
+                samples[step] = self._sample_at(self._physics_k + step)
+        robot = self.robot
+        pb.resetJointStatesMultiDof(robot.id, robot.motor_joints, [[a] for a in q],
+                                    [[v] for v in rate], physicsClientId=self.client)
+        self._physics_k += n
+        self.time = self._physics_k * PHYSICS_STEP_MS / 1000.0
+        head, quat = self._head_frame()
+        readings = self._read_sensors(head, quat)
+        self._record(commanded, applied, None, readings, head, quat)
+        self._k += 1
+        if samples:
+            left, right, gps = (samples.get(n - k, readings) for k in sample_offsets)
+            readings = SensorReadings(readings.time, left.ds_left, right.ds_right, gps.gps,
+                                      gps.gps_velocity)
+        self._last_readings = readings
+        return readings
+
+    def _replay_with_stepping(self) -> None:
+        """Rebuild the world and drive it, stepped, through every step taken so far: the
+        state (and the recording) a run stepped from its start has at this point."""
+        history = self._history
+        self._must_step = True
+        self.reset()
+        for commanded, n, velocities, offsets in history:
+            self.step(commanded, n, velocities, offsets)
 
     def _advance(self, k: int, servo: bool, state: BodyState | None) -> None:
         """``k`` physics steps: the servo's and the water's forces, then the step."""
