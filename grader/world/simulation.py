@@ -264,6 +264,13 @@ class Simulation:
                 state, done = None, at
                 samples[at] = self._sample_at(self._physics_k + at)
         self._advance(n - done, servo, state)
+        return self._end_step(commanded, applied, spinning, n, sample_offsets, samples)
+
+    def _end_step(self, commanded: np.ndarray, applied: np.ndarray,
+                  spinning: np.ndarray | None, n: int, sample_offsets: Sequence[int],
+                  samples: dict[int, SensorReadings]) -> SensorReadings:
+        """After the ``n`` physics steps of a control step: the clock, the sensors, the
+        recording's row; the readings to send (``samples``: those taken inside it)."""
         self._physics_k += n
         self.time = self._physics_k * PHYSICS_STEP_MS / 1000.0
         if self.gui:  # a window is for watching: no faster than real time
@@ -312,18 +319,7 @@ class Simulation:
         robot = self.robot
         pb.resetJointStatesMultiDof(robot.id, robot.motor_joints, [[a] for a in q],
                                     [[v] for v in rate], physicsClientId=self.client)
-        self._physics_k += n
-        self.time = self._physics_k * PHYSICS_STEP_MS / 1000.0
-        head, quat = self._head_frame()
-        readings = self._read_sensors(head, quat)
-        self._record(commanded, applied, None, readings, head, quat)
-        self._k += 1
-        if samples:
-            left, right, gps = (samples.get(n - k, readings) for k in sample_offsets)
-            readings = SensorReadings(readings.time, left.ds_left, right.ds_right, gps.gps,
-                                      gps.gps_velocity)
-        self._last_readings = readings
-        return readings
+        return self._end_step(commanded, applied, None, n, sample_offsets, samples)
 
     def _replay_with_stepping(self) -> None:
         """Rebuild the world and drive it, stepped, through every step taken so far: the
