@@ -21,6 +21,22 @@ The student's code never writes into the output folder: its child process is con
 its own records, after the child is gone.
 """
 
-from grader.batch.runner import BatchOptions, BatchResult, run_batch
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from grader.batch.runner import BatchOptions, BatchResult, run_batch
 
 __all__ = ["BatchOptions", "BatchResult", "run_batch"]
+
+
+def __getattr__(name: str) -> Any:
+    """The runner's names, imported when first asked for: a command that needs only
+    :mod:`~grader.batch.discovery` (``check``, ``run``) then starts without the runner's
+    report writers and their plotting library."""
+    if name in __all__:
+        from grader.batch import runner
+
+        return getattr(runner, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
