@@ -33,13 +33,17 @@ STUDENT_README = """# Salamander coursework: your files
 * `wheels/`: the grader, the same one that marks your work.
 * `scenarios/`: the public scenarios it runs (a hidden set may be used for marking).
 
-## Install the grader (Python 3.11 or newer)
+## Install the grader (Python 3.10 or newer)
 
 ```sh
 python3 -m venv .venv && . .venv/bin/activate
 pip install -r requirements.txt
 pip install wheels/salamander_grader-*.whl
 ```
+
+On Python 3.10 and 3.11 PyBullet installs from its wheel. For 3.12 and newer it has
+no wheel, and pip builds it from its source: that needs g++ and your Python's headers
+(`sudo apt install g++ python3-dev` on Ubuntu) and takes several minutes, once.
 
 ## Check your controller
 
