@@ -115,7 +115,10 @@ def grade_runs(config: GradingConfig, runs: dict[str, ScenarioRun],
                   and results[p].status != "passed"]
         credit = {p: results[p].score / results[p].max_score if results[p].max_score else 0.0
                   for p in task_cfg.prerequisites if p in results}
-        ctx = TaskContext(config.assignment, task_cfg, feeding, failed, credit)
+        findings = {p: [d.code for d in results[p].diagnostics if d.severity == "error"]
+                    for p in failed}
+        ctx = TaskContext(config.assignment, task_cfg, feeding, failed, credit, findings,
+                          dict(sorted(runs.items())))
         results[tid] = TASKS[tid](ctx)
     rubric = [t for t in config.assignment.tasks if t in results]
     return [results[t] for t in rubric]

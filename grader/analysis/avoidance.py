@@ -28,6 +28,9 @@ from grader.analysis.waveform import estimate_frequency, fit_sine
 CLAMP_MARGIN_RAD = 1e-6
 #: a baseline agrees with a run on its clear rows within this (rad)
 BASELINE_MATCH_RAD = 1e-6
+#: a fitted offset from a stretch with this share of its commands at the limits is the
+#: limit's, not the law's
+PINNED_FIT_SHARE = 0.5
 
 
 @dataclass(frozen=True)
@@ -46,6 +49,17 @@ class EyeSegment:
     method: str = "fit"
     #: the frequency of the body wave the fit separated the offset from (Hz)
     wave_hz: float = 0.0
+    #: share of the stretch's body commands (rows x joints) at a joint limit
+    clamped_share: float = 0.0
+
+    @property
+    def pinned(self) -> bool:
+        """Whether the offset could not be measured whole: every joint at its limit
+        throughout, or read by the fit from commands mostly at the limits (a law
+        pinned there shows the limit, not its own value)."""
+        if not bool(np.any(self.measured)):
+            return True
+        return self.method == "fit" and self.clamped_share >= PINNED_FIT_SHARE
 
     @property
     def mean_offset(self) -> float:
@@ -136,8 +150,11 @@ def eye_segments(t: np.ndarray, eyes: np.ndarray, body: np.ndarray, frequency: f
             tt = t[lo:hi]
             offsets = np.array([_offset(tt, body[lo:hi, j], frequency, limit)
                                 for j in range(body.shape[1])])
+        clamped = (float(np.mean(np.abs(body[lo:hi]) >= limit - CLAMP_MARGIN_RAD))
+                   if limit else 0.0)
         out.append(EyeSegment(float(t[lo]), float(t[hi - 1]), float(eyes[a, 0]),
-                              float(eyes[a, 1]), offsets, open_reading, method, frequency))
+                              float(eyes[a, 1]), offsets, open_reading, method, frequency,
+                              clamped))
     return out
 
 

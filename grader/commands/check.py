@@ -49,6 +49,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     parser.add_argument("--replays", action="store_true",
                         help="record a GIF of each world scenario into the report")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
+    parser.add_argument("--verbose", "-v", action="store_true",
+                        help="list every finding of every task (with its cause), not only "
+                             "the first")
     add_limit_options(parser)
     return parser
 
@@ -113,7 +116,7 @@ def run(args: argparse.Namespace) -> int:
               "Please report this with the traceback below.", file=sys.stderr)
         traceback.print_exc(file=sys.stderr)
         return 3
-    print_console(report)
+    print_console(report, verbose=args.verbose)
     try:
         written = write_outputs(report, json_path=args.json, report_dir=args.report,
                                 junit_path=args.junit)

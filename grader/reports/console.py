@@ -28,6 +28,8 @@ _COLOURS = {
 }
 _RESET = "\033[0m"
 MIN_WIDTH = 60
+#: the narrowest column a first finding is wrapped in; below it, lines of its own
+MIN_FINDING_WIDTH = 30
 DEFAULT_WIDTH = 100
 
 
@@ -51,8 +53,14 @@ def truncate(text: str, width: int) -> str:
     return text if len(text) <= width else text[: max(width - 1, 0)] + "…"
 
 
-def render_console(report: GradeReport, *, width: int | None = None, colour: bool = False) -> str:
-    """The whole console summary as a string (ends with a newline)."""
+def render_console(report: GradeReport, *, width: int | None = None, colour: bool = False,
+                   verbose: bool = False) -> str:
+    """The whole console summary as a string (ends with a newline).
+
+    Each task's first finding is shown whole, wrapped in its column (on lines of its own
+    below the row when the terminal is too narrow for a column), never cut: its end is
+    usually the fix. ``verbose``: every finding of every task follows the table, with its
+    severity and its cause."""
     width = max(width or DEFAULT_WIDTH, MIN_WIDTH)
 
     def paint(text: str, style: str) -> str:
@@ -87,29 +95,56 @@ def render_console(report: GradeReport, *, width: int | None = None, colour: boo
         out.append(
             paint(
                 f"  {'Task':<{id_w}}  {'Score':>{sc_w}}  {'Status':<{st_w}}  "
-                + ("First finding" if diag_w >= 10 else ""),
+                + ("First finding" if diag_w >= MIN_FINDING_WIDTH else ""),
                 "bold",
             ).rstrip()
         )
         for task, score in zip(report.tasks, scores, strict=True):
             d = first_diagnostic(task.diagnostics)
-            finding = f"{clean_text(d.code)}: {clean_text(d.message)}" if d else "-"
+            finding = f"{clean_text(d.code)}: {clean_text(d.message)}" if d else ""
             status = paint(f"{task.status:<{st_w}}", task.status)
             row = f"  {clean_text(task.id):<{id_w}}  {score:>{sc_w}}  {status}  "
-            out.append((row + (truncate(finding, diag_w) if diag_w >= 10 else "")).rstrip())
+            if diag_w >= MIN_FINDING_WIDTH:
+                lines = textwrap.wrap(finding, width=diag_w) or [""]
+                out.append((row + lines[0]).rstrip())
+                out += [" " * fixed + line for line in lines[1:]]
+            else:  # too narrow for a column: the finding below the row, whole
+                out.append(row.rstrip())
+                out += _wrap(finding, width, indent="    ") if finding else []
         out.append("  " + "-" * (min(width, fixed + 20) - 2))
         out.append(paint(f"  {'Total':<{id_w}}  {total:>{sc_w}}", "bold"))
 
+    if verbose and report.tasks:
+        out += _all_findings(report, width)
     out.append("")
     out += _verdict(report, paint, width)
     return "\n".join(out) + "\n"
 
 
-def print_console(report: GradeReport, stream: TextIO | None = None) -> None:
+def _all_findings(report: GradeReport, width: int) -> list[str]:
+    """Every finding of every task, in the task's order (root cause first)."""
+    out = ["", "Findings (every one, root cause first; only errors cost points):"]
+    for task in report.tasks:
+        out.append(f"  {clean_text(task.id)} ({task.status}):")
+        if not task.diagnostics:
+            out.append("    none")
+        for d in task.diagnostics:
+            out += _wrap(f"[{d.severity}] {clean_text(d.code)}: {clean_text(d.message)}",
+                         width, indent="    ")
+            cause = d.cause
+            if cause is not None:
+                out += _wrap(f"cause ({clean_text(cause.kind)}): {clean_text(cause.summary)}",
+                             width, indent="      ")
+    return out
+
+
+def print_console(report: GradeReport, stream: TextIO | None = None,
+                  verbose: bool = False) -> None:
     """Print :func:`render_console` to ``stream`` (stdout), sized to the terminal."""
     stream = stream or sys.stdout
     width = shutil.get_terminal_size((DEFAULT_WIDTH, 24)).columns
-    stream.write(render_console(report, width=width, colour=use_colour(stream)))
+    stream.write(render_console(report, width=width, colour=use_colour(stream),
+                                verbose=verbose))
     stream.flush()
 
 

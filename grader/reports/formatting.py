@@ -56,9 +56,10 @@ def format_measurements(values: dict[str, Any]) -> str:
 
 
 def first_diagnostic(diagnostics: list[Any]) -> Any | None:
-    """The diagnostic to show in one line: the first error, else warning, else info."""
-    for severity in ("error", "warning", "info"):
-        for d in diagnostics:
-            if d.severity == severity:
-                return d
-    return diagnostics[0] if diagnostics else None
+    """The finding to show in one line: the first that costs points (an error; the tasks
+    list them root cause first), else None. A note (a warning or info: an advisory, an
+    accepted alternative) is never the first finding, so a task that passed shows none."""
+    for d in diagnostics:
+        if d.severity == "error":
+            return d
+    return None

@@ -9,8 +9,9 @@ In ``webots_world`` (started on the slope, the body held straight while walking:
 docs/grading.md) the robot must walk down to the water, switch to swimming (its commands
 become a travelling wave) and swim on without touching the islands or the walls.
 
-A component whose behaviour a failed prerequisite already grades (the parked legs:
-swim_legs; the walking legs: walk_legs) is not judged again here.
+Every part is judged on what the run shows; a failure that follows from a failed
+prerequisite (the parked legs: swim_legs; the walking legs: walk_legs; the wave:
+swim_body_wave) is charged there, and its finding names it.
 """
 
 from __future__ import annotations
@@ -199,11 +200,7 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
 
     # legs parked backward at the switch to swimming
     into_swim = matched.get(SWIM)
-    if "swim_legs" in ctx.failed_prerequisites:
-        card.not_judged("legs_parked_at_switch",
-                        "The parked legs at the switch are not judged again here: swim_legs "
-                        "did not pass; fix that first.", ctx.earned(["swim_legs"]))
-    elif into_swim is None:
+    if into_swim is None:
         card.not_judged("legs_parked_at_switch",
                         "No switch to swimming at the right elevation to look at the legs.",
                         switch_credit)
@@ -215,7 +212,7 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         away = float(np.max(circular_distance(legs, 0.0))) if len(legs) else math.pi
         card.metrics["legs_at_switch_rad"] = np.round(cmd[k, 6:], 4).tolist()
         card.metrics["legs_at_switch_from_backward_rad"] = round(away, 4)
-        card.check("legs_parked_at_switch", held and away <= tol["park_angle_rad"], Diagnostic(
+        card.judge("legs_parked_at_switch", held and away <= tol["park_angle_rad"], Diagnostic(
             "legs_not_parked",
             f"At the switch to swimming (t = {into_swim.t:.2f} s) the leg targets are "
             f"{np.round(cmd[k, 6:], 3).tolist()} rad"
@@ -224,15 +221,11 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
             f"{away:.2f} rad away): phase - fmod(phase, 2*pi), as the given switch does.",
             measured={"legs_rad": np.round(cmd[k, 6:], 4).tolist(), "held": held,
                       "from_backward_rad": round(away, 4)},
-            expected={"from_backward_rad": tol["park_angle_rad"]}))
+            expected={"from_backward_rad": tol["park_angle_rad"]}), ("swim_legs",))
 
     # phase handed over to the walking legs at the switch back
     into_walk = matched.get(WALK)
-    if "walk_legs" in ctx.failed_prerequisites:
-        card.not_judged("phase_handover",
-                        "The walking legs after the switch back are not judged again here: "
-                        "walk_legs did not pass; fix that first.", ctx.earned(["walk_legs"]))
-    elif into_walk is None:
+    if into_walk is None:
         card.not_judged("phase_handover",
                         "No switch back to walking at the right elevation to look at the legs.",
                         switch_credit)
@@ -254,7 +247,12 @@ def _handover(ctx: TaskContext, card: Scorecard, rec: Recording, into_walk: Swit
     cmd = rec.commanded
     k = into_walk.row
     jumps = cmd[k, 6:] - cmd[k - 1, 6:]
-    step = c.FREQUENCY * TWO_PI * float(rec.t[k] - rec.t[k - 1])
+    # one step of the controller's own phase (its walking legs' step after the switch),
+    # so that a wrong frequency costs in the frequency parts only
+    nominal = c.FREQUENCY * TWO_PI * float(rec.t[k] - rec.t[k - 1])
+    after = np.abs(np.diff(cmd[k:min(k + 8, rec.n), 6:], axis=0))
+    own = float(np.median(after)) if after.size else nominal
+    step = own if 0.0 < own < np.pi else nominal
     allowed = step + tol["handover_jump_rad"]
     carrier = int(np.argmin(np.abs(jumps)))
     carried = float(abs(jumps[carrier])) <= allowed
@@ -262,7 +260,7 @@ def _handover(ctx: TaskContext, card: Scorecard, rec: Recording, into_walk: Swit
     card.metrics["handover_steps_rad"] = np.round(jumps, 4).tolist()
     card.metrics["handover_carrier"] = MOTOR_NAMES[6 + carrier]
     legs = ", ".join(f"{MOTOR_NAMES[6 + j]} {jumps[j]:+.2f}" for j in range(4))
-    card.check("phase_handover", carried and not whole_turns, Diagnostic(
+    card.judge("phase_handover", carried and not whole_turns, Diagnostic(
         "no_phase_handover",
         f"At the switch back to walking (t = {into_walk.t:.2f} s) the leg targets jump "
         f"({legs} rad): no leg carries on from where it was parked (within one control step "
@@ -272,7 +270,7 @@ def _handover(ctx: TaskContext, card: Scorecard, rec: Recording, into_walk: Swit
         "switch, so that the walking phase starts where the legs are.",
         measured={"steps_rad": np.round(jumps, 4).tolist()},
         expected={"smallest_step_max_rad": round(allowed, 4),
-                  "largest_step_below_rad": round(TWO_PI, 4)}))
+                  "largest_step_below_rad": round(TWO_PI, 4)}), ("walk_legs",))
 
 
 def _switch_figure(run: ScenarioRun, modes: np.ndarray, expected_rows: np.ndarray) -> Figure:
@@ -310,16 +308,9 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         card.figures.append(fig)
     reached = swim.any() and float(rec.t[int(np.argmax(swim))]) <= tol["reach_water_within_s"]
     after_water = ("mode_transition", "swims_on", "avoids_walls")
-    if not card.judged_unless_failed("reached_water", ("walk_legs",), "how the robot walks"):
-        if not reached:
-            for name in after_water:
-                card.not_judged(name, f"'{name}' is not judged: the robot did not reach the "
-                                "water, and walk_legs, which grades the walking, did not pass.",
-                                ctx.earned(["walk_legs"]))
-            return
-    elif not reached:
+    if not reached:
         where = rec.base_pos[-1]
-        card.check("reached_water", False, Diagnostic(
+        card.judge("reached_water", False, Diagnostic(
             "never_reached_water" if dist_total >= 0.1 else "no_motion",
             f"The robot did not reach the water within {tol['reach_water_within_s']:g} s: it "
             f"ended at x = {where[0]:.2f}, y = {where[1]:.2f} m, "
@@ -327,13 +318,14 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
             f"{dist_total:.2f} m from its start. Walking must carry it down the slope.",
             measured={"final_position": np.round(where, 3).tolist(),
                       "displacement_m": round(dist_total, 3)},
-            expected={"reach_water_within_s": tol["reach_water_within_s"]}))
+            expected={"reach_water_within_s": tol["reach_water_within_s"]}), ("walk_legs",))
         for name in after_water:
-            card.not_judged(name, f"'{name}' is not judged: the robot never reached the "
-                            "water.", 0.0)
+            card.not_shown(name, (
+                f"the robot never reached the water (it ended {dist_total:.2f} m from its "
+                f"start, at elevation {rec.gps[-1, 2]:+.3f} m)."),
+                ("walk_legs",), ("reached_water",))
         return
-    else:
-        card.check("reached_water", True)
+    card.check("reached_water", True)
     k = int(np.argmax(swim))
     t_water = float(rec.t[k])
     card.metrics["reached_water_s"] = round(t_water, 3)
@@ -366,13 +358,12 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         why = (f"the body commands in the water are not a swimming wave (neighbour lag "
                f"{lag_deg:.0f} deg), and the mode switch fails on the stand too: keep the given "
                "mode switch")
-    if card.judged_unless_failed("mode_transition", swimming, "the swimming wave"):
-        card.check("mode_transition", ok_switch, Diagnostic(
-            "no_mode_transition",
-            f"In {run.name} the GPS elevation fell below WATER_LEVEL - 0.015 at t = "
-            f"{t_water:.1f} s, but {why}.",
-            measured={"lag_deg": round(lag_deg, 1), "swim_time_s": round(swim_time, 2)},
-            expected={"min_lag_deg": 20}))
+    card.judge("mode_transition", ok_switch, Diagnostic(
+        "no_mode_transition",
+        f"In {run.name} the GPS elevation fell below WATER_LEVEL - 0.015 at t = "
+        f"{t_water:.1f} s, but {why}.",
+        measured={"lag_deg": round(lag_deg, 1), "swim_time_s": round(swim_time, 2)},
+        expected={"min_lag_deg": 20}), swimming, ("switch_elevation",))
 
     last = int(swim_rows[-1]) if len(swim_rows) else k
     swim_dist = float(np.linalg.norm(rec.base_pos[last, :2] - rec.base_pos[k, :2]))
@@ -387,24 +378,22 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     else:
         what = (f"in {swim_time:.1f} s of swim mode after reaching the water the robot swam "
                 f"only {swim_dist:.2f} m (at least {tol['min_swim_distance_m']:g} m expected)")
-    if card.judged_unless_failed("swims_on", swimming, "the swimming wave"):
-        card.check("swims_on", not short_time and not short_dist, Diagnostic(
-            "slow_swim", f"In {run.name}, {what}.",
-            measured={"swim_distance_m": round(swim_dist, 3),
-                      "swim_time_s": round(swim_time, 2)},
-            expected={"min_swim_distance_m": tol["min_swim_distance_m"],
-                      "min_swim_s": tol["min_swim_s"]}))
+    card.judge("swims_on", not short_time and not short_dist, Diagnostic(
+        "slow_swim", f"In {run.name}, {what}.",
+        measured={"swim_distance_m": round(swim_dist, 3),
+                  "swim_time_s": round(swim_time, 2)},
+        expected={"min_swim_distance_m": tol["min_swim_distance_m"],
+                  "min_swim_s": tol["min_swim_s"]}), swimming, ("mode_transition",))
     contacts = int(np.sum(rec.wall_contacts > 0))
     card.metrics["wall_contact_steps"] = contacts
     first = float(rec.t[int(np.argmax(rec.wall_contacts > 0))]) if contacts else None
-    if card.judged_unless_failed("avoids_walls", (*swimming, "walk_legs", "obstacle_avoidance"),
-                                 "where the walking and the swimming take the robot"):
-        card.check("avoids_walls", contacts <= tol["max_wall_contacts"], Diagnostic(
-            "wall_contact",
-            f"The robot touched an island or a wall ({contacts} control steps, first at "
-            f"t = {first if first is None else round(first, 1)} s).",
-            measured={"wall_contact_steps": contacts},
-            expected={"max_wall_contact_steps": tol["max_wall_contacts"]}))
+    card.judge("avoids_walls", contacts <= tol["max_wall_contacts"], Diagnostic(
+        "wall_contact",
+        f"The robot touched an island or a wall ({contacts} control steps, first at "
+        f"t = {first if first is None else round(first, 1)} s).",
+        measured={"wall_contact_steps": contacts},
+        expected={"max_wall_contact_steps": tol["max_wall_contacts"]}),
+        (*swimming, "walk_legs", "obstacle_avoidance"))
 
 
 DEFINITION = TaskDefinition(SPEC, DESCRIPTION, grade, codes=(

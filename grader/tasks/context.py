@@ -83,6 +83,28 @@ class TaskContext:
     failed_prerequisites: list[str] = field(default_factory=list)
     #: prerequisite task id -> the share of its points it earned (0..1)
     prerequisite_credit: dict[str, float] = field(default_factory=dict)
+    #: failed prerequisite task id -> the codes of its findings that cost points, in order
+    prerequisite_findings: dict[str, list[str]] = field(default_factory=dict)
+    #: every run of this check, fed to this task or not, by scenario name: what the
+    #: controller did elsewhere tells a motor it never commands from one it holds still
+    all_runs: dict[str, ScenarioRun] = field(default_factory=dict)
+
+    def never_commanded(self, columns: slice) -> list[int]:
+        """The motors among ``columns`` whose target is exactly 0 in every row of every run
+        (the value a motor keeps when ``setPosition`` is never called for it), while some
+        other motor moves: empty when every motor is still (that is no motion), and when
+        the runs are not in both modes (legs held at 0 in swim mode by a phase kept in
+        [0, 2*pi) are right; in walk mode they must turn)."""
+        shown = [r for r in (self.all_runs or self.runs).values()
+                 if r.recording is not None and r.recording.n]
+        if {r.main_mode(self.settle_s) for r in shown} != {SWIM, WALK}:
+            return []
+        runs = [r.recording for r in shown]
+        cmd = np.concatenate([rec.commanded for rec in runs])
+        zero = np.all(cmd == 0.0, axis=0)
+        if bool(np.all(zero)):
+            return []
+        return [j for j in range(N_MOTORS)[columns] if zero[j]]
 
     def earned(self, task_ids: list[str] | tuple[str, ...]) -> float:
         """The smallest share of its points any of ``task_ids`` earned (0 if unknown)."""

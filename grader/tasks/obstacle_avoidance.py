@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from grader.analysis.avoidance import EyeSegment, eye_segments, wave_frequency
-from grader.tasks.context import BODY_LIMIT_RAD, ScenarioRun, TaskContext
+from grader.tasks.context import BODY, BODY_LIMIT_RAD, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
@@ -134,10 +134,13 @@ def _zero_when_clear(ctx: TaskContext, card: Scorecard, b: _Bench) -> None:
     still = sorted({m for m, s in clear if s.method == "fit" and s.wave_hz <= 0})
     clear = [(m, s) for m, s in clear if m not in still]
     body_task = {"swim": "swim_body_wave", "walk": "walk_body"}
-    judged = card.judged_unless_failed(
-        "zero_when_clear", tuple(body_task[m] for m in still),
-        "the body wave, which does not move on the stand, so that a bend cannot be told "
-        "from it") if still else True
+    failed = [body_task[m] for m in still if body_task[m] in ctx.failed_prerequisites]
+    judged = not failed
+    if failed:
+        card.not_judged("zero_when_clear", (
+            f"'zero_when_clear' is not judged: the body wave does not move on the stand in "
+            f"{', '.join(still)} mode, so a bend cannot be told from it."),
+            ctx.earned(failed), cause=card.cause(failed))
     worst_clear = max((float(np.nanmax(np.abs(s.offsets))) for _, s in clear), default=0.0)
     if judged:
         card.check("zero_when_clear", worst_clear <= tol["clear_offset_rad"], Diagnostic(
@@ -157,7 +160,9 @@ def _turns_away(card: Scorecard, b: _Bench) -> None:
     def expected_sign(s: EyeSegment) -> float:
         return 1.0 if s.side == "left" else -1.0
 
-    toward = [(m, s) for m, s in responding if np.sign(s.mean_offset) != expected_sign(s)]
+    # a segment the limits pin shows the limit's sign, not the law's
+    toward = [(m, s) for m, s in responding
+              if not s.pinned and np.sign(s.mean_offset) != expected_sign(s)]
     weak = [(m, max(g, key=lambda s: s.nearness)) for (m, _), g in sorted(groups.items())
             if abs(max(g, key=lambda s: s.nearness).mean_offset) < minr]
     example = toward[0][1] if toward else (weak[0][1] if weak else None)
@@ -188,26 +193,52 @@ def _turns_away(card: Scorecard, b: _Bench) -> None:
     card.check("turns_away", not toward and not weak, diag)
 
 
+def _response_curve(group: list[EyeSegment]) -> list[EyeSegment]:
+    """A mode and side's segments from the farthest obstacle to the nearest, leaving out
+    those whose offset the joint limits hide (see :attr:`EyeSegment.pinned`)."""
+    return [s for s in sorted(group, key=lambda s: s.nearness) if not s.pinned]
+
+
+def on_off(curve: list[EyeSegment], minr: float, growth: float, ratio: float) -> bool:
+    """Whether a response curve (far to near, unpinned) is an on/off law: two or more
+    distances answered with the same bend (within ``growth`` and ``ratio``), and every
+    distance not answered farther than every one answered (an if with a threshold). A
+    law whose nearer bends the limits pin is not: those are left out of the curve."""
+    mags = [abs(s.mean_offset) for s in curve]
+    answered = [k for k, m in enumerate(mags) if m >= minr]
+    if len(answered) < 2:
+        return False
+    silent = [k for k, m in enumerate(mags) if m < minr]
+    if silent and max(silent) > min(answered):
+        return False
+    on = [mags[k] for k in answered]
+    return max(on) - min(on) < growth and min(on) / max(on) >= ratio
+
+
 def _grows_with_nearness(ctx: TaskContext, card: Scorecard, b: _Bench) -> None:
-    """A nearer obstacle, a larger bend; an on/off response is noted (or penalised)."""
+    """A nearer obstacle, a bend at least as large, over the whole response curve (every
+    scripted distance); an on/off response is noted (or penalised)."""
     minr, tol = b.tol["min_response_rad"], b.tol
-    # per mode and side; on/off judged only where it responds
     shrinking, flat = [], []
     for (mode, side), group in sorted(b.groups.items()):
-        group = sorted(group, key=lambda s: s.nearness)
-        if len(group) < 2:
+        curve = _response_curve(group)
+        if len(curve) < 2:
             continue
-        far, near = abs(group[0].mean_offset), abs(group[-1].mean_offset)
-        if near + 1e-3 < far:
-            shrinking.append((mode, side, far, near))
-        elif (far >= minr and near - far < tol["growth_min_rad"]
-              and far / near >= tol["bang_bang_ratio"]):
-            flat.append((mode, side, far, near))
+        mags = [abs(s.mean_offset) for s in curve]
+        drops = [(curve[k], curve[k + 1]) for k in range(len(curve) - 1)
+                 if mags[k + 1] + 1e-3 < mags[k]]
+        if drops:
+            far, near = drops[0]
+            shrinking.append((mode, side, min(far.left, far.right), abs(far.mean_offset),
+                              min(near.left, near.right), abs(near.mean_offset)))
+        elif on_off(curve, minr, tol["growth_min_rad"], tol["bang_bang_ratio"]):
+            flat.append((mode, side, [(round(min(s.left, s.right), 3),
+                                       round(abs(s.mean_offset), 3)) for s in curve]))
     card.check("grows_with_nearness", not shrinking, Diagnostic(
         "offset_not_growing",
         "The bend is weaker when the obstacle is nearer: "
-        + "; ".join(f"{m} mode, obstacle {sd}: {f:.3f} rad far, {n:.3f} rad near"
-                    for m, sd, f, n in shrinking)
+        + "; ".join(f"{m} mode, obstacle {sd}: {fo:.3f} rad at {fd:.2f} m, {no:.3f} rad at "
+                    f"{nd:.2f} m" for m, sd, fd, fo, nd, no in shrinking)
         + ". Eye readings are distances (smaller = nearer).",
         measured={"cases": [list(x) for x in shrinking]}))
     if flat:
@@ -216,12 +247,15 @@ def _grows_with_nearness(ctx: TaskContext, card: Scorecard, b: _Bench) -> None:
         card.add(Diagnostic(
             "bang_bang_avoidance",
             "The bend does not depend on how near the obstacle is ("
-            + "; ".join(f"{m} mode, obstacle {sd}: {f:.3f} rad far, {n:.3f} rad near"
-                        for m, sd, f, n in flat)
+            + "; ".join(f"{m} mode, obstacle {sd}: "
+                        + ", ".join(f"{o:.3f} rad at {d:.2f} m" for d, o in pts)
+                        for m, sd, pts in flat)
             + "): an on/off (if-based) response. The handout's hint: no if statements, make "
             "spine_offset a difference of the eye readings."
             + (f" {penalty:g} points off." if penalty else " Advisory: no points off."),
-            severity="warning" if penalty else "info"))
+            severity="error" if penalty else "info",
+            measured={"curves": [{"mode": m, "side": sd, "distance_offset": pts}
+                                 for m, sd, pts in flat]}))
 
 
 def _all_joints(card: Scorecard, b: _Bench) -> None:
@@ -260,6 +294,12 @@ def _cannot_judge(ctx: TaskContext, card: Scorecard, b: _Bench) -> TaskResult | 
             "no_motion", "The body joints never move on the bench, whatever the eyes read: "
             "write the body expressions with + spine_offset, and compute spine_offset from "
             "eyeL_val and eyeR_val."))
+    for run in bench:
+        if ctx.eyes_clear(run):
+            cmd = run.recording.commanded[run.window(ctx.settle_s)]
+            pinned = card.pinned(cmd, BODY)
+            if pinned:  # the baseline every offset is measured against is the limit
+                return card.fail_all(card.pinned_finding(run.name, cmd, pinned))
     if not b.sided:
         return card.fail_all(Diagnostic(
             "no_avoidance", "No bench run showed an obstacle to the eyes; this scenario set "
@@ -286,7 +326,6 @@ def grade(ctx: TaskContext) -> TaskResult:
             segs.extend(_segments(ctx, run))
             if not ctx.eyes_clear(run):
                 card.figures.append(_eye_figure(run))
-    _world_runs(ctx, card)
     card.metrics["bench_segments"] = [
         {"mode": m, "eyeL_val": s.left, "eyeR_val": s.right,
          "offset_rad": round(s.mean_offset, 4),
@@ -302,23 +341,40 @@ def grade(ctx: TaskContext) -> TaskResult:
                groups=groups, tol=tol)
     failed = _cannot_judge(ctx, card, b)
     if failed is not None:
+        _world_runs(ctx, card, judge=False)
         return failed
     _zero_when_clear(ctx, card, b)
     _turns_away(card, b)
     _grows_with_nearness(ctx, card, b)
     _all_joints(card, b)
+    _world_runs(ctx, card)
     return card.result()
 
 
-def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
-    """Closed loop in walled worlds: the robot moves and never touches a wall.
+#: the bench parts whose mistakes decide where the robot goes in a walled world
+BENCH_PARTS = ("zero_when_clear", "turns_away", "grows_with_nearness", "all_joints")
+#: an eye reading this much below the open-space reading sees something (m)
+IN_SIGHT_MARGIN_M = 0.01
+#: steps the eyes must see something for the robot to have come within sight of a wall
+IN_SIGHT_STEPS = 3
+
+
+def _world_runs(ctx: TaskContext, card: Scorecard, judge: bool = True) -> None:
+    """Closed loop in walled worlds: the robot comes within sight of a wall and never
+    touches one.
 
     Swimming worlds (the head below the water for most of the run) count for
     ``world_avoids_walls``; walking worlds for
     ``walking_avoids_walls``, of weight 0 by default (advisory): with the handout's
-    walking body the walk is chaotic, so whether it meets the wall is chance.
+    walking body the walk is chaotic, so whether it meets the wall is chance. Each is
+    judged on its own outcome when the run reached the situation it tests (the eyes
+    read a wall nearer than open space); a run that never did is "not shown", and a
+    failure that follows from a bench part or a prerequisite that failed is charged
+    there, its finding naming it. ``judge`` False: figures and metrics only (the bench
+    already failed every part).
     """
     tol = ctx.config.tolerances
+    open_reading = ctx.open_eye_reading()
     for world in ctx.world_runs():
         rec = world.recording
         if rec is None or rec.n == 0:
@@ -326,21 +382,25 @@ def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
         # a walking or a swimming world by where the robot is (its head above or below the
         # water), not by the mode: a controller that thrashes afloat still swims there
         level = ctx.assignment.constants.WATER_LEVEL
-        walking = float(np.median(rec.gps[world.window(ctx.settle_s), 2])) >= level
+        w = world.window(ctx.settle_s)
+        walking = float(np.median(rec.gps[w, 2])) >= level
         component = "walking_avoids_walls" if walking else "world_avoids_walls"
         why = (" Walking with the handout's C-shaped body is chaotic: where the robot gets "
                "to in a walking world is partly chance, so the avoidance law in walk mode "
                "is judged on the stand (bench_walk_eyes)." if walking else "")
         contacts = int(np.sum(rec.wall_contacts > 0))
         dist = float(np.linalg.norm(rec.base_pos[-1, :2] - rec.base_pos[0, :2]))
+        nearest = float(np.min(rec.eyes[w])) if len(rec.eyes[w]) else open_reading
+        in_sight = int(np.sum(np.min(rec.eyes[w], axis=1) < open_reading - IN_SIGHT_MARGIN_M))
         card.metrics[f"{world.name}_wall_contact_steps"] = contacts
         card.metrics[f"{world.name}_distance_m"] = round(dist, 3)
+        card.metrics[f"{world.name}_steps_wall_in_sight"] = in_sight
         fig = path_figure(world)
         if fig is not None:
             card.figures.append(fig)
-        if not walking and not card.judged_unless_failed(
-                component, ("swim_body_wave",), "how the robot swims"):
+        if not judge:
             continue
+        tasks = () if walking else ("swim_body_wave",)
         flips = ctx.mode_flips(world)
         if flips and contacts > tol["max_wall_contacts"]:
             card.metrics[f"{world.name}_command_mode_switches"] = flips
@@ -349,22 +409,28 @@ def _world_runs(ctx: TaskContext, card: Scorecard) -> None:
                 "times: where the robot goes there shows the mode switch, which "
                 "amphibious_course judges, not the avoidance law."), 0.0)
             continue
-        if dist < 0.2:
-            card.check(component, False, Diagnostic(
-                "no_motion",
-                f"In {world.name} the robot hardly moved ({dist:.2f} m), so avoiding the walls "
-                "could not be shown" + (f".{why}" if walking else ": make it swim first."),
-                measured={"distance_m": round(dist, 3)}, expected={"min_distance_m": 0.2}))
-        elif contacts > tol["max_wall_contacts"]:
+        if contacts == 0 and in_sight < IN_SIGHT_STEPS:
+            speed = world.summary.get("forward_speed_bl_s")
+            went = (f"{'swam' if not walking else 'walked'} {dist:.2f} m"
+                    + (f" ({float(speed):+.2f} body lengths/s along its heading)"
+                       if speed is not None else ""))
+            card.not_shown(component, (
+                f"in {world.name} the robot {went} and never came within sight of a wall "
+                f"(the eyes read at least {nearest:.2f} m all the run; open space reads "
+                f"{open_reading:.2f}), so avoiding the walls was not shown.{why}"),
+                tasks, BENCH_PARTS)
+            continue
+        if contacts > tol["max_wall_contacts"]:
             k = int(np.argmax(rec.wall_contacts > 0))
-            card.check(component, False, Diagnostic(
+            card.judge(component, False, Diagnostic(
                 "wall_contact",
                 f"In {world.name} the robot touched a wall at t = {rec.t[k]:.1f} s "
                 f"({contacts} control steps in contact); eyes then read eyeL_val = "
                 f"{rec.eyes[max(k - 1, 0), 0]:.2f}, eyeR_val = {rec.eyes[max(k - 1, 0), 1]:.2f}."
                 + why,
                 measured={"wall_contact_steps": contacts, "first_contact_s": float(rec.t[k])},
-                expected={"max_wall_contact_steps": tol["max_wall_contacts"]}))
+                expected={"max_wall_contact_steps": tol["max_wall_contacts"]}),
+                tasks, BENCH_PARTS)
         else:
             card.check(component, True)
 

@@ -17,14 +17,28 @@ from typing import Any
 
 import numpy as np
 
-from grader.tasks.context import ScenarioRun, TaskContext
-from grader.tasks.result import Diagnostic, Figure, TaskResult
-from grader.world.recording import MODE_NAMES
+from grader.analysis.mode_switch import FEATURE_TOL_RAD, command_modes, expected_modes
+from grader.tasks.context import BODY_LIMIT_RAD, ScenarioRun, TaskContext
+from grader.tasks.result import Cause, Diagnostic, Figure, TaskResult
+from grader.world.recording import MODE_NAMES, MOTOR_NAMES, N_BODY, WALK
 
 #: the codes the scoring itself gives, in any task: notes on prerequisites and parts
 #: not judged, and the shared opening's (grader.tasks.scoring.Scorecard.opening)
 SHARED_CODES: tuple[str, ...] = ("prerequisite_failed", "not_judged", "no_mode_transition",
-                                 "no_motion")
+                                 "no_motion", "motor_not_commanded", "commands_pinned", "not_shown")
+
+#: where a finding stands in its task's list (see :meth:`Scorecard.result`): first what
+#: makes the other measurements meaningless, then the bench terms, then what the worlds
+#: show, then parts not shown for a cause measured elsewhere; notes that cost nothing last
+ROOT, BENCH, WORLD, NOT_SHOWN = 0, 1, 2, 3
+#: the codes that make every other measurement of a task meaningless: said first, alone
+ROOT_CODES: frozenset[str] = frozenset({
+    "no_mode_transition", "no_motion", "motor_not_commanded", "commands_pinned"})
+#: a command row this share of the time at the joint limit is pinned there
+PINNED_SHARE = 0.95
+#: the share of a bench run's rows whose commands must show its mode, else the controller
+#: never entered it
+MODE_SHARE = 0.5
 
 #: controller ending -> diagnostic code
 ENDING_CODES = {
@@ -48,6 +62,22 @@ class Scorecard:
     components: dict[str, float] = field(default_factory=dict)
     #: points taken off regardless of the components (advisory penalties)
     penalty: float = 0.0
+    #: id(diagnostic) -> its stage (ROOT, BENCH, WORLD, NOT_SHOWN) for the order of findings
+    stages: dict[int, int] = field(default_factory=dict)
+    #: component -> the codes of the findings it failed with
+    part_findings: dict[str, list[str]] = field(default_factory=dict)
+
+    def _world_part(self, name: str) -> bool:
+        from grader.tasks.registry import TASK_SPECS  # the registry imports the tasks
+
+        spec = TASK_SPECS.get(self.ctx.config.id)
+        return spec is not None and name in spec.world_parts
+
+    def _append(self, diagnostic: Diagnostic, stage: int) -> None:
+        if diagnostic.code in ROOT_CODES and stage == BENCH:
+            stage = ROOT
+        self.stages[id(diagnostic)] = stage
+        self.diagnostics.append(diagnostic)
 
     def _known(self, name: str) -> None:
         if name not in self.ctx.config.weights:
@@ -62,40 +92,94 @@ class Scorecard:
         self._known(name)
         self.components[name] = min(self.components.get(name, 1.0), 1.0 if passed else 0.0)
         if not passed and diagnostic is not None:
+            self.part_findings.setdefault(name, []).append(diagnostic.code)
             if self.ctx.config.weights[name] <= 0:
                 # said first, so that a one-line summary reads as advice, not a fault
                 diagnostic = replace(
                     diagnostic, severity="info",
                     message=f"Advisory, no points ('{name}' has weight 0 in "
                     f"assignment.yaml): {diagnostic.message}")
-            self.diagnostics.append(diagnostic)
+            self._append(diagnostic, WORLD if self._world_part(name) else BENCH)
         return bool(passed)
 
-    def judged_unless_failed(self, name: str, prerequisites: tuple[str, ...],
-                             what: str) -> bool:
-        """False (and ``name`` not judged, with a note) if one of ``prerequisites`` failed.
+    def cause(self, tasks: list[str] | tuple[str, ...] = (),
+              parts: list[str] | tuple[str, ...] = ()) -> Cause | None:
+        """The ``prerequisite`` cause naming the failed prerequisite ``tasks`` and the
+        failed ``parts`` of this task that a finding follows from (None when none failed),
+        with the codes of their findings as evidence."""
+        tasks = [t for t in tasks if t in self.ctx.failed_prerequisites]
+        parts = [p for p in parts if self.components.get(p, 1.0) < 1.0]
+        if not tasks and not parts:
+            return None
+        codes = {**{t: list(self.ctx.prerequisite_findings.get(t, [])) for t in tasks},
+                 **{p: list(self.part_findings.get(p, [])) for p in parts}}
+        said = []
+        for what, found in codes.items():
+            kind = "task" if what in tasks else "part"
+            said.append(f"{kind} {what}" + (f" ({', '.join(found)})" if found else ""))
+        return Cause("prerequisite", "It follows from " + " and ".join(said)
+                     + ", which did not pass.",
+                     {"tasks": tasks, "parts": parts, "findings": codes})
 
-        ``what`` says what in this component the failed task decides, e.g. "how the
-        robot swims". Used for closed-loop components whose outcome a prerequisite's
-        mistake already decides: the mistake costs its points where it is checked, and
-        this part earns what the failed prerequisite earned (see :meth:`not_judged`).
+    def depends_credit(self, tasks: list[str] | tuple[str, ...] = (),
+                       parts: list[str] | tuple[str, ...] = ()) -> float:
+        """What a part that builds on ``tasks`` (prerequisites) and ``parts`` (of this task)
+        earns when it is not shown: the least that any failed one of them earned."""
+        failed = [t for t in tasks if t in self.ctx.failed_prerequisites]
+        credit = self.ctx.earned(failed) if failed else 1.0
+        for p in parts:
+            credit = min(credit, self.components.get(p, 1.0))
+        return credit
+
+    def not_shown(self, name: str, why: str, tasks: tuple[str, ...] = (),
+                  parts: tuple[str, ...] = ()) -> None:
+        """World part ``name``: the run never reached the situation it tests (``why`` says
+        what the run did instead, in numbers). It earns what the failed prerequisite
+        ``tasks`` or failed ``parts`` of this task it builds on earned, its finding names
+        them as its cause; with none of them failed it fails: nothing explains it."""
+        cause = self.cause(tasks, parts)
+        if cause is None:
+            self.check(name, False, Diagnostic("not_shown", f"'{name}' is not shown: {why}",
+                                               measured={"component": name}))
+            return
+        self.not_judged(name, f"'{name}' is not shown: {why} {cause.summary}",
+                        self.depends_credit(tasks, parts), cause=cause)
+
+    def judge(self, name: str, passed: bool, diagnostic: Diagnostic,
+              tasks: tuple[str, ...] = (), parts: tuple[str, ...] = ()) -> bool:
+        """Part ``name`` (of a world: reached in the run), judged on its own outcome.
+
+        A failure that follows from a failed prerequisite of ``tasks`` or a failed part of
+        ``parts`` (this task's) is charged where that cause is measured: the part earns
+        what the cause earned, and its finding (its own code and numbers) names the cause.
+        With no such cause it fails like any part.
         """
-        failed = [p for p in prerequisites if p in self.ctx.failed_prerequisites]
-        if not failed:
-            return True
-        names = ", ".join(failed)
-        self.not_judged(name, f"'{name}' is not judged: it depends on {what}, which "
-                              f"{names} grades and did not pass; fix {names} first.",
-                        self.ctx.earned(failed))
+        if passed:
+            return self.check(name, True)
+        cause = self.cause(tasks, parts)
+        if cause is None:
+            return self.check(name, False, diagnostic)
+        credit = float(min(max(self.depends_credit(tasks, parts), 0.0), 1.0))
+        self._known(name)
+        self.components[name] = min(self.components.get(name, 1.0), credit)
+        reason = f"{diagnostic.message} {cause.summary}"
+        self.metrics.setdefault("not_judged", {})[name] = reason
+        costs = credit < 1.0 and self.ctx.config.weights.get(name, 0) > 0
+        self.part_findings.setdefault(name, []).append(diagnostic.code)
+        self._append(replace(diagnostic, message=reason, cause=cause,
+                             severity="error" if costs else "info"),
+                     WORLD if self._world_part(name) else BENCH)
         return False
 
-    def not_judged(self, name: str, reason: str, credit: float) -> None:
+    def not_judged(self, name: str, reason: str, credit: float,
+                   cause: Cause | None = None) -> None:
         """Component ``name`` cannot be judged because what it builds on failed.
 
         It earns ``credit`` (the share of its points that the part it depends on
         earned: a prerequisite task's score fraction, or 0 when it depends on a
         component of this task that failed), never more: no points for behaviour that
-        was never shown, and no second charge for a mistake graded elsewhere.
+        was never shown, and no second charge for a mistake graded elsewhere. Its note is
+        an error when it costs points (only errors cost points), else an info note.
         """
         self._known(name)
         credit = float(min(max(credit, 0.0), 1.0))
@@ -105,16 +189,24 @@ class Scorecard:
         said = self.metrics.setdefault("not_judged", {}).get(name)
         self.metrics["not_judged"][name] = reason
         if said != reason:  # once per reason (a part may be checked in several runs)
-            self.diagnostics.append(Diagnostic("not_judged", reason, severity="info",
-                                               measured={"component": name,
-                                                         "credit": round(credit, 4)}))
+            costs = credit < 1.0 and self.ctx.config.weights.get(name, 0) > 0
+            self._append(Diagnostic("not_judged", reason,
+                                    severity="error" if costs else "info",
+                                    measured={"component": name,
+                                              "credit": round(credit, 4)},
+                                    cause=cause), NOT_SHOWN)
 
-    def opening(self, mode: int, columns: slice, nothing_moves: str
+    def opening(self, mode: int, columns: slice, nothing_moves: str,
+                commanded: slice | None = None
                 ) -> tuple[ScenarioRun, np.ndarray, np.ndarray] | None:
         """The opening every bench task shares: the clear bench run in ``mode``, its times
-        and commands after the settling time; None (every component failed, with
-        ``no_mode_transition`` or ``no_motion``) when there is none or when the
-        ``columns`` judged do not move (RMS below the assignment's one ``no_motion_rad``).
+        and commands after the settling time; None (every component failed, with the one
+        finding that makes the rest meaningless) when there is none, when its commands are
+        the other mode's (``no_mode_transition``), when the ``columns`` judged do not move
+        (RMS below the assignment's one ``no_motion_rad``: ``no_motion``), when a motor of
+        ``commanded`` (default ``columns``) is never given a target in any run
+        (``motor_not_commanded``), or when a body joint sits at its limit all the run
+        (``commands_pinned``).
         """
         bench = self.ctx.clear_bench(mode)
         name = MODE_NAMES[mode]
@@ -126,22 +218,105 @@ class Scorecard:
             return None
         run, _t, cmd = bench
         self.metrics["scenario"] = run.name
+        threshold = self.ctx.assignment.grading.no_motion_rad
+        moving = bool(len(cmd)) and float(np.max(np.std(cmd, axis=0))) >= threshold
+        if moving and self._wrong_mode(run, mode):
+            return None
         motion = float(np.max(np.std(cmd[:, columns], axis=0))) if len(cmd) else 0.0
         self.metrics["motion_rms_rad"] = round(motion, 4)
-        threshold = self.ctx.assignment.grading.no_motion_rad
         if motion < threshold:
             self.fail_all(Diagnostic("no_motion", nothing_moves,
                                      measured={"motion_rms_rad": round(motion, 4)},
                                      expected={"min_motion_rms_rad": threshold}))
             return None
+        silent = self.ctx.never_commanded(commanded or columns)
+        if silent:
+            names = [MOTOR_NAMES[j] for j in silent]
+            self.fail_all(Diagnostic(
+                "motor_not_commanded",
+                f"{', '.join(names)} never received a target: in every run, whatever the "
+                "mode, the phase or the eyes, their targets stayed exactly 0 while the other "
+                "motors moved. The loop that sends target_angle[] to the motors "
+                "(setPosition) must go over all ten motors, 0..9; look for one that stops "
+                "early.",
+                measured={"motors_never_commanded": names},
+                expected={"motors_commanded": list(MOTOR_NAMES)}))
+            return None
+        pinned = self.pinned(cmd, columns)
+        if pinned:
+            self.fail_all(self.pinned_finding(run.name, cmd, pinned))
+            return None
         return bench
 
-    def add(self, diagnostic: Diagnostic) -> None:
-        self.diagnostics.append(diagnostic)
+    @staticmethod
+    def pinned(cmd: np.ndarray, columns: slice) -> list[int]:
+        """The body joints among ``columns`` whose commands sit at a joint limit in at
+        least ``PINNED_SHARE`` of the rows (the wave cannot be measured on them)."""
+        body = range(N_BODY)
+        out = []
+        for j in range(cmd.shape[1])[columns]:
+            if j in body and len(cmd):
+                at = np.abs(cmd[:, j]) >= BODY_LIMIT_RAD - 1e-6
+                if float(np.mean(at)) >= PINNED_SHARE:
+                    out.append(j)
+        return out
+
+    @staticmethod
+    def pinned_finding(run: str, cmd: np.ndarray, pinned: list[int]) -> Diagnostic:
+        values = [round(float(np.median(cmd[:, j])), 3) for j in pinned]
+        names = [MOTOR_NAMES[j] for j in pinned]
+        return Diagnostic(
+            "commands_pinned",
+            f"In {run} {', '.join(names)} stay at the joint limit (+-{BODY_LIMIT_RAD:.2f} rad; "
+            f"median targets {values} rad) nearly all the run: the targets are beyond the "
+            "joint's range, so the motors are clamped and no term of the wave or of the "
+            "offset can be measured on them. Look for a term far too large (a gain, an "
+            "amplitude, a constant bend) in those targets.",
+            measured={"pinned_motors": names, "median_target_rad": values},
+            expected={"joint_limit_rad": round(BODY_LIMIT_RAD, 4)})
+
+    def _wrong_mode(self, run: ScenarioRun, mode: int) -> bool:
+        """Whether the controller's commands in the bench run ``run`` (GPS scripted to
+        ``mode``) are the other mode's nearly all the run; if so, the one finding."""
+        rec = run.recording
+        assert rec is not None
+        w = run.window(self.ctx.settle_s)
+        expected = expected_modes(rec.mode)
+        modes, feature = command_modes(rec.commanded, expected,
+                                       self.ctx.assignment.constants.WALK_BODY_PROFILE,
+                                       FEATURE_TOL_RAD)
+        share = float(np.mean(modes[w] == mode)) if len(modes[w]) else 1.0
+        self.metrics["commands_in_mode_share"] = round(share, 3)
+        if share >= MODE_SHARE:
+            return False
+        name = MODE_NAMES[mode]
+        other = "swimming" if mode == WALK else "walking"
+        z = float(np.median(rec.gps[w, 2])) if len(rec.gps[w]) else 0.0
+        level = self.ctx.assignment.constants.WATER_LEVEL
+        feature_said = ("the legs turn as in walking" if feature == "legs" and mode != WALK
+                        else "the legs are parked as in swimming" if feature == "legs"
+                        else "the body is a standing bend as in walking" if mode != WALK
+                        else "the body is a travelling wave as in swimming")
+        self.fail_all(Diagnostic(
+            "no_mode_transition",
+            f"In {run.name} the GPS elevation reads {z:+.3f} m (WATER_LEVEL = {level:g}), so "
+            f"the given switch says {name.upper()}, yet {1 - share:.0%} of your commands "
+            f"after {self.ctx.settle_s:g} s are the {other} ones ({feature_said}): the "
+            f"controller never entered {name} mode, so none of its {name} expressions can "
+            "be judged. Look at the mode switch: the elevation it reads (gps values[2]), "
+            "the comparisons (== not =, < and > the right way), and a switch or if/else "
+            "that falls through to the other mode.",
+            measured={"commands_in_mode_share": round(share, 3), "gps_elevation_m": round(z, 4),
+                      "judged_from": feature},
+            expected={"mode": name, "min_share": MODE_SHARE}))
+        return True
+
+    def add(self, diagnostic: Diagnostic, stage: int = BENCH) -> None:
+        self._append(diagnostic, stage)
 
     def fail_all(self, diagnostic: Diagnostic) -> TaskResult:
         """Nothing to judge (e.g. no motion): every component fails with one diagnostic."""
-        self.diagnostics.append(diagnostic)
+        self._append(diagnostic, ROOT)
         for name in self.ctx.config.weights:
             self.components[name] = 0.0
         return self.result()
@@ -196,9 +371,16 @@ class Scorecard:
                 "earned": round(points * credit, 4),
             }
         self.metrics["components"] = comp_metrics
-        # what costs points first (the report's table shows the first diagnostic)
-        rank = {"error": 0, "warning": 1, "info": 2}
-        self.diagnostics.sort(key=lambda d: rank.get(d.severity, 1))
+        # by cause (the report's table shows the first finding): what makes the rest
+        # meaningless, the bench terms, the worlds, parts not shown; then the notes that
+        # cost nothing (warnings, then info), each group in the order the task found them
+        def rank(item: tuple[int, Diagnostic]) -> tuple[int, int]:
+            k, d = item
+            if d.severity != "error":
+                return (NOT_SHOWN + (1 if d.severity == "warning" else 2), k)
+            return (self.stages.get(id(d), BENCH), k)
+
+        self.diagnostics[:] = [d for _, d in sorted(enumerate(self.diagnostics), key=rank)]
         return TaskResult(
             id=cfg.id,
             title=cfg.title,

@@ -68,15 +68,28 @@ def test_a_proportional_response_of_any_fair_gain_passes(config, gain):
 # -- 2. "not judged" is not "passed" ------------------------------------------------------
 
 def test_a_frozen_phase_earns_nothing_for_parts_never_shown(config):
-    """The phase never changes: every prerequisite earned nothing, so the parts of the
-    course that build on them earn nothing (it got 10/10 with every part not judged)."""
+    """The phase never changes: every prerequisite earned nothing. On the stand the
+    switch, the parked legs and the handover are shown (and judged on what they show);
+    in webots_world the robot never reaches the water, so the parts that build on the
+    walking earn what walk_legs earned: nothing (it got 10/10 with every part not
+    judged), and each says why in numbers and names the cause."""
     frozen = Student(dphase=0.0)
     prerequisites = config.assignment.tasks["amphibious_course"].prerequisites
-    r = grade(config, frozen, "amphibious_course", failed={p: 0.0 for p in prerequisites})
+    still = webots_world(config, speed_m_s=0.0)
+    r = grade(config, frozen, "amphibious_course", failed={p: 0.0 for p in prerequisites},
+              extra={still.name: still})
     assert r.status != "passed"
     assert r.score < 0.5 * r.max_score
-    for name in r.metrics.get("not_judged", {}):
+    assert set(r.metrics["not_judged"]) == {"reached_water", "mode_transition", "swims_on",
+                                            "avoids_walls"}
+    for name in r.metrics["not_judged"]:
         assert r.metrics["components"][name]["earned"] == 0.0
+    shown = [d for d in r.diagnostics if d.code == "not_judged"]
+    assert shown and all(d.cause is not None and d.cause.kind == "prerequisite"
+                         and "walk_legs" in d.cause.evidence["tasks"] for d in shown)
+    assert all("never reached the water" in d.message and " m from its start" in d.message
+               for d in shown)
+    assert all(d.severity == "error" for d in shown)  # they cost points: not notes
 
 
 def _card(config, failed: dict[str, float]) -> Scorecard:
@@ -90,7 +103,8 @@ def test_a_part_not_judged_earns_at_most_what_its_prerequisite_earned(config, ea
     card = _card(config, {"swim_body_wave": earned})
     for name in ("zero_when_clear", "turns_away", "grows_with_nearness", "all_joints"):
         card.check(name, True)
-    card.judged_unless_failed("world_avoids_walls", ("swim_body_wave",), "how it swims")
+    card.not_shown("world_avoids_walls", "the robot never came within sight of a wall.",
+                   ("swim_body_wave",))
     r = card.result()
     points = r.metrics["components"]["world_avoids_walls"]["points"]
     assert r.metrics["components"]["world_avoids_walls"]["earned"] == pytest.approx(
