@@ -172,23 +172,25 @@ class Scorecard:
         return False
 
     def not_judged(self, name: str, reason: str, credit: float,
-                   cause: Cause | None = None) -> None:
+                   cause: Cause | None = None, said: bool = False) -> None:
         """Component ``name`` cannot be judged because what it builds on failed.
 
         It earns ``credit`` (the share of its points that the part it depends on
         earned: a prerequisite task's score fraction, or 0 when it depends on a
         component of this task that failed), never more: no points for behaviour that
         was never shown, and no second charge for a mistake graded elsewhere. Its note is
-        an error when it costs points (only errors cost points), else an info note.
+        an error when it costs points (only errors cost points), else an info note;
+        ``said``: no note (another part's note gives the same reason).
         """
         self._known(name)
         credit = float(min(max(credit, 0.0), 1.0))
         if name in self.metrics.get("not_judged", {}):
             credit = min(credit, self.components.get(name, credit))
         self.components[name] = min(self.components.get(name, 1.0), credit)
+        said_elsewhere = said
         said = self.metrics.setdefault("not_judged", {}).get(name)
         self.metrics["not_judged"][name] = reason
-        if said != reason:  # once per reason (a part may be checked in several runs)
+        if said != reason and not said_elsewhere:  # once per reason (several runs)
             costs = credit < 1.0 and self.ctx.config.weights.get(name, 0) > 0
             self._append(Diagnostic("not_judged", reason,
                                     severity="error" if costs else "info",
@@ -222,13 +224,6 @@ class Scorecard:
         moving = bool(len(cmd)) and float(np.max(np.std(cmd, axis=0))) >= threshold
         if moving and self._wrong_mode(run, mode):
             return None
-        motion = float(np.max(np.std(cmd[:, columns], axis=0))) if len(cmd) else 0.0
-        self.metrics["motion_rms_rad"] = round(motion, 4)
-        if motion < threshold:
-            self.fail_all(Diagnostic("no_motion", nothing_moves,
-                                     measured={"motion_rms_rad": round(motion, 4)},
-                                     expected={"min_motion_rms_rad": threshold}))
-            return None
         silent = self.ctx.never_commanded(commanded or columns)
         if silent:
             names = [MOTOR_NAMES[j] for j in silent]
@@ -241,6 +236,13 @@ class Scorecard:
                 "early.",
                 measured={"motors_never_commanded": names},
                 expected={"motors_commanded": list(MOTOR_NAMES)}))
+            return None
+        motion = float(np.max(np.std(cmd[:, columns], axis=0))) if len(cmd) else 0.0
+        self.metrics["motion_rms_rad"] = round(motion, 4)
+        if motion < threshold:
+            self.fail_all(Diagnostic("no_motion", nothing_moves,
+                                     measured={"motion_rms_rad": round(motion, 4)},
+                                     expected={"min_motion_rms_rad": threshold}))
             return None
         pinned = self.pinned(cmd, columns)
         if pinned:

@@ -151,8 +151,33 @@ def _travelling(w: _Wave) -> bool:
     return abs(w.got.mean_lag) >= math.radians(5)
 
 
+#: a joint whose fitted amplitude is below this (rad) does not move: it has no phase
+STILL_JOINT_RAD = 0.02
+
+
+def _lag_unmeasurable(card: Scorecard, w: _Wave) -> bool:
+    """True (direction and wavelength not judged, saying why) when no two neighbouring
+    joints both move: there is no phase lag to measure, so no term of the lag is wrong
+    for all the numbers show; the amplitudes' findings say what is."""
+    amps = w.got.amplitudes
+    moving = amps >= STILL_JOINT_RAD
+    if bool(np.any(moving[:-1] & moving[1:])):
+        return False
+    still = [f"motor_{i + 1}" for i in range(6) if not moving[i]]
+    parts = ("amplitude", "envelope")
+    reason = (f"No phase lag between neighbouring joints can be measured: {', '.join(still)} "
+              f"do not move (amplitudes {np.round(amps, 3).tolist()} rad), so the direction "
+              "of the wave and its wavelength cannot be judged.")
+    credit, cause = card.depends_credit(parts=parts), card.cause(parts=parts)
+    card.not_judged("direction", reason, credit, cause)
+    card.not_judged("wavelength", reason, credit, cause, said=True)
+    return True
+
+
 def _direction(card: Scorecard, w: _Wave) -> str | None:
     """The sign of the neighbour lag (seen the other way when sampling reverses it)."""
+    if _lag_unmeasurable(card, w):
+        return None
     lag, exp_lag = w.got.mean_lag, w.expected.mean_lag
     reversed_by_sampling = bool(w.slip and w.slip.reverses)
     head_to_tail = (math.copysign(1, lag) == math.copysign(1, exp_lag)) != reversed_by_sampling
@@ -178,6 +203,8 @@ def _direction(card: Scorecard, w: _Wave) -> str | None:
 def _wavelength(card: Scorecard, w: _Wave) -> str | None:
     """The size of the neighbour lag: the (2*pi/L)*i term."""
     lag, exp_lag, tol, c = w.got.mean_lag, w.expected.mean_lag, w.tol, w.c
+    if "direction" in card.metrics.get("not_judged", {}):
+        return None  # no lag to measure (said once, by the direction)
     if not _travelling(w):
         card.check("wavelength", False)  # said by the direction's finding
         return None
@@ -196,15 +223,24 @@ def _wavelength(card: Scorecard, w: _Wave) -> str | None:
 
 
 def _amplitude(card: Scorecard, w: _Wave) -> str | None:
-    """The mean amplitude over the joints: SWIM_AMPL."""
-    mean_a, exp_a = float(w.got.amplitudes.mean()), float(w.expected.amplitudes.mean())
-    if not card.check("amplitude", abs(mean_a - exp_a) <= w.tol["amplitude_rel"] * exp_a,
+    """SWIM_AMPL: the mean amplitude over the joints; the largest one when the envelope
+    is wrong (its shape moves the mean: the largest joint's amplitude is SWIM_AMPL times
+    the envelope's largest factor whatever the shape, so SWIM_AMPL is not blamed for the
+    envelope's mistake)."""
+    shape_wrong = card.components.get("envelope", 1.0) < 1.0
+    if shape_wrong:
+        got_a, exp_a = float(w.got.amplitudes.max()), float(w.expected.amplitudes.max())
+        what = "largest amplitude (the envelope aside)"
+    else:
+        got_a, exp_a = float(w.got.amplitudes.mean()), float(w.expected.amplitudes.mean())
+        what = "mean amplitude"
+    if not card.check("amplitude", abs(got_a - exp_a) <= w.tol["amplitude_rel"] * exp_a,
                       Diagnostic(
             "wrong_amplitude",
-            f"The body wave's mean amplitude is {mean_a:.3f} rad; expected {exp_a:.3f} rad "
+            f"The body wave's {what} is {got_a:.3f} rad; expected {exp_a:.3f} rad "
             f"(SWIM_AMPL = {w.c.SWIM_AMPL:g} times the envelope (i/L+b)/(1+b)).",
-            measured={"mean_amplitude_rad": round(mean_a, 4)},
-            expected={"mean_amplitude_rad": round(exp_a, 4),
+            measured={"amplitude_rad": round(got_a, 4), "judged_on": what},
+            expected={"amplitude_rad": round(exp_a, 4),
                       "tolerance_rel": w.tol["amplitude_rel"]})):
         return "wrong_amplitude"
     return None
@@ -248,6 +284,10 @@ def _match(card: Scorecard, w: _Wave, found: list[str]) -> None:
         measured={"nrmse": round(aligned.nrmse, 4)}, expected={"nrmse_max": tol["match_nrmse"]}))
 
 
+#: the parts measured on the stand, whose mistakes decide how the robot swims
+BENCH_PARTS = ("frequency", "direction", "wavelength", "amplitude", "envelope", "match")
+
+
 def _swims_forward(ctx: TaskContext, card: Scorecard, world: ScenarioRun,
                    found: list[str]) -> None:
     """Closed loop: does the wave push the robot forward in open water?"""
@@ -262,7 +302,7 @@ def _swims_forward(ctx: TaskContext, card: Scorecard, world: ScenarioRun,
     if speed < 0 and not wave_ok:
         because = " (it goes backward: the wave runs tail to head on the stand too)."
     elif found:
-        because = (" (see the terms above: " + ", ".join(dict.fromkeys(found)) + ").")
+        because = "."  # the cause names the bench findings it follows from
     else:
         because = (": the wave on the stand is right, so look at what differs in the water "
                    "(the mode of your commands there, the spine offset).")
@@ -279,12 +319,12 @@ def _swims_forward(ctx: TaskContext, card: Scorecard, world: ScenarioRun,
             "there shows the mode switch, which amphibious_course judges, not the wave "
             f"({speed:+.2f} body lengths/s; at least {need:.2f} expected)."), 0.0)
         return
-    card.check("swims_forward", speed >= need, Diagnostic(
+    card.judge("swims_forward", speed >= need, Diagnostic(
         code,
         f"In {world.name} the robot swims at {speed:+.2f} body lengths/s along its heading; "
         f"at least {need:.2f} is expected" + because,
         measured={"forward_speed_bl_s": round(float(speed), 3)},
-        expected={"min_forward_speed_bl_s": need}))
+        expected={"min_forward_speed_bl_s": need}), parts=BENCH_PARTS)
 
 
 def grade(ctx: TaskContext) -> TaskResult:
@@ -296,8 +336,9 @@ def grade(ctx: TaskContext) -> TaskResult:
         return card.result()
     run, t, cmd = bench
     wave = _measure(ctx, run, t, cmd, card)
+    # the amplitudes before the lags: a joint that does not move has no phase to lag by
     found = [code for code in (check(card, wave) for check in (
-        _frequency, _direction, _wavelength, _amplitude, _envelope)) if code is not None]
+        _frequency, _envelope, _amplitude, _direction, _wavelength)) if code is not None]
     _match(card, wave, found)
     card.figures.append(joints_figure(
         "Swim mode: body commands against the reference", t, cmd, wave.aligned.reference,

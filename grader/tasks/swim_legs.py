@@ -12,9 +12,13 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from grader.analysis.legs import LegMotion, circular_distance, leg_motion
+from grader.analysis.phase_step import explain
 from grader.analysis.reference import align, reference_for
-from grader.tasks.context import ALL_MOTORS, LEGS, TaskContext
+from grader.analysis.waveform import fit_body
+from grader.tasks.context import ALL_MOTORS, BODY, LEGS, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure
 from grader.tasks.reference_source import trace_for
@@ -54,6 +58,10 @@ class _Legs:
     reference: LegMotion
     #: the reference's quick turns per wave cycle
     exp_turns: float
+    #: the controller's own wave frequency (Hz; its body wave's, a phase slip undone),
+    #: None when its body does not move: a cycle is judged against it as well as against
+    #: FREQUENCY, so a wrong phase update costs in the frequency parts only
+    own_hz: float | None
     names: list[str]
     tol: dict[str, float]
     c: Constants
@@ -94,11 +102,16 @@ def _turns(card: Scorecard, w: _Legs, parked_ok: bool) -> None:
     """One quick full turn per wave cycle, or none at all (a turn ends where it began)."""
     motions, names, tol, c, exp_turns = w.motions, w.names, w.tol, w.c, w.exp_turns
     turns = [abs(m.rate_rev_s) / c.FREQUENCY for m in motions]
+    # per cycle of the controller's own wave too: legs that keep time with a phase
+    # that runs at the wrong rate are right (the rate is charged where it is measured)
+    own = [abs(m.rate_rev_s) / w.own_hz for m in motions] if w.own_hz else turns
+    card.metrics["turns_per_own_cycle"] = [round(x, 3) for x in own]
     # a leg that holds still where the handout's makes a quick full turn is in the same
     # place (a turn ends where it began), e.g. with phase kept in [0, 2*pi) by %=
     still = all(m.quick_turns == 0 and abs(t_) <= tol["turns_per_cycle_tol"]
                 for m, t_ in zip(motions, turns, strict=True))
-    bad = [names[j] for j in range(4) if abs(turns[j] - exp_turns) > tol["turns_per_cycle_tol"]]
+    bad = [names[j] for j in range(4) if abs(turns[j] - exp_turns) > tol["turns_per_cycle_tol"]
+           and abs(own[j] - exp_turns) > tol["turns_per_cycle_tol"]]
     card.metrics["turns_per_cycle"] = [round(x, 3) for x in turns]
     card.check("turns", parked_ok and (not bad or still), None if not parked_ok else Diagnostic(
         "legs_not_rotating",
@@ -117,13 +130,33 @@ def _turns(card: Scorecard, w: _Legs, parked_ok: bool) -> None:
             measured={"turns_per_cycle": [round(x, 3) for x in turns]}))
 
 
+def _own_frequency(body: np.ndarray, t: np.ndarray, expected_hz: float,
+                   ctx: TaskContext) -> float | None:
+    """The frequency of the controller's own phase, read from its body wave: the true one
+    when a typical phase-update slip explains what sampling shows (see
+    grader.analysis.phase_step); None when the body does not move."""
+    if len(t) < 10 or float(np.max(np.std(body, axis=0))) < (
+            ctx.assignment.grading.no_motion_rad):
+        return None
+    seen = fit_body(t, body).frequency
+    if seen <= 0:
+        return None
+    wave = ctx.assignment.tasks.get("swim_body_wave")
+    tol = wave.tolerances.get("frequency_rel", 0.1) if wave is not None else 0.1
+    if abs(seen - expected_hz) <= tol * expected_hz:
+        return seen
+    slip = explain(seen, expected_hz, float(np.median(np.diff(t))), tol)
+    return expected_hz * slip.factor if slip else seen
+
+
 def grade(ctx: TaskContext) -> TaskResult:
     card = Scorecard(ctx, DESCRIPTION)
     c = ctx.assignment.constants
     # the legs may rightly stand still (held backward); nothing moving at all is no motion
     bench = card.opening(SWIM, ALL_MOTORS, "Nothing moves in swim mode: the leg targets "
                          "target_angle[6..9] must be phase - fmod(phase, 2*pi), and phase must "
-                         "change at every step (phase -= FREQUENCY*2*pi*CONTROL_STEP/1000).")
+                         "change at every step (phase -= FREQUENCY*2*pi*CONTROL_STEP/1000).",
+                         commanded=LEGS)
     if bench is None:
         return card.result()
     run, t, cmd = bench
@@ -140,6 +173,7 @@ def grade(ctx: TaskContext) -> TaskResult:
         "quick_turns": [m.quick_turns for m in motions],
     })
     w = _Legs(motions, leg_motion(t, ref.at(t)[:, 6]), exp_turns,
+              _own_frequency(cmd[:, BODY], t, c.FREQUENCY, ctx),
               [MOTOR_NAMES[6 + j] for j in range(4)], ctx.config.tolerances, c)
     parked_ok = _parked(card, w)
     _angle(card, w, parked_ok)
