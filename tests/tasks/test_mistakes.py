@@ -48,8 +48,10 @@ EXPECTED = {
     # issue 10: the classes of defect a held-out set found
     "walk_body_no_offset": {"obstacle_avoidance": "no_avoidance"},
     "wavelength_sixth": {"swim_body_wave": "wrong_wavelength"},
+    # the swimming legs keep time with the controller's own wave: the slip costs in the
+    # frequency parts only
     "phase_in_degrees": {"swim_body_wave": "wrong_frequency", "walk_body": "wrong_frequency",
-                         "walk_legs": "wrong_frequency", "swim_legs": "legs_not_rotating"},
+                         "walk_legs": "wrong_frequency"},
     "switch_thresholds_swapped": {"amphibious_course": "wrong_switch_elevation"},
     "envelope_unnormalised": {"swim_body_wave": "wrong_amplitude_envelope"},
     "phase_wrapped": {"walk_legs": "legs_not_rotating"},
