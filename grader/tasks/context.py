@@ -91,18 +91,26 @@ class TaskContext:
 
     def never_commanded(self, columns: slice) -> list[int]:
         """The motors among ``columns`` whose target is exactly 0 in every row of every run
-        (the value a motor keeps when ``setPosition`` is never called for it), while some
-        other motor moves: empty when every motor is still (that is no motion), and when
-        the runs are not in both modes (legs held at 0 in swim mode by a phase kept in
-        [0, 2*pi) are right; in walk mode they must turn)."""
+        (the value a motor keeps when ``setPosition`` is never called for it), while other
+        motors move with nothing in sight (the controller's phase runs: a frozen phase
+        leaves motors at 0 that are commanded). Empty too when the runs are not in both
+        modes (legs held at 0 in swim mode by a phase kept in [0, 2*pi) are right; in walk
+        mode they must turn)."""
         shown = [r for r in (self.all_runs or self.runs).values()
                  if r.recording is not None and r.recording.n]
         if {r.main_mode(self.settle_s) for r in shown} != {SWIM, WALK}:
             return []
-        runs = [r.recording for r in shown]
-        cmd = np.concatenate([rec.commanded for rec in runs])
+        cmd = np.concatenate([r.recording.commanded for r in shown])
         zero = np.all(cmd == 0.0, axis=0)
-        if bool(np.all(zero)):
+        # on a stand in one mode with nothing in sight, only the phase moves the commands
+        clear = [r for r in shown if r.scenario.is_bench and self.eyes_clear(r)
+                 and len(set(r.recording.mode[r.window(self.settle_s)].tolist())) == 1]
+        threshold = self.assignment.grading.no_motion_rad
+        phase_runs = any(
+            bool(np.any(np.std(r.recording.commanded[r.window(self.settle_s)][:, ~zero],
+                               axis=0) >= threshold))
+            for r in clear if len(r.recording.commanded[r.window(self.settle_s)]))
+        if not phase_runs:
             return []
         return [j for j in range(N_MOTORS)[columns] if zero[j]]
 

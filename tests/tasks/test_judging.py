@@ -158,6 +158,14 @@ def test_legs_never_commanded_are_not_held_still(config):
         assert "motor_leg_1" in first(r).message and "0..9" in first(r).message
 
 
+def test_a_frozen_phase_is_no_motion_not_motors_never_commanded(config):
+    """A phase that never moves leaves legs at 0 too (phase - fmod(phase, 2*pi) of 0, the
+    trot's legs 1 and 4): nothing moves with nothing in sight, so that is no motion."""
+    for task in ("swim_legs", "walk_legs"):
+        r = grade_in_check(config, Student(dphase=0.0), task)
+        assert first(r).code == "no_motion", (task, codes(r))
+
+
 def test_legs_held_at_zero_by_a_wrapped_phase_are_still_accepted(config):
     r = grade(config, Student(wrap_phase=True), "swim_legs")
     assert r.status == "passed" and "motor_not_commanded" not in codes(r)
