@@ -162,6 +162,10 @@ def _frequency(card: Scorecard, w: _Legs, rotating: bool) -> None:
         expected={"turns_per_s": c.FREQUENCY, "tolerance_rel": tol["frequency_rel"]}))
 
 
+#: the parts measured on the stand, whose mistakes decide how the robot walks
+BENCH_PARTS = ("rotating", "direction", "frequency", "gait")
+
+
 def _walks_forward(card: Scorecard, world: ScenarioRun, speed: float,
                    tol: dict[str, float]) -> None:
     """On flat land the robot walks forward at half the reference's speed or more."""
@@ -170,13 +174,13 @@ def _walks_forward(card: Scorecard, world: ScenarioRun, speed: float,
     backward = speed <= -need / 2
     body = (" (the body held straight: the legs alone walk it)"
             if world.scenario.hold_body == "always" else "")
-    card.check("walks_forward", speed >= need, Diagnostic(
+    card.judge("walks_forward", speed >= need, Diagnostic(
         "walks_backward" if backward else "slow_walk",
         f"In {world.name}{body} the robot walks at {speed:+.3f} body lengths/s along its "
         f"heading; at least {need:g} is expected"
         + (": it goes backward." if backward else "."),
         measured={"forward_speed_bl_s": round(float(speed), 4)},
-        expected={"min_forward_speed_bl_s": need}))
+        expected={"min_forward_speed_bl_s": need}), parts=BENCH_PARTS)
 
 
 def _upright(card: Scorecard, world: ScenarioRun, tol: dict[str, float]) -> None:
@@ -186,12 +190,13 @@ def _upright(card: Scorecard, world: ScenarioRun, tol: dict[str, float]) -> None
         return
     up = float(np.min(wrec.spine_up_z))
     card.metrics[f"{world.name}_min_up_z"] = round(up, 4)
-    card.check("upright", up >= tol["min_up_z"], Diagnostic(
+    card.judge("upright", up >= tol["min_up_z"], Diagnostic(
         "tipped_over",
         f"In {world.name} the robot tipped over (a body segment's up axis reached "
         f"z = {up:.2f}; 1 is upright) at t = "
         f"{float(wrec.t[int(np.argmin(wrec.spine_up_z.min(axis=1)))]):.1f} s.",
-        measured={"min_up_z": round(up, 3)}, expected={"min_up_z": tol["min_up_z"]}))
+        measured={"min_up_z": round(up, 3)}, expected={"min_up_z": tol["min_up_z"]}),
+        parts=BENCH_PARTS)
 
 
 def grade(ctx: TaskContext) -> TaskResult:

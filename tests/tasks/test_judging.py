@@ -278,3 +278,15 @@ def test_a_bend_that_shrinks_anywhere_on_the_curve_is_said_with_its_distances(co
     d = finding(r, "offset_not_growing")
     assert "0.600 rad at 0.30 m" in d.message and "at 0.10 m" in d.message
     assert np.isfinite(r.score) and r.score <= 0.5 * r.max_score
+
+
+def test_walking_backward_in_the_world_follows_the_legs_turning_backward(config):
+    flat = world_run(config.scenarios["walk_flat"], config.assignment.constants,
+                     speed_m_s=-0.05)
+    backward = Student(walk_legs=lambda j, p: -p + (0.0, math.pi, math.pi, 0.0)[j])
+    r = grade(config, backward, "walk_legs", extra={flat.name: flat})
+    errors = [d for d in r.diagnostics if d.severity == "error"]
+    assert errors[0].code == "walks_backward" and errors[0].cause is None  # the bench's
+    world = errors[-1]
+    assert "walk_flat" in world.message and world.cause is not None
+    assert "direction" in world.cause.evidence["parts"]
