@@ -163,6 +163,9 @@ class Scorecard:
         self._known(name)
         self.components[name] = min(self.components.get(name, 1.0), credit)
         reason = f"{diagnostic.message} {cause.summary}"
+        if self.ctx.config.weights.get(name, 0) <= 0:
+            reason = (f"Advisory, no points ('{name}' has weight 0 in assignment.yaml): "
+                      + reason)
         self.metrics.setdefault("not_judged", {})[name] = reason
         costs = credit < 1.0 and self.ctx.config.weights.get(name, 0) > 0
         self.part_findings.setdefault(name, []).append(diagnostic.code)

@@ -76,9 +76,9 @@ def test_limit_options_reach_the_controller_runs(tmp_path: Path) -> None:
     hung = ROOT / "tests" / "controllers" / "endings" / "sleep_forever.py"
     out = check(str(hung), *QUICK, "--step-s", "1", "--json", str(tmp_path / "h.json"))
     data = json.loads((tmp_path / "h.json").read_text())
-    diagnostics = data["tasks"][0]["diagnostics"]  # one per run the task needs
-    assert diagnostics and all(d["code"] == "controller_timeout" for d in diagnostics)
-    assert all("within 1 s" in d["message"] for d in diagnostics)  # not the default 2 s
+    (diagnostic,) = data["tasks"][0]["diagnostics"]
+    assert diagnostic["code"] == "controller_timeout"
+    assert "within 1 s" in diagnostic["message"]  # not the default 2 s
     assert out.returncode == 0  # graded (it ran before it hung): a low score, not an error
 
 

@@ -37,6 +37,8 @@ class Expectation:
     never_says: tuple[str, ...] = ()
     #: codes that must be among the findings (notes included)
     also: frozenset[str] = frozenset()
+    #: other tasks checked with it (their runs are in view)
+    with_tasks: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -76,10 +78,11 @@ PAIRS: dict[str, Pair] = {
           "    for i in range(6):\n        angle = target_angle[i]"),),
         (("    for (i = 0; i < NUM_MOTORS; i++) {\n      double angle",
           "    for (i = 0; i < 6; i++) {\n      double angle"),),
-        # (walk_legs alone sees only walk runs, where legs never sent and legs sent 0 are
-        # one: no_motion; the full check says motor_not_commanded, test_judging.py)
-        (Expectation("swim_legs", "motor_not_commanded",
-                     never=frozenset({"legs_held_still"})),)),
+        # graded with walk_legs: legs never sent and legs held at 0 are one in swim mode,
+        # and told apart by the walking runs (walking legs must turn)
+        (Expectation("swim_legs", "motor_not_commanded", never=frozenset({"legs_held_still"}),
+                     with_tasks=("walk_legs",)),
+         Expectation("walk_legs", "motor_not_commanded", with_tasks=("swim_legs",)))),
     "swim_ampl_in_degrees": Pair(
         "SWIM_AMPL written in degrees (57.3): the body sits at its joint limits.",
         (("SWIM_AMPL = 1.0  #", "SWIM_AMPL = 57.3  #"),),

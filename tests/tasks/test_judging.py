@@ -150,7 +150,6 @@ def grade_in_check(config, student: Student, task_id: str):
 def test_legs_never_commanded_are_not_held_still(config):
     """A send loop that stops at the body: the legs stay at 0 in both modes."""
     never = Student(swim_legs=lambda j, p: 0.0, walk_legs=lambda j, p: 0.0)
-    assert first(grade(config, never, "swim_legs")).code == "motor_not_commanded"
     for task in ("swim_legs", "walk_legs"):
         r = grade_in_check(config, never, task)
         assert first(r).code == "motor_not_commanded", (task, codes(r))
@@ -167,8 +166,9 @@ def test_a_frozen_phase_is_no_motion_not_motors_never_commanded(config):
 
 
 def test_legs_held_at_zero_by_a_wrapped_phase_are_still_accepted(config):
-    r = grade(config, Student(wrap_phase=True), "swim_legs")
-    assert r.status == "passed" and "motor_not_commanded" not in codes(r)
+    for r in (grade(config, Student(wrap_phase=True), "swim_legs"),
+              grade_in_check(config, Student(wrap_phase=True), "swim_legs")):
+        assert r.status == "passed" and "motor_not_commanded" not in codes(r)
 
 
 PINNED = Student(swim_body=lambda i, p, o: 57.3 * _env(i) * math.sin(TWO_PI * i / 5 + p) + o)

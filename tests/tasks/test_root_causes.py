@@ -41,9 +41,10 @@ def files(tmp_path_factory):
 @pytest.mark.parametrize("name, language, expect", CASES,
                          ids=[f"{n}-{lang}-{e.task}" for n, lang, e in CASES])
 def test_the_first_finding_names_the_root_cause(name, language, expect, bench_config, files):
-    report = grade(files[name, language], task_ids=[expect.task], config=bench_config, jobs=2)
+    report = grade(files[name, language], task_ids=[expect.task, *expect.with_tasks],
+                   config=bench_config, jobs=2)
     assert report.gradable, report.reason
-    (task,) = report.tasks
+    task = next(t for t in report.tasks if t.id == expect.task)
     codes = [d.code for d in task.diagnostics]
     first = first_diagnostic(task.diagnostics)
     assert (first.code if first else None) == expect.first, (codes, first)
@@ -51,6 +52,9 @@ def test_the_first_finding_names_the_root_cause(name, language, expect, bench_co
     assert expect.also <= set(codes), codes
     text = " ".join(d.message for d in task.diagnostics)
     assert not [s for s in expect.never_says if s in text], text
+    # only errors cost points: no error, full marks; points lost, an error says why
+    errors = [d for d in task.diagnostics if d.severity == "error"]
+    assert (not errors) == (task.score == task.max_score), (task.score, codes)
     if expect.first is None:
         assert task.status == "passed" and task.score == task.max_score, codes
     else:
