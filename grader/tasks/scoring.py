@@ -66,6 +66,8 @@ class Scorecard:
     stages: dict[int, int] = field(default_factory=dict)
     #: component -> the codes of the findings it failed with
     part_findings: dict[str, list[str]] = field(default_factory=dict)
+    #: component -> the failed prerequisite tasks it was charged to (judge, not_shown)
+    follows_from: dict[str, list[str]] = field(default_factory=dict)
 
     def _world_part(self, name: str) -> bool:
         from grader.tasks.registry import TASK_SPECS  # the registry imports the tasks
@@ -161,6 +163,8 @@ class Scorecard:
             return self.check(name, False, diagnostic)
         credit = float(min(max(self.depends_credit(tasks, parts), 0.0), 1.0))
         self._known(name)
+        if cause.evidence.get("tasks"):
+            self.follows_from.setdefault(name, []).extend(cause.evidence["tasks"])
         self.components[name] = min(self.components.get(name, 1.0), credit)
         reason = f"{diagnostic.message} {cause.summary}"
         if self.ctx.config.weights.get(name, 0) <= 0:
@@ -186,6 +190,8 @@ class Scorecard:
         ``said``: no note (another part's note gives the same reason).
         """
         self._known(name)
+        if cause is not None and cause.evidence.get("tasks"):
+            self.follows_from.setdefault(name, []).extend(cause.evidence["tasks"])
         credit = float(min(max(credit, 0.0), 1.0))
         if name in self.metrics.get("not_judged", {}):
             credit = min(credit, self.components.get(name, credit))
@@ -351,15 +357,21 @@ class Scorecard:
             status = "partial"
         if self.ctx.failed_prerequisites:
             self.metrics["failed_prerequisites"] = list(self.ctx.failed_prerequisites)
+        # said when a part of this task follows from a failed prerequisite: only then is
+        # "fix it first" the right advice (a part judged on its own outcome is not)
+        follows = {k: v for k, v in self.follows_from.items() if v}
         said = any(d.code == "prerequisite_failed" for d in self.diagnostics)
-        if self.ctx.failed_prerequisites and status != "passed" and not said:
-            pre = ", ".join(self.ctx.failed_prerequisites)
+        if follows and status != "passed" and not said:
+            pre = ", ".join(dict.fromkeys(t for ts in follows.values() for t in ts))
+            parts = ", ".join(follows)
             self.diagnostics.append(Diagnostic(
                 "prerequisite_failed",
-                f"This task builds on {pre}, which did not pass: fix {pre} first, "
+                f"This task builds on {pre}, which did not pass, and {parts} "
+                f"{'follows' if len(follows) == 1 else 'follow'} from it: fix {pre} first, "
                 "then look at this task again.",
                 severity="info",
-                measured={"failed_prerequisites": list(self.ctx.failed_prerequisites)},
+                measured={"failed_prerequisites": list(self.ctx.failed_prerequisites),
+                          "parts": list(follows)},
             ))
         comp_metrics = {}
         for k, credit in self.components.items():

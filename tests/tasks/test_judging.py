@@ -79,6 +79,17 @@ def test_a_robot_that_never_comes_within_sight_is_not_shown_in_numbers(config):
     comp = r.metrics["components"]["world_avoids_walls"]
     assert comp["earned"] == pytest.approx(comp["points"] * 0.4, abs=1e-3)
     assert d.to_dict()["cause"]["kind"] == "prerequisite"
+    note = finding(r, "prerequisite_failed")
+    assert note.severity == "info" and "world_avoids_walls follows from it" in note.message
+
+
+def test_a_task_failing_on_its_own_is_not_told_to_fix_a_prerequisite_first(config):
+    world = swim_world(config)
+    toward = Student(spine=lambda left, right: left - right)
+    r = grade(config, toward, "obstacle_avoidance", failed={"swim_body_wave": 0.3},
+              extra={world.name: world})
+    assert first(r).code == "turns_toward_obstacle"
+    assert "prerequisite_failed" not in codes(r)
 
 
 def test_never_within_sight_with_nothing_to_explain_it_fails(config):
