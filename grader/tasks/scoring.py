@@ -314,8 +314,8 @@ class Scorecard:
             f"the given switch says {name.upper()}, yet {1 - share:.0%} of your commands "
             f"after {self.ctx.settle_s:g} s are the {other} ones ({feature_said}): the "
             f"controller never entered {name} mode, so none of its {name} expressions can "
-            "be judged. Look at the mode switch: the elevation it reads (gps values[2]), "
-            "the comparisons (== not =, < and > the right way), and a switch or if/else "
+            "be judged. Look at the mode switch: the elevation it reads (the GPS z value, "
+            "index 2), the comparisons (== not =, < and > the right way), and a switch or if/else "
             "that falls through to the other mode.",
             measured={"commands_in_mode_share": round(share, 3), "gps_elevation_m": round(z, 4),
                       "judged_from": feature},
