@@ -216,8 +216,8 @@ class Scorecard:
         the other mode's (``no_mode_transition``), when the ``columns`` judged do not move
         (RMS below the assignment's one ``no_motion_rad``: ``no_motion``), when a motor of
         ``commanded`` (default ``columns``) is never given a target in any run
-        (``motor_not_commanded``), or when a body joint sits at its limit all the run
-        (``commands_pinned``).
+        (``motor_not_commanded``), or when a body joint among those sits at its limit all
+        the run (``commands_pinned``).
         """
         bench = self.ctx.clear_bench(mode)
         name = MODE_NAMES[mode]
@@ -253,7 +253,7 @@ class Scorecard:
                                      measured={"motion_rms_rad": round(motion, 4)},
                                      expected={"min_motion_rms_rad": threshold}))
             return None
-        pinned = self.pinned(cmd, columns)
+        pinned = self.pinned(cmd, commanded or columns)
         if pinned:
             self.fail_all(self.pinned_finding(run.name, cmd, pinned))
             return None

@@ -88,6 +88,7 @@ PAIRS: dict[str, Pair] = {
         (("SWIM_AMPL = 1.0  #", "SWIM_AMPL = 57.3  #"),),
         (("#define SWIM_AMPL 1.0 ", "#define SWIM_AMPL 57.3"),),
         (Expectation("swim_body_wave", "commands_pinned", never_says=NO_LAG_ADVICE),
+         Expectation("swim_legs", None),  # the legs are right: the body is not theirs
          Expectation("obstacle_avoidance", "commands_pinned",
                      never=frozenset({"turns_toward_obstacle", "offset_without_obstacle"})))),
     "envelope_without_b_integer": Pair(
