@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from grader.grading import grade, grade_runs, run_scenario
+from grader.reports.formatting import first_diagnostic
 from grader.tasks.context import ScenarioRun
 from grader.world.recording import Recording
 
@@ -64,6 +65,7 @@ def test_the_c_reference_gets_full_marks(c_runs, config):
     failed = {t.id: [d.message for d in t.diagnostics] for t in tasks if t.status != "passed"}
     assert failed == {}
     assert sum(t.score for t in tasks) == 100
+    assert all(first_diagnostic(t.diagnostics) is None for t in tasks)
 
 
 def test_the_c_template_is_gradable_and_scores_0():

@@ -11,6 +11,8 @@ from pathlib import Path
 import pytest
 
 from grader.grading import grade
+from grader.reports.console import render_console
+from grader.reports.formatting import first_diagnostic
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -25,6 +27,10 @@ def test_reference_gets_full_marks(reference_report):
               if t.status != "passed"}
     assert failed == {}
     assert reference_report.score == reference_report.max_score == 100
+    # every first-finding cell empty: a note (the advisory walk_wall contact) is never first
+    assert all(first_diagnostic(t.diagnostics) is None for t in reference_report.tasks)
+    assert "First finding" in render_console(reference_report)
+    assert "Advisory" not in render_console(reference_report)
 
 
 def test_the_shipped_scenarios_judge_every_part_of_every_task(reference_report):
