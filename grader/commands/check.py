@@ -64,6 +64,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
                         help="with --replays: run CONTROLLER (e.g. the reference) on the "
                              "same scenarios and show its replay beside each one")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
+    parser.add_argument("--verbose", "-v", action="store_true",
+                        help="list every finding of every task (with its cause), not only "
+                             "the first")
     add_limit_options(parser)
     return parser
 
@@ -142,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
               "Please report this with the traceback below.", file=sys.stderr)
         traceback.print_exc(file=sys.stderr)
         return exit_codes.INTERNAL
-    print_console(report)
+    print_console(report, verbose=args.verbose)
     degraded = report.degraded_sandbox
     if degraded:
         print("sandbox: degraded on this machine; what did not hold:")
