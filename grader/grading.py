@@ -35,6 +35,7 @@ from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.registry import TASKS
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import ENDING_CODES
+from grader.tasks.slip_causes import attach_slips
 
 #: progress(event, scenario_name, done_count, total_count)
 Progress = Callable[[str, str, int, int], None]
@@ -117,6 +118,7 @@ def grade_runs(config: GradingConfig, runs: dict[str, ScenarioRun],
                   for p in task_cfg.prerequisites if p in results}
         ctx = TaskContext(config.assignment, task_cfg, feeding, failed, credit)
         results[tid] = TASKS[tid](ctx)
+        attach_slips(ctx, results[tid])
     rubric = [t for t in config.assignment.tasks if t in results]
     return [results[t] for t in rubric]
 

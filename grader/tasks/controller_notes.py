@@ -12,7 +12,7 @@ worth knowing too: the joint did not go where the controller asked.
 from __future__ import annotations
 
 from grader.tasks.context import TaskContext
-from grader.tasks.result import Diagnostic
+from grader.tasks.result import Cause, Diagnostic
 
 TEMPLATE_STEP_MS = 32
 #: the codes of the notes below
@@ -25,6 +25,8 @@ def controller_notes(ctx: TaskContext) -> list[Diagnostic]:
     steps: dict[str, list[int]] = {}
     nans: dict[str, list[str]] = {}
     clamped: dict[str, list[str]] = {}
+    #: what the API said of device names it did not know, in the runs with NaN commands
+    missing: list[str] = []
     for name, run in sorted(ctx.runs.items()):
         taken = run.summary.get("control_steps_ms") or []
         if taken and taken != [TEMPLATE_STEP_MS]:
@@ -33,6 +35,8 @@ def controller_notes(ctx: TaskContext) -> list[Diagnostic]:
                    if n.startswith("ignored NaN")]
         if ignored:
             nans[name] = ignored
+            missing.extend(n.split(" (", 1)[0] for n in run.summary.get("controller_notes") or []
+                           if n.startswith("Device ") and "was not found" in n)
         beyond = [n.split(": ", 1)[-1] for n in run.summary.get("controller_notes") or []
                   if n.startswith("clamped position: ")]
         if beyond:
@@ -54,9 +58,14 @@ def controller_notes(ctx: TaskContext) -> list[Diagnostic]:
             "ignored_nan",
             f"In {name} your controller sent NaN to a motor ({ignored[0].split(': ', 1)[-1]}). "
             f"Webots ignores a NaN with an error message and the motor keeps its previous "
-            f"target, as the grader did; a NaN usually comes from a division by zero or "
-            f"from a sensor read before its first sample.",
-            severity="warning", measured={"ignored": nans}))
+            f"target, as the grader did; "
+            + (f"here the run also said: {missing[0]}. A misspelt device name gives tag 0 "
+               "in C (None in Python), and a sensor read through it is NaN."
+               if missing else "a NaN usually comes from a division by zero or from a "
+               "sensor read before its first sample."),
+            severity="warning", measured={"ignored": nans},
+            cause=Cause("source", f"The run said: {missing[0]}.",
+                        {"api_notes": sorted(set(missing))}) if missing else None))
     if clamped:
         name, beyond = next(iter(clamped.items()))
         shown = "; ".join(beyond[:3]) + ("; ..." if len(beyond) > 3 else "")

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from grader.analysis.phase_step import PhaseSlip, explain
-from grader.analysis.waveform import BodyWave
+from grader.analysis.slips import PhaseSlip, Setting, every_other_step, explain_frequency
+from grader.analysis.waveform import BodyWave, wrap
 from grader.tasks.body_fit import BodyFit, fit_bench
 from grader.tasks.context import BODY, BODY_LIMIT_RAD, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
@@ -82,14 +82,21 @@ def _closest_term(got: BodyWave, expected: BodyWave, tol: dict[str, float],
             f"{np.round(got.amplitudes, 2).tolist()} against "
             f"{np.round(expected.amplitudes, 2).tolist()} rad"),
     }
-    name, (_, numbers) = max(terms.items(), key=lambda kv: kv[1][0])
+    name, (ratio, numbers) = max(terms.items(), key=lambda kv: kv[1][0])
     offsets = float(np.max(np.abs(got.offsets)))
     if offsets > 0.1:
         return (f"the body is bent by a constant offset of up to {offsets:.2f} rad with nothing "
                 "in sight (spine_offset must be 0 then)")
-    return (f"the term furthest off is {name} ({numbers})"
-            + ("; the commands also reach the joint limits, which clips the wave" if clipped
-               else "") + ": look at the plot")
+    # a single joint's lag is not seen in the mean lag (a sign flipped on one joint)
+    lag_off = np.degrees(np.abs(np.asarray(wrap(got.lags - expected.lags))))
+    clip = "; the commands also reach the joint limits, which clips the wave" if clipped else ""
+    if float(np.max(lag_off)) > tol["lag_deg"]:
+        return (f"the lags between neighbouring joints differ from one another "
+                f"({[_deg(x) for x in got.lags]} deg against {_deg(expected.mean_lag)} each)"
+                + clip)
+    if ratio < 0.5:  # no term is near its tolerance: none is pointed at
+        return "every term is well within its tolerance" + clip + ": look at the plot"
+    return f"the term nearest its tolerance is {name} ({numbers}){clip}: look at the plot"
 
 
 @dataclass(frozen=True)
@@ -119,8 +126,8 @@ def _measure(ctx: TaskContext, run: ScenarioRun, t: np.ndarray, cmd: np.ndarray,
     })
     f_err = abs(got.frequency - expected.frequency) / expected.frequency
     dt = float(np.median(np.diff(t))) if len(t) > 1 else c.CONTROL_STEP / 1000.0
-    slip = (explain(got.frequency, expected.frequency, dt, tol["frequency_rel"])
-            if f_err > tol["frequency_rel"] else None)
+    setting = Setting.of(c, dt=dt, facts={"every_other_step": every_other_step(cmd[:, BODY])})
+    slip = explain_frequency(got.frequency, setting) if f_err > tol["frequency_rel"] else None
     if slip:
         card.metrics["phase_step_factor"] = round(slip.factor, 3)
     return _Wave(**vars(fit), slip=slip)

@@ -16,7 +16,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from grader.analysis.legs import LegMotion, circular_distance, leg_motion, relative_phases
+from grader.analysis.legs import (
+    SHAPES,
+    LegMotion,
+    LegShape,
+    circular_distance,
+    leg_motion,
+    leg_shape,
+    relative_phases,
+)
 from grader.tasks.context import LEGS, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure, path_figure
@@ -107,32 +115,54 @@ class _Legs:
 
     names: list[str]
     motions: list[LegMotion]
-    #: turns per second of each leg's target (negative: decreasing, as phase does)
+    #: each leg's trajectory shape
+    shapes: list[LegShape]
+    #: turns per second of each leg's target (negative: decreasing, as phase does), the
+    #: whole-turn jumps left out
     rates: np.ndarray
     tol: dict[str, float]
     c: Constants
 
 
 def _rotating(card: Scorecard, w: _Legs) -> bool:
-    """Every leg turns through full revolutions."""
-    names, motions, rates, c = w.names, w.motions, w.rates, w.c
-    still = [names[j] for j in range(4) if abs(rates[j]) < 0.5 * c.FREQUENCY]
-    # targets that turn but jump back by whole turns: a wrapped phase (phase %= 2*pi, or
-    # fmod): the motors follow the raw target and wind the legs back a turn each time
-    wound_back = [names[j] for j in range(4) if names[j] in still and motions[j].quick_turns]
-    why = ("their targets turn with phase but jump back by a whole turn (2*pi) "
-           f"{max(m.quick_turns for m in motions)} times: phase is wrapped (phase %= 2*pi or "
-           "fmod), and the motors follow the raw target, winding the legs back a turn each "
-           "cycle. Let phase decrease without wrapping it" if wound_back else
-           "a walking leg turns through full revolutions, so its target is phase itself (plus "
-           "a constant), not sin(phase) or fmod(phase, 2*pi)")
-    return card.check("rotating", not still, Diagnostic(
-        "legs_not_rotating",
-        f"{', '.join(still)} do not turn continuously ({np.round(rates, 2).tolist()} turns/s): "
-        f"{why}.",
-        measured={"turns_per_s": np.round(rates, 3).tolist()},
-        expected={"turns_per_s": -c.FREQUENCY}))
+    """Every leg turns continuously, judged on the shape of its whole trajectory."""
+    names, shapes, rates, c = w.names, w.shapes, w.rates, w.c
+    # a continuous leg too slow to count as turning (a tenth of a turn per cycle, say)
+    # shows as the wrong frequency, not as a leg that does not turn
+    bad = [j for j in range(4) if shapes[j].kind != "continuous"]
+    by_kind: dict[str, list[int]] = {}
+    for j in bad:
+        by_kind.setdefault(shapes[j].kind, []).append(j)
 
+    def numbers(legs: list[int]) -> str:
+        kind = shapes[legs[0]].kind
+        if kind in ("staircase", "sawtooth"):
+            per = max(abs(shapes[j].jumps_per_s) for j in legs) / c.FREQUENCY
+            return (f" ({per:.2f} whole-turn jumps per cycle, held "
+                    f"{max(shapes[j].held_fraction for j in legs):.0%} of the steps)")
+        return ""
+    described = "; ".join(f"{', '.join(names[j] for j in legs)}: "
+                          + ("each " if len(legs) > 1 else "") + SHAPES[kind]
+                          + numbers(legs) for kind, legs in by_kind.items())
+    kinds = {shapes[j].kind for j in bad}
+    if kinds <= {"staircase"}:
+        why = ("a walking leg turns with phase at every step, its target phase itself (plus a "
+               "constant), not phase - fmod(phase, 2*pi), which is the swimming legs' parking")
+    elif kinds <= {"sawtooth"}:
+        why = ("phase is wrapped (phase %= 2*pi or fmod), and the motors follow the raw target, "
+               "winding the legs back a turn each cycle. Let phase decrease without wrapping it")
+    elif kinds <= {"back_and_forth"}:
+        why = ("a walking leg turns through full revolutions, so its target is phase itself "
+               "(plus a constant), not sin(phase)")
+    else:
+        why = ("a walking leg turns through full revolutions, so its target is phase itself (plus "
+               "a constant), not sin(phase) or fmod(phase, 2*pi)")
+    return card.check("rotating", not bad, Diagnostic(
+        "legs_not_rotating",
+        f"The walking legs do not turn continuously: {described}. {why[0].upper()}{why[1:]}.",
+        measured={"turns_per_s": np.round(rates, 3).tolist(),
+                  "shapes": [s.kind for s in shapes]},
+        expected={"turns_per_s": -c.FREQUENCY, "shape": "continuous"}))
 
 
 def _direction(card: Scorecard, w: _Legs, rotating: bool) -> None:
@@ -205,9 +235,14 @@ def grade(ctx: TaskContext) -> TaskResult:
     _run, t, cmd = bench
     legs = cmd[:, LEGS]
     motions = [leg_motion(t, legs[:, j]) for j in range(4)]
-    w = _Legs([MOTOR_NAMES[6 + j] for j in range(4)], motions,
-              np.array([m.rate_rev_s for m in motions]), tol, ctx.assignment.constants)
+    shapes = [leg_shape(t, legs[:, j]) for j in range(4)]
+    w = _Legs([MOTOR_NAMES[6 + j] for j in range(4)], motions, shapes,
+              np.array([s.steady_rate_rev_s for s in shapes]), tol, ctx.assignment.constants)
     card.metrics["turns_per_s"] = np.round(w.rates, 4).tolist()
+    card.metrics["leg_shapes"] = [s.kind for s in shapes]
+    freq = ctx.assignment.constants.FREQUENCY
+    card.metrics["leg_jumps_per_cycle"] = [round(s.jumps_per_s / freq, 3) if freq else 0.0
+                                           for s in shapes]
     rotating = _rotating(card, w)
     _direction(card, w, rotating)
     _frequency(card, w, rotating)
