@@ -36,6 +36,7 @@ from grader.tasks.registry import TASKS
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import ENDING_CODES
 from grader.tasks.slip_causes import attach_slips
+from grader.tasks.source_causes import attach_sources, gather
 
 #: progress(event, scenario_name, done_count, total_count)
 Progress = Callable[[str, str, int, int], None]
@@ -203,6 +204,7 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                 if progress:
                     progress("done", s.name, len(runs), total)
     tasks = grade_runs(config, runs, wanted)
+    source_notes = _source_evidence(tasks, controller, language, build)
     in_language(tasks, language)
     reason = _ungradable_reason(runs)
     summaries = [runs[n].summary for n in sorted(runs)]
@@ -220,7 +222,7 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     else:
         report = GradeReport(tasks=tasks, max_score=max_score, **report_kwargs)
     report.language = language
-    report.build = build
+    report.build = {**build, **source_notes}
     report.wall_time_s = time.perf_counter() - started
     return report
 
@@ -238,6 +240,20 @@ def not_gradable(config: GradingConfig, task_ids: list[str], code: str, reason: 
     report.setdefault("controller", "")
     return GradeReport(tasks=tasks, gradable=False, reason=reason, score=0.0,
                        max_score=config.assignment.max_score(task_ids), **report)
+
+
+def _source_evidence(tasks: list[TaskResult], controller: str, language: str,
+                     build: dict[str, Any]) -> dict[str, list[str]]:
+    """Join the source's own diagnostics to the findings they explain (in place); what
+    stays a note, and which checks could not run, for the report's build section."""
+    evidence = gather(controller, language, build.get("notes", []))
+    unjoined = attach_sources(tasks, evidence)
+    out: dict[str, list[str]] = {}
+    if unjoined:
+        out["source_notes"] = unjoined
+    if evidence.unavailable:
+        out["source_checks_unavailable"] = evidence.unavailable
+    return out
 
 
 def _prepare(controller: str) -> tuple[str, dict[str, Any], PrepareError | None]:

@@ -6,7 +6,7 @@ degrees for radians, a missing pair of parentheses, a second ``robot.step`` per 
 staircase on the walking legs). Each entry of :data:`CATALOGUE` names the quantity it
 changes and predicts that quantity's values from the assignment's constants; the slip is
 named only when every predicted value matches the measured one within the entry's
-stated tolerance, and only when no other slip with a different prediction matches too.
+stated tolerance, and only when no other slip matches too.
 Otherwise nothing is guessed: the finding keeps its numbers and the term.
 
 Quantities (and their units, as the tasks measure them):
@@ -446,17 +446,10 @@ def matches(quantity: str, measured: Sequence[float] | np.ndarray, setting: Sett
 
 def named(quantity: str, measured: Sequence[float] | np.ndarray, setting: Setting,
           mask: Sequence[bool] | np.ndarray | None = None) -> SlipMatch | None:
-    """The one slip the measurement names, or None when none matches or when slips with
-    different predictions match alike (then the numbers cannot tell which it was)."""
+    """The one slip the measurement names, or None when none matches or when several
+    slips match (then the numbers cannot tell which it was, and nothing is guessed)."""
     found = matches(quantity, measured, setting, mask)
-    if not found:
-        return None
-    first = found[0]
-    kind = COMPARE[quantity]
-    for other in found[1:]:
-        if float(np.max(_difference(kind, other.predicted, first.predicted))) > 1e-9:
-            return None
-    return first
+    return found[0] if len(found) == 1 else None
 
 
 def every_other_step(commanded: np.ndarray, *, min_rows: int = 16) -> bool:

@@ -74,6 +74,10 @@ def render_console(report: GradeReport, *, width: int | None = None, colour: boo
         out.append(paint(bar, "error"))
     for note in report.build.get("notes", [])[:20]:
         out.append(truncate(f"Compiler warning: {clean_text(note)}", width))
+    for note in report.build.get("source_notes", [])[:20]:
+        out.append(truncate(f"Source note: {clean_text(note)}", width))
+    for note in report.build.get("source_checks_unavailable", []):
+        out.append(truncate(f"Source checks: {clean_text(note)}", width))
 
     if report.tasks:
         id_w = max(len("Task"), *(len(clean_text(t.id)) for t in report.tasks))

@@ -143,9 +143,10 @@ def _frequency(card: Scorecard, w: _Wave) -> str | None:
     if card.check("frequency", f_err <= tol["frequency_rel"], Diagnostic(
             "wrong_frequency",
             f"The body wave beats at {got.frequency:.2f} Hz as sampled every control step; "
-            f"expected FREQUENCY = {expected.frequency:.2f} Hz{cause}. The phase update is "
-            "phase -= FREQUENCY*2*pi*CONTROL_STEP/1000, and sin() takes phase itself (not a "
-            "multiple of it).",
+            f"expected FREQUENCY = {expected.frequency:.2f} Hz{cause}."
+            + ("" if slip and slip.name == "second_robot_step" else
+               " The phase update is phase -= FREQUENCY*2*pi*CONTROL_STEP/1000, and sin() "
+               "takes phase itself (not a multiple of it)."),
             measured={"frequency_hz": round(got.frequency, 3)},
             expected={"frequency_hz": round(expected.frequency, 3),
                       "tolerance_rel": tol["frequency_rel"]})) is False:

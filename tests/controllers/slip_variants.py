@@ -68,12 +68,14 @@ SLIPS: dict[str, SlipVariant] = {
         "The third body joint's command negated.",
         ((WAVE_PY, "(-1 if i == 2 else 1) * " + WAVE_PY),),
         ((WAVE_C, "(i == 2 ? -1 : 1) * " + WAVE_C),),
-        "swim_body_wave", "wrong_wavelength", "sign_flipped_3"),
+        "swim_body_wave", "waveform_mismatch", "sign_flipped_3",
+        not_advised=("term nearest its tolerance", "FREQUENCY*2*pi*CONTROL_STEP/1000, and")),
     "second_robot_step": SlipVariant(
         "A second robot.step() per pass of the loop.",
         ((LOOP_PY, LOOP_PY + "    robot.step(CONTROL_STEP)\n"),),
         ((LOOP_C, LOOP_C + "    wb_robot_step(CONTROL_STEP);\n"),),
-        "swim_body_wave", "wrong_frequency", "second_robot_step"),
+        "swim_body_wave", "wrong_frequency", "second_robot_step",
+        not_advised=("The phase update is", "2*phase")),
     "left_eye_only": SlipVariant(
         "spine_offset from the left eye alone.",
         ((c_variants.OFFSET_PY, "    spine_offset = 0.7 - eyeL_val"),),
