@@ -32,7 +32,7 @@ def test_each_shape_is_named(target, kind):
 def test_a_staircase_is_a_staircase_wherever_the_window_ends(end):
     """Its net rate between the end points swings with where the window ends; its shape
     and its jumps per cycle do not."""
-    t = T[T < end]
+    t = T[: int(np.searchsorted(T, end))]
     stairs = PHASE[: len(t)] - np.fmod(PHASE[: len(t)], 2 * math.pi)
     shape = leg_shape(t, stairs)
     assert shape.kind == "staircase"

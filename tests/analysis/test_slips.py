@@ -18,7 +18,7 @@ from grader.analysis.slips import (
 )
 
 HANDOUT = Setting(FREQUENCY=1.4, SWIM_AMPL=1.0, WALK_AMPL=0.6, L=5, b=1, dt=0.032)
-I = np.arange(6)
+JOINTS = np.arange(6)
 
 
 def test_every_slip_is_declared_once_on_a_known_quantity_and_predicts_its_shape():
@@ -39,7 +39,7 @@ def test_every_slip_is_declared_once_on_a_known_quantity_and_predicts_its_shape(
 def test_the_handouts_own_values_name_no_slip():
     """A correct controller's numbers match no slip: nothing is ever named for them."""
     lags = np.degrees(np.full(5, 2 * math.pi / 5))
-    amps = (I / 5 + 1) / 2
+    amps = (JOINTS / 5 + 1) / 2
     eyes = ((0.7, 0.7), (0.3, 0.7), (0.7, 0.2))
     s = Setting(**{**HANDOUT.__dict__, "eyes": eyes})
     assert matches("frequency", [1.4], s) == []
@@ -61,7 +61,7 @@ def test_the_handouts_own_values_name_no_slip():
     ("lags", [72.0, -108.0, -108.0, 72.0, 72.0], "sign_flipped_3"),
     ("amplitudes", [0.5] * 5 + [1.0], "integer_division_i_over_L"),
     ("amplitudes", [0.0] * 5 + [1.0], "integer_division_i_over_L"),
-    ("amplitudes", list(((5 - I) / 5 + 1) / 2), "envelope_reversed"),
+    ("amplitudes", list(((5 - JOINTS) / 5 + 1) / 2), "envelope_reversed"),
     ("walk_amplitudes", [1.0] * 6, "swim_amplitude_in_walk"),
     ("walk_phases", [0, 0, 180, 0, 0, 0], "walk_sign_flipped_3"),
     ("leg_rates", [-1.4, 1.4, -1.4, -1.4], "legs_sign_flipped_2"),
