@@ -26,6 +26,18 @@ from grader.sandbox.process import Command, ControllerProcess, Ending, Status
 from grader.world.recording import Recording
 
 
+class TargetTransform(Protocol):
+    """The grader's seam between what a controller sends and what the world applies.
+
+    Given the targets the controller sent for this step and the readings it was given
+    before sending them (None before the first step), the targets to apply instead.
+    Grading uses it to run an experiment (grader.experiment: one term of the student's
+    commands replaced); the physics knows nothing of it, and a normal run has none.
+    """
+
+    def __call__(self, targets: np.ndarray, readings: Any) -> np.ndarray: ...
+
+
 class SimulationLike(Protocol):
     """What an episode needs of a simulation (``grader.world.simulation.Simulation``)."""
 
@@ -94,11 +106,13 @@ def run_episode(
     seed: int = 0,
     hold_body: str = "never",
     live_output: Any = None,
+    transform: TargetTransform | None = None,
 ) -> Episode:
     """Run ``controller_path`` in ``world`` for ``duration_s`` simulated seconds.
 
     ``hold_body`` ("never", "walking", "always") is passed to the simulation: its fixture
     holds the six body joints straight then, whatever the controller sends.
+    ``transform``: the grader's change to the targets sent (see :class:`TargetTransform`).
     """
     from grader.world.simulation import Simulation
 
@@ -108,7 +122,8 @@ def run_episode(
                           hold_body=hold_body)
 
     return run_in_simulation(controller_path, make, world=world, duration_s=duration_s,
-                             limits=limits, seed=seed, live_output=live_output)
+                             limits=limits, seed=seed, live_output=live_output,
+                             transform=transform)
 
 
 def run_in_simulation(
@@ -120,6 +135,7 @@ def run_in_simulation(
     limits: Limits | None = None,
     seed: int = 0,
     live_output: Any = None,
+    transform: TargetTransform | None = None,
 ) -> Episode:
     """The episode loop, for any simulation with :class:`SimulationLike`'s interface."""
     if limits is None:
@@ -155,7 +171,8 @@ def run_in_simulation(
                     # ends with the last whole step, as it always has at 32 ms)
                     ending = controller.finish()
                     break
-                targets[:] = reply.targets
+                targets[:] = (reply.targets if transform is None
+                              else transform(np.asarray(reply.targets, float), readings))
                 # one row per step the controller took, however long (any multiple of 4 ms)
                 readings = sim.step(targets, reply.physics_steps, reply.velocities,
                                     reply.sample_offsets)

@@ -57,10 +57,12 @@ def scenario_world(scenario: Scenario) -> Any:
 
 
 def run_scenario(controller_path: str, scenario: Scenario,
-                 replay_dir: str | None = None, limits: Limits | None = None) -> ScenarioRun:
+                 replay_dir: str | None = None, limits: Limits | None = None,
+                 transform: Any = None) -> ScenarioRun:
     """Run one scenario (in a worker process) and return its outcome as plain data.
 
-    ``limits``: the controller's (:class:`Limits`' defaults when None)."""
+    ``limits``: the controller's (:class:`Limits`' defaults when None); ``transform``:
+    an experiment's change to the targets sent (grader.episode.TargetTransform)."""
     from grader.analysis.locomotion import run_summary
     from grader.episode import run_episode
     from grader.sandbox.controller_output import bounded
@@ -74,7 +76,8 @@ def run_scenario(controller_path: str, scenario: Scenario,
         replay = ReplayOptions(path=Path(replay_dir) / f"{scenario.name}.gif")
     episode = run_episode(controller_path, spec, scenario.duration_s,  # type: ignore[arg-type]
                           sensor_script=to_sensor_script(scenario.sensors), seed=scenario.seed,
-                          replay=replay, hold_body=scenario.hold_body, limits=limits)
+                          replay=replay, hold_body=scenario.hold_body, limits=limits,
+                          transform=transform)
     summary = run_summary(episode, scenario.name)
     summary["hold_body"] = scenario.hold_body
     summary["controller_output"] = bounded(episode.log)
@@ -107,19 +110,35 @@ def _task_order(config: GradingConfig, task_ids: list[str]) -> list[str]:
 
 
 def grade_runs(config: GradingConfig, runs: dict[str, ScenarioRun],
-               task_ids: list[str]) -> list[TaskResult]:
-    """The task results from finished runs (no simulation here: testable by hand)."""
+               task_ids: list[str],
+               experiment: Callable[[ScenarioRun, Any], ScenarioRun] | None = None
+               ) -> list[TaskResult]:
+    """The task results from finished runs (no simulation here: testable by hand).
+
+    ``experiment(run, transform)``, when given, runs a world scenario again with the
+    targets transformed (grader.experiment), for the failed world parts only."""
     results: dict[str, TaskResult] = {}
-    for tid in _task_order(config, task_ids):
+
+    def context(tid: str, runs: dict[str, ScenarioRun]) -> TaskContext:
         task_cfg = config.assignment.tasks[tid]
         feeding = {n: r for n, r in sorted(runs.items()) if tid in r.scenario.feeds}
         failed = [p for p in task_cfg.prerequisites if p in results
                   and results[p].status != "passed"]
         credit = {p: results[p].score / results[p].max_score if results[p].max_score else 0.0
                   for p in task_cfg.prerequisites if p in results}
-        ctx = TaskContext(config.assignment, task_cfg, feeding, failed, credit)
+        return TaskContext(config.assignment, task_cfg, feeding, failed, credit)
+
+    experimenter = None
+    if experiment is not None:
+        from grader.experiment import Experimenter
+
+        experimenter = Experimenter(experiment, lambda tid, r: TASKS[tid](context(tid, r)))
+    for tid in _task_order(config, task_ids):
+        ctx = context(tid, runs)
         results[tid] = TASKS[tid](ctx)
         attach_slips(ctx, results[tid])
+        if experimenter is not None:
+            experimenter.explain(ctx, results[tid])
     rubric = [t for t in config.assignment.tasks if t in results]
     return [results[t] for t in rubric]
 
@@ -203,7 +222,10 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                 runs[s.name] = fut.result()
                 if progress:
                     progress("done", s.name, len(runs), total)
-    tasks = grade_runs(config, runs, wanted)
+    def experiment(run: ScenarioRun, transform: Any) -> ScenarioRun:
+        return run_scenario(controller, run.scenario, None, limits, transform)
+
+    tasks = grade_runs(config, runs, wanted, experiment)
     source_notes = _source_evidence(tasks, controller, language, build)
     in_language(tasks, language)
     reason = _ungradable_reason(runs)
