@@ -73,8 +73,13 @@ def leg_shape(t: np.ndarray, angle: np.ndarray, *, still_rad: float = 0.05) -> L
         return LegShape("still", 0.0, 1.0, 0.0, 0.0)
     span = float(t[-1] - t[0])
     d = np.diff(a)
-    jump = np.abs(d) >= math.pi
-    held = (np.abs(d) < 1e-6) & ~jump
+    # a jump is a whole turn (or several) at once among small steps: a leg whose every
+    # step is large (a phase in degrees) is turning fast, not jumping
+    still_step = np.abs(d) < 1e-6
+    typical = float(np.median(np.abs(d)))
+    whole = np.abs(d - np.round(d / TWO_PI) * TWO_PI) < 0.5
+    jump = (np.abs(d) >= math.pi) & whole & (typical < 1.0)
+    held = still_step & ~jump
     moving = ~jump & ~held
     held_fraction = float(np.mean(held))
     n_jumps = int(np.sum(jump))

@@ -20,7 +20,8 @@ Quantities (and their units, as the tasks measure them):
 * ``hold_angles``: each swimming leg's held angle (rad modulo 2*pi, 4 values);
 * ``leg_jumps``: each walking leg's whole-turn jumps per cycle (signed, 4 values);
 * ``avoidance``: the body offset for each scripted (eyeL_val, eyeR_val) pair (rad);
-* ``switch_elevations``: the GPS elevations of the switches to SWIM and to WALK (m).
+* ``switch_times``: when the commands first switch to SWIM, then back to WALK, on the
+  scripted elevation (s): each switch slip's thresholds are run on the same trace.
 
 Pure analysis: no task, no PyBullet.
 """
@@ -62,6 +63,8 @@ class Setting:
     eyes: tuple[tuple[float, float], ...] = ()
     #: facts read from the recording that some slips need (e.g. "every_other_step")
     facts: dict[str, bool] = field(default_factory=dict)
+    #: the (times, GPS elevations) of the mode-switch run, for the switch slips
+    elevation: tuple[np.ndarray, np.ndarray] | None = None
 
     @classmethod
     def of(cls, constants: Any, **kw: Any) -> Setting:
@@ -75,7 +78,7 @@ class Setting:
 COMPARE: dict[str, str] = {
     "frequency": "abs", "lags": "angle_deg", "amplitudes": "abs",
     "walk_amplitudes": "abs", "walk_phases": "angle_deg", "leg_rates": "abs",
-    "hold_angles": "angle_rad", "avoidance": "abs", "switch_elevations": "abs",
+    "hold_angles": "angle_rad", "avoidance": "abs", "switch_times": "abs",
     "leg_jumps": "abs",
 }
 
@@ -173,9 +176,33 @@ def _offsets(law: Callable[[float, float, float], float]
     return lambda s: [np.array([law(left, right, s.open_reading) for left, right in s.eyes])]
 
 
+def switch_times(t: np.ndarray, z: np.ndarray, to_swim: float, to_walk: float
+                 ) -> np.ndarray:
+    """When the handout's mode switch, with its thresholds at ``WATER_LEVEL + to_swim``
+    and ``+ to_walk``, first switches to SWIM and then back to WALK on the elevation
+    trace ``z(t)`` (nan for a switch that never comes)."""
+    swim, out = False, [math.nan, math.nan]
+    for ti, zi in zip(t, z, strict=True):
+        if swim and zi > to_walk:
+            swim = False
+            if math.isnan(out[1]) and not math.isnan(out[0]):
+                out[1] = float(ti)
+        elif not swim and zi < to_swim:
+            swim = True
+            if math.isnan(out[0]):
+                out[0] = float(ti)
+    return np.array(out)
+
+
 def _switches(to_swim: float, to_walk: float) -> Callable[[Setting], Sequence[np.ndarray]]:
-    """The elevations (m) of the switch to SWIM and of the switch back to WALK."""
-    return lambda s: [np.array([s.WATER_LEVEL + to_swim, s.WATER_LEVEL + to_walk])]
+    """The times (s) of the first switch to SWIM and of the switch back to WALK that
+    these thresholds give on the run's own elevation trace."""
+    def predict(s: Setting) -> Sequence[np.ndarray]:
+        if s.elevation is None:
+            return []
+        t, z = s.elevation
+        return [switch_times(t, z - s.WATER_LEVEL, to_swim, to_walk)]
+    return predict
 
 
 def _rel(x: float) -> Callable[[Setting], float]:
@@ -188,7 +215,8 @@ AMPL_TOL = 0.06        # of the handout's amplitude
 RATE_TOL = 0.10        # of the handout's FREQUENCY
 HOLD_TOL_RAD = 0.35    # the park_angle_rad tolerance of swim_legs
 OFFSET_TOL_RAD = 0.04  # on each scripted pair of readings
-SWITCH_TOL_M = 0.002
+#: two control steps and a half: when a switch is seen depends on the step it falls in
+SWITCH_TOL_S = 0.08
 
 
 def _f_tol(s: Setting) -> float:
@@ -316,6 +344,13 @@ def _leg_slips() -> list[Slip]:
              "robot.step() is called twice per pass of the loop: the legs' targets change "
              "every other control step, half a turn per cycle", _leg_rates(0.5), tol,
              (("every_other_step", True),)),
+        Slip("legs_degrees_for_radians", "leg_rates",
+             "the phase advances in degrees, not radians (FREQUENCY*360 in place of "
+             "FREQUENCY*2*pi): the legs turn 57.3 times too fast", _leg_rates(180 / math.pi),
+             tol),
+        Slip("legs_milliseconds", "leg_rates",
+             "CONTROL_STEP is not divided by 1000 (milliseconds, not seconds): the legs "
+             "turn 1000 times too fast", _leg_rates(1000.0), tol),
         Slip("legs_two_pi_missing", "leg_rates",
              "the 2*pi is missing from the phase update: the legs turn 2*pi times too slowly",
              _leg_rates(1 / (2 * math.pi)), tol),
@@ -378,23 +413,23 @@ def _avoidance_slips() -> list[Slip]:
 
 def _switch_slips() -> list[Slip]:
     def tol(s: Setting) -> float:
-        return SWITCH_TOL_M
+        return SWITCH_TOL_S
     return [
-        Slip("switch_thresholds_sign_flipped", "switch_elevations",
+        Slip("switch_thresholds_sign_flipped", "switch_times",
              "the thresholds' sign is flipped: WATER_LEVEL + 0.015 and WATER_LEVEL + 0.003 "
              "in place of WATER_LEVEL - 0.015 and WATER_LEVEL - 0.003",
              _switches(TO_SWIM_BELOW, TO_WALK_BELOW), tol),
-        Slip("switch_thresholds_swapped", "switch_elevations",
+        Slip("switch_thresholds_swapped", "switch_times",
              "the two thresholds are swapped: SWIM below WATER_LEVEL - 0.003 and WALK above "
              "WATER_LEVEL - 0.015", _switches(-TO_WALK_BELOW, -TO_SWIM_BELOW), tol),
-        Slip("walk_threshold_at_water_level", "switch_elevations",
+        Slip("walk_threshold_at_water_level", "switch_times",
              "the switch back to WALK is at WATER_LEVEL (the - 0.003 left out): one "
              "threshold both ways, so a robot at the surface walks too late",
              _switches(-TO_SWIM_BELOW, 0.0), tol),
-        Slip("swim_threshold_at_water_level", "switch_elevations",
+        Slip("swim_threshold_at_water_level", "switch_times",
              "the switch to SWIM is at WATER_LEVEL (the - 0.015 left out): it swims too early",
              _switches(0.0, -TO_WALK_BELOW), tol),
-        Slip("switch_at_water_level", "switch_elevations",
+        Slip("switch_at_water_level", "switch_times",
              "both switches at WATER_LEVEL itself (the - 0.015 and - 0.003 left out)",
              _switches(0.0, 0.0), tol),
     ]

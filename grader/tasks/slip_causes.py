@@ -11,11 +11,20 @@ nothing is added: the finding keeps its numbers and the term. One declared table
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
 
-from grader.analysis.slips import Setting, SlipMatch, every_other_step, named
+from grader.analysis.slips import (
+    TO_SWIM_BELOW,
+    TO_WALK_BELOW,
+    Setting,
+    SlipMatch,
+    every_other_step,
+    named,
+    switch_times,
+)
 from grader.tasks.context import BODY, LEGS, TaskContext
 from grader.tasks.result import Cause, Diagnostic, TaskResult
 from grader.world.recording import SWIM, WALK
@@ -118,16 +127,29 @@ def _avoidance(ctx: TaskContext, m: dict) -> Found:
     return found
 
 
+def _first_switches(switches: list[dict]) -> list[float]:
+    """The time of the first switch to SWIM and of the first switch back to WALK after it."""
+    to_swim = next((float(s["t_s"]) for s in switches if s["to"] == "swim"), math.nan)
+    to_walk = next((float(s["t_s"]) for s in switches
+                    if s["to"] == "walk" and float(s["t_s"]) > to_swim), math.nan)
+    return [to_swim, to_walk]
+
+
 def _switch(ctx: TaskContext, m: dict) -> Found:
     found: Found = []
-    switches = m.get("switches") or []
-    first = {}
-    for sw in switches:
-        first.setdefault(sw["to"], float(sw["elevation_m"]))
-    if "swim" in first and "walk" in first:
-        s = Setting.of(ctx.assignment.constants)
-        _add(found, ("wrong_switch_elevation",),
-             named("switch_elevations", [first["swim"], first["walk"]], s))
+    run = ctx.runs.get(m.get("switch_scenario", ""))
+    if run is None or run.recording is None or not m.get("switches"):
+        return found
+    rec = run.recording
+    s = Setting.of(ctx.assignment.constants, elevation=(rec.t, rec.gps[:, 2]))
+    measured = np.array(_first_switches(m["switches"]))
+    # the commands answer the elevation read one step before: the same delay as the
+    # handout's own switches show against its thresholds on this trace
+    handout = switch_times(rec.t, rec.gps[:, 2] - s.WATER_LEVEL, -TO_SWIM_BELOW,
+                           -TO_WALK_BELOW)
+    expected = np.array(_first_switches(m.get("expected_switches") or []))
+    delay = np.nan_to_num(expected - handout)
+    _add(found, ("wrong_switch_elevation",), named("switch_times", measured - delay, s))
     return found
 
 

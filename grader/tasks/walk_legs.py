@@ -187,7 +187,8 @@ def _frequency(card: Scorecard, w: _Legs, rotating: bool) -> None:
                None if not rotating else Diagnostic(
         "wrong_frequency",
         f"The legs make {np.round(np.abs(rates), 2).tolist()} turns per second; expected one "
-        f"turn per cycle, FREQUENCY = {c.FREQUENCY:g} Hz: use phase, not a multiple of it.",
+        f"turn per cycle, FREQUENCY = {c.FREQUENCY:g} Hz: the leg targets turn "
+        f"{float(np.median(np.abs(rates))) / c.FREQUENCY:.2f} times as fast as phase should.",
         measured={"turns_per_s": np.round(np.abs(rates), 3).tolist()},
         expected={"turns_per_s": c.FREQUENCY, "tolerance_rel": tol["frequency_rel"]}))
 

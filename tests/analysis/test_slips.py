@@ -15,8 +15,12 @@ from grader.analysis.slips import (
     explain_frequency,
     matches,
     named,
+    switch_times,
 )
 
+#: a scripted elevation: from +0.02 m down to -0.03 m and back, over 8 s
+_T = np.arange(0, 8, 0.032)
+ELEVATION = (_T, 0.02 - 0.05 * np.sin(np.pi * _T / 8))
 HANDOUT = Setting(FREQUENCY=1.4, SWIM_AMPL=1.0, WALK_AMPL=0.6, L=5, b=1, dt=0.032)
 JOINTS = np.arange(6)
 
@@ -25,9 +29,10 @@ def test_every_slip_is_declared_once_on_a_known_quantity_and_predicts_its_shape(
     names = [s.name for s in CATALOGUE]
     assert len(names) == len(set(names))
     sizes = {"frequency": 1, "lags": 5, "amplitudes": 6, "walk_amplitudes": 6,
-             "walk_phases": 6, "leg_rates": 4, "hold_angles": 4, "switch_elevations": 2,
+             "walk_phases": 6, "leg_rates": 4, "hold_angles": 4, "switch_times": 2,
              "leg_jumps": 4}
-    setting = Setting(**{**HANDOUT.__dict__, "eyes": ((0.7, 0.7), (0.3, 0.7))})
+    setting = Setting(**{**HANDOUT.__dict__, "eyes": ((0.7, 0.7), (0.3, 0.7)),
+                         "elevation": ELEVATION})
     for slip in CATALOGUE:
         assert slip.quantity in COMPARE, slip.name
         for predicted in slip.predict(setting):
@@ -50,7 +55,8 @@ def test_the_handouts_own_values_name_no_slip():
     assert matches("leg_rates", [-1.4] * 4, s) == []
     assert matches("hold_angles", [0.0] * 4, s) == []
     assert matches("avoidance", [r - left for left, r in eyes], s) == []
-    assert matches("switch_elevations", [-0.015, -0.003], s) == []
+    s = Setting(**{**HANDOUT.__dict__, "elevation": ELEVATION})
+    assert matches("switch_times", switch_times(*ELEVATION, -0.015, -0.003), s) == []
 
 
 @pytest.mark.parametrize(("quantity", "measured", "slip"), [
@@ -67,8 +73,6 @@ def test_the_handouts_own_values_name_no_slip():
     ("leg_rates", [-1.4, 1.4, -1.4, -1.4], "legs_sign_flipped_2"),
     ("leg_rates", [-2.8] * 4, "legs_double_phase"),
     ("hold_angles", [0.0, math.pi, math.pi, 0.0], "trot_offsets_kept_in_swim"),
-    ("switch_elevations", [0.015, 0.003], "switch_thresholds_sign_flipped"),
-    ("switch_elevations", [-0.015, 0.0], "walk_threshold_at_water_level"),
 ])
 def test_a_slip_is_named_when_its_predicted_values_are_measured(quantity, measured, slip):
     found = named(quantity, measured, HANDOUT)
@@ -120,3 +124,16 @@ def test_every_other_step_reads_commands_held_for_two_rows():
     assert every_other_step(held)
     assert not every_other_step(smooth)
     assert not every_other_step(np.zeros((200, 1)))
+
+
+@pytest.mark.parametrize(("to_swim", "to_walk", "slip"), [
+    (0.015, 0.003, "switch_thresholds_sign_flipped"),
+    (-0.015, 0.0, "walk_threshold_at_water_level"),
+    (0.0, -0.003, "swim_threshold_at_water_level"),
+    (0.0, 0.0, "switch_at_water_level"),
+])
+def test_switch_slips_are_named_from_when_the_commands_switch_on_the_same_trace(
+        to_swim, to_walk, slip):
+    s = Setting(**{**HANDOUT.__dict__, "elevation": ELEVATION})
+    seen = switch_times(*ELEVATION, to_swim, to_walk) + 0.032  # one step late, as measured
+    assert named("switch_times", seen, s).slip.name == slip

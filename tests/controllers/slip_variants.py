@@ -102,6 +102,27 @@ SLIPS: dict[str, SlipVariant] = {
         ((SIN_C, "sin(i / L * 2 * M_PI + phase)"),),
         "swim_body_wave", "wrong_wavelength", None,
         source=("floor-division-in-factor", "bugprone-integer-division")),
+    "swim_amplitude_in_walk": SlipVariant(
+        "SWIM_AMPL in the walking body.",
+        (("WALK_AMPL * math.sin(phase) + spine_offset",
+          "SWIM_AMPL * math.sin(phase) + spine_offset"),),
+        (("WALK_AMPL * sin(phase) + spine_offset", "SWIM_AMPL * sin(phase) + spine_offset"),),
+        "walk_body", "wrong_amplitude", "swim_amplitude_in_walk",
+        not_advised=("FREQUENCY =", "leave out the (2*pi/L)*i")),
+    "walk_leg_sign_flipped": SlipVariant(
+        "-phase on the second walking leg.",
+        (("        target_angle[7] = phase + math.pi\n",
+          "        target_angle[7] = -phase + math.pi\n"),),
+        (("      target_angle[7] = phase + M_PI;\n", "      target_angle[7] = -phase + M_PI;\n"),),
+        "walk_legs", "walks_backward", "legs_sign_flipped_2",
+        not_advised=("turns per second; expected one",)),
+    "switch_thresholds_swapped": SlipVariant(
+        "The mode switch's two thresholds swapped.",
+        (("elevation > WATER_LEVEL - 0.003", "elevation > WATER_LEVEL - 0.015"),
+         ("elevation < WATER_LEVEL - 0.015", "elevation < WATER_LEVEL - 0.003")),
+        (("elevation > WATER_LEVEL - 0.003", "elevation > WATER_LEVEL - 0.015"),
+         ("elevation < WATER_LEVEL - 0.015", "elevation < WATER_LEVEL - 0.003")),
+        "amphibious_course", "wrong_switch_elevation", "switch_thresholds_swapped"),
 }
 
 
