@@ -290,7 +290,7 @@ def python_notes(text: str, file: str) -> list[SourceNote]:
     reports a syntax error)."""
     try:
         tree = ast.parse(text)
-    except (SyntaxError, ValueError):
+    except (SyntaxError, ValueError, RecursionError, MemoryError):
         return []
     lines = text.splitlines()
     parents = {child: node for node in ast.walk(tree) for child in ast.iter_child_nodes(node)}

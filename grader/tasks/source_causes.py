@@ -34,11 +34,35 @@ class SourceEvidence:
     unavailable: list[str] = field(default_factory=list)
 
 
+#: a source larger than this is not read for evidence (a controller is a few KiB)
+MAX_SOURCE_BYTES = 256 * 1024
+
+
 def gather(controller: str | Path, language: str, warnings: list[str] | tuple[str, ...] = ()
            ) -> SourceEvidence:
-    """The source evidence of ``controller`` (a ``language`` file that prepared)."""
-    path = Path(controller)
+    """The source evidence of ``controller`` (a ``language`` file that prepared); a
+    submission too large or too deeply nested to read is graded without it, and the
+    evidence says so."""
+    try:
+        return _gather(Path(controller), language, warnings)
+    except (RecursionError, MemoryError):
+        return SourceEvidence(unavailable=[
+            "the source is too deeply nested to be read for evidence; it is graded on "
+            "its runs alone"])
+
+
+def _gather(path: Path, language: str, warnings: list[str] | tuple[str, ...]
+            ) -> SourceEvidence:
     evidence = SourceEvidence()
+    try:
+        size = path.stat().st_size
+    except OSError:
+        return evidence
+    if size > MAX_SOURCE_BYTES:
+        evidence.unavailable.append(
+            f"{path.name} is {size // 1024} KiB, more than the {MAX_SOURCE_BYTES // 1024} KiB "
+            "read for evidence; it is graded on its runs alone")
+        return evidence
     if language == "c":
         from grader.sandbox import clang_tidy
         from grader.sandbox.runtimes.c import controller_sources
@@ -46,6 +70,9 @@ def gather(controller: str | Path, language: str, warnings: list[str] | tuple[st
         try:
             sources = controller_sources(path)
         except OSError:
+            return evidence
+        if sum(len(data) for data in sources.values()) > MAX_SOURCE_BYTES:
+            evidence.unavailable.append("the sources are too large to be read for evidence")
             return evidence
         texts = {name: data.decode("utf-8", "replace") for name, data in sources.items()}
         tidy = clang_tidy.tidy(sources)
@@ -129,7 +156,10 @@ def attach_sources(tasks: list[TaskResult], evidence: SourceEvidence) -> list[st
     quoted: set[int] = set()  # findings that quote a line already: one line each
     for note in sorted(evidence.notes, key=_preference):
         flow = evidence.flows.get(note.file)
-        fed = flow.tasks_fed(note.line, note.macros) if flow is not None else set()
+        try:
+            fed = flow.tasks_fed(note.line, note.macros) if flow is not None else set()
+        except RecursionError:  # a chain of thousands of names: said as a note only
+            fed = set()
         joined = False
         for tid in sorted(fed & set(failing)):
             first = _first_finding(failing[tid])

@@ -86,3 +86,28 @@ def test_compiler_warnings_of_the_declared_kinds_become_notes():
                             "as truth value [-Wparentheses]",
                             "a.c:1:5: warning: unused [-Wunused-variable]"], sources)
     assert [(n.rule, n.line, n.text) for n in notes] == [("-Wparentheses", 2, "if (x = 1) {}")]
+
+
+def test_a_hostile_source_is_graded_without_evidence_not_with_a_traceback(tmp_path):
+    from grader.tasks.source_causes import MAX_SOURCE_BYTES, gather
+
+    deep = tmp_path / "deep.py"
+    deep.write_text("x = " + "(" * 5000 + "1" + ")" * 5000 + "\n")
+    assert gather(deep, "python").notes == []
+    big = tmp_path / "big.py"
+    big.write_text("x = 1\n" * (MAX_SOURCE_BYTES // 6 + 10))
+    evidence = gather(big, "python")
+    assert evidence.notes == [] and "KiB" in evidence.unavailable[0]
+
+
+def test_a_long_chain_of_names_does_not_stop_the_grading():
+    from grader.analysis.source_checks import SourceNote
+    from grader.tasks.result import TaskResult
+    from grader.tasks.source_causes import SourceEvidence, attach_sources
+
+    text = "a0 = 1 // 2\n" + "".join(f"a{k} = a{k - 1}\n" for k in range(1, 5000))
+    text += "spine_offset = a4999\n"
+    note = SourceNote("c.py", 1, 1, "python-ast", "floor-division-in-factor", "//", "a0")
+    evidence = SourceEvidence([note], {"c.py": SourceFlow.of(text, "python")})
+    task = TaskResult("obstacle_avoidance", "t", 0.0, 20.0, "failed")
+    assert attach_sources([task], evidence) == [note.said()]
