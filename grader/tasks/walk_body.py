@@ -56,8 +56,9 @@ def _frequency(card: Scorecard, w: BodyFit) -> str | None:
     if not card.check("frequency", f_err <= w.tol["frequency_rel"], Diagnostic(
             "wrong_frequency",
             f"The walking body moves at {got.frequency:.2f} Hz; expected FREQUENCY = "
-            f"{expected.frequency:.2f} Hz: use sin(phase), with phase updated by "
-            "phase -= FREQUENCY*2*pi*CONTROL_STEP/1000.",
+            f"{expected.frequency:.2f} Hz ({got.frequency / expected.frequency:.2f} times it; "
+            "sin(phase) with phase -= FREQUENCY*2*pi*CONTROL_STEP/1000 at every step beats "
+            "once per cycle).",
             measured={"frequency_hz": round(got.frequency, 3)},
             expected={"frequency_hz": round(expected.frequency, 3)})):
         return "wrong_frequency"
