@@ -44,6 +44,8 @@ class Replacement:
     says: str
     #: the transform for this controller, or None when the term is not there to replace
     make: Callable[[TaskContext], Transform | None]
+    #: what it changes: "body" (pointless in a world whose fixture holds the body) or "legs"
+    touches: str = "body"
 
 
 def _mode_of(readings: Any, water_level: float) -> int:
@@ -102,7 +104,8 @@ def _handout_legs(ctx: TaskContext) -> Transform | None:
 #: every replacement the grader may make, in the order they are tried
 REPLACEMENTS: dict[str, Replacement] = {
     "no_offset": Replacement("no_offset", "with no offset when nothing is in sight", _no_offset),
-    "handout_legs": Replacement("handout_legs", "with the handout's legs", _handout_legs),
+    "handout_legs": Replacement("handout_legs", "with the handout's legs", _handout_legs,
+                                "legs"),
 }
 
 #: task -> its world parts, each with the replacements worth trying (in order), the
@@ -110,7 +113,8 @@ REPLACEMENTS: dict[str, Replacement] = {
 PLANS: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
     "swim_body_wave": {"swims_forward": (("no_offset", "handout_legs"),
                                          ("slow_swim", "swims_backward"))},
-    "walk_legs": {"walks_forward": (("no_offset",), ("slow_walk", "walks_backward"))},
+    "walk_legs": {"walks_forward": (("no_offset", "handout_legs"),
+                                    ("slow_walk", "walks_backward"))},
     "obstacle_avoidance": {"world_avoids_walls": (("no_offset", "handout_legs"),
                                                   ("wall_contact", "no_motion"))},
 }
@@ -163,6 +167,8 @@ class Experimenter:
         world = worlds[0]
         for name in tries:
             replacement = REPLACEMENTS[name]
+            if replacement.touches == "body" and world.scenario.hold_body == "always":
+                continue  # the fixture holds the body straight there: nothing would change
             transform = replacement.make(ctx)
             if transform is None or self.budget <= 0:
                 continue
