@@ -18,8 +18,8 @@ from pathlib import Path
 import grader
 
 #: runtime dependencies whose installed versions are pinned (pyproject's list)
-RUNTIME_DEPENDENCIES = ("pybullet", "numpy", "pyyaml", "matplotlib", "pillow", "tqdm",
-                        "jsonschema")
+RUNTIME_DEPENDENCIES = ("pybullet", "numpy", "pyyaml", "clang-tidy", "ruff", "matplotlib",
+                        "pillow", "tqdm", "jsonschema")
 
 
 class DistributionError(Exception):
