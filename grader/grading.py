@@ -36,6 +36,8 @@ from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.registry import TASKS
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import ENDING_CODES
+from grader.tasks.slip_causes import attach_slips
+from grader.tasks.source_causes import attach_sources, gather
 
 #: progress(event, scenario_name, done_count, total_count)
 Progress = Callable[[str, str, int, int], None]
@@ -57,12 +59,13 @@ def scenario_world(scenario: Scenario) -> Any:
 
 def run_scenario(controller_path: str, scenario: Scenario,
                  replay_dir: str | None = None, limits: Limits | None = None,
-                 replay_as: str = "yours") -> ScenarioRun:
+                 replay_as: str = "yours", transform: Any = None) -> ScenarioRun:
     """Run one scenario (in a worker process) and return its outcome as plain data.
 
     ``limits``: the controller's (:class:`Limits`' defaults when None). ``replay_as``:
     whose run a replay shows (drawn on its frames, and in its file name unless
-    "yours")."""
+    "yours"). ``transform``: an experiment's change to the targets sent
+    (grader.episode.TargetTransform)."""
     from grader.analysis.locomotion import run_summary
     from grader.episode import run_episode
     from grader.sandbox.controller_output import bounded
@@ -78,7 +81,8 @@ def run_scenario(controller_path: str, scenario: Scenario,
                                label=f"{scenario.name}: {replay_as}")
     episode = run_episode(controller_path, spec, scenario.duration_s,  # type: ignore[arg-type]
                           sensor_script=to_sensor_script(scenario.sensors), seed=scenario.seed,
-                          replay=replay, hold_body=scenario.hold_body, limits=limits)
+                          replay=replay, hold_body=scenario.hold_body, limits=limits,
+                          transform=transform)
     summary = run_summary(episode, scenario.name)
     summary["hold_body"] = scenario.hold_body
     summary["controller_output"] = bounded(episode.log)
@@ -111,10 +115,16 @@ def _task_order(config: GradingConfig, task_ids: list[str]) -> list[str]:
 
 
 def grade_runs(config: GradingConfig, runs: dict[str, ScenarioRun],
-               task_ids: list[str]) -> list[TaskResult]:
-    """The task results from finished runs (no simulation here: testable by hand)."""
+               task_ids: list[str],
+               experiment: Callable[[ScenarioRun, Any], ScenarioRun] | None = None
+               ) -> list[TaskResult]:
+    """The task results from finished runs (no simulation here: testable by hand).
+
+    ``experiment(run, transform)``, when given, runs a world scenario again with the
+    targets transformed (grader.experiment), for the failed world parts only."""
     results: dict[str, TaskResult] = {}
-    for tid in _task_order(config, task_ids):
+
+    def context(tid: str, runs: dict[str, ScenarioRun]) -> TaskContext:
         task_cfg = config.assignment.tasks[tid]
         feeding = {n: r for n, r in sorted(runs.items()) if tid in r.scenario.feeds}
         failed = [p for p in task_cfg.prerequisites if p in results
@@ -123,9 +133,20 @@ def grade_runs(config: GradingConfig, runs: dict[str, ScenarioRun],
                   for p in task_cfg.prerequisites if p in results}
         findings = {p: [d.code for d in results[p].diagnostics if d.severity == "error"]
                     for p in failed}
-        ctx = TaskContext(config.assignment, task_cfg, feeding, failed, credit, findings,
-                          dict(sorted(runs.items())))
+        return TaskContext(config.assignment, task_cfg, feeding, failed, credit, findings,
+                           dict(sorted(runs.items())))
+
+    experimenter = None
+    if experiment is not None:
+        from grader.experiment import Experimenter
+
+        experimenter = Experimenter(experiment, lambda tid, r: TASKS[tid](context(tid, r)))
+    for tid in _task_order(config, task_ids):
+        ctx = context(tid, runs)
         results[tid] = TASKS[tid](ctx)
+        attach_slips(ctx, results[tid])
+        if experimenter is not None:
+            experimenter.explain(ctx, results[tid])
     rubric = [t for t in config.assignment.tasks if t in results]
     return [results[t] for t in rubric]
 
@@ -214,7 +235,12 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                     progress("done", s.name, len(runs), total)
     if replays_beside is not None and replay_dir is not None:
         _replays_beside(str(replays_beside), runs, replay_dir, limits)
-    tasks = grade_runs(config, runs, wanted)
+
+    def experiment(run: ScenarioRun, transform: Any) -> ScenarioRun:
+        return run_scenario(controller, run.scenario, None, limits, transform=transform)
+
+    tasks = grade_runs(config, runs, wanted, experiment)
+    source_notes = _source_evidence(tasks, controller, language, build)
     in_language(tasks, language)
     reason = _ungradable_reason(runs)
     summaries = [runs[n].summary for n in sorted(runs)]
@@ -232,7 +258,7 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     else:
         report = GradeReport(tasks=tasks, max_score=max_score, **report_kwargs)
     report.language = language
-    report.build = build
+    report.build = {**build, **source_notes}
     report.wall_time_s = time.perf_counter() - started
     return report
 
@@ -271,6 +297,20 @@ def not_gradable(config: GradingConfig, task_ids: list[str], code: str, reason: 
     report.setdefault("controller", "")
     return GradeReport(tasks=tasks, gradable=False, reason=reason, score=0.0,
                        max_score=config.assignment.max_score(task_ids), **report)
+
+
+def _source_evidence(tasks: list[TaskResult], controller: str, language: str,
+                     build: dict[str, Any]) -> dict[str, list[str]]:
+    """Join the source's own diagnostics to the findings they explain (in place); what
+    stays a note, and which checks could not run, for the report's build section."""
+    evidence = gather(controller, language, build.get("notes", []))
+    unjoined = attach_sources(tasks, evidence)
+    out: dict[str, list[str]] = {}
+    if unjoined:
+        out["source_notes"] = unjoined
+    if evidence.unavailable:
+        out["source_checks_unavailable"] = evidence.unavailable
+    return out
 
 
 def _prepare(controller: str) -> tuple[str, dict[str, Any], PrepareError | None]:

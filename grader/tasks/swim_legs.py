@@ -15,8 +15,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from grader.analysis.legs import LegMotion, circular_distance, leg_motion
-from grader.analysis.phase_step import explain
 from grader.analysis.reference import align, reference_for
+from grader.analysis.slips import Setting, every_other_step, explain_frequency
 from grader.analysis.waveform import fit_body
 from grader.tasks.context import ALL_MOTORS, BODY, LEGS, TaskContext
 from grader.tasks.definition import TaskDefinition
@@ -142,7 +142,7 @@ def _own_frequency(body: np.ndarray, t: np.ndarray, expected_hz: float,
                    ctx: TaskContext) -> float | None:
     """The frequency of the controller's own phase, read from its body wave: the true one
     when a typical phase-update slip explains what sampling shows (see
-    grader.analysis.phase_step); None when the body does not move."""
+    grader.analysis.slips); None when the body does not move."""
     if len(t) < 10 or float(np.max(np.std(body, axis=0))) < (
             ctx.assignment.grading.no_motion_rad):
         return None
@@ -153,8 +153,10 @@ def _own_frequency(body: np.ndarray, t: np.ndarray, expected_hz: float,
     tol = wave.tolerances.get("frequency_rel", 0.1) if wave is not None else 0.1
     if abs(seen - expected_hz) <= tol * expected_hz:
         return seen
-    slip = explain(seen, expected_hz, float(np.median(np.diff(t))), tol)
-    return expected_hz * slip.factor if slip else seen
+    setting = Setting.of(ctx.assignment.constants, dt=float(np.median(np.diff(t))),
+                         facts={"every_other_step": every_other_step(body)})
+    slip = explain_frequency(seen, setting)
+    return setting.FREQUENCY * slip.factor if slip else seen
 
 
 def grade(ctx: TaskContext) -> TaskResult:
