@@ -166,7 +166,7 @@ def tidy(sources: dict[str, bytes]) -> TidyResult:
         record = json.loads(entry.read_text())
         return TidyResult(True, parse(record["output"], sources))
     try:
-        run = run_on_copy(_command(tool, sources), sources, TIMEOUT_S)
+        run = run_on_copy(_command(tool, sources), sources, TIMEOUT_S, tool)
     except OSError as exc:
         return TidyResult(False, reason=f"clang-tidy could not run: {exc.strerror or exc}")
     if run.failure:

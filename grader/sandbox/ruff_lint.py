@@ -47,7 +47,7 @@ def ruff_notes(text: str, file: str) -> tuple[list[SourceNote], str]:
     run = run_on_copy(lambda _work: [str(tool), "check", "--isolated", "--no-cache",
                                      "--output-format=json", f"--select={','.join(RULES)}",
                                      "--exit-zero", name],
-                      {name: text.encode()}, TIMEOUT_S)
+                      {name: text.encode()}, TIMEOUT_S, tool)
     if run.failure:
         return [], f"ruff {run.failure}"
     try:

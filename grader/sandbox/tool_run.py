@@ -1,19 +1,22 @@
-"""Running an analysis tool (clang-tidy, ruff) on a copy of a submission, bounded.
+"""Running an analysis tool (clang-tidy, ruff) on a copy of a submission, confined.
 
-The student's files are untrusted: they are copied into a fresh folder and the tool runs
-there with stdin closed, in its own process group (killed whole when it ends or times
-out), with CPU, memory, output-size and core limits and a minimal environment. The tool
-only reads what it is given; keeping its reads inside the copy is the caller's part
-(clang-tidy: no include outside the submission, no configuration or database files).
+The student's files are untrusted, and a tool that reads them is treated as the compile
+is (``runtimes/c_compile.py``, the threat model in docs/teaching-assistants.md): they are
+copied into a fresh private folder and the tool runs there through the compile's own
+confinement: its own session and process group (killed whole when it ends or times
+out), stdin on ``/dev/null``, Landlock (read the copy, the tool's own install, the
+toolchain and our headers; write the copy), the unprivileged user when the grader is
+root and the tool is readable by it, the run's seccomp filter, limits on CPU, memory,
+file size and output, and a minimal environment. Keeping the tool's reads inside the
+copy where Landlock is missing is the caller's part too (clang-tidy: no include outside
+the submission, no configuration or database files).
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
-import resource
 import signal
-import subprocess
 import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -33,16 +36,6 @@ class ToolRun:
     failure: str = ""
 
 
-def _limits(timeout_s: float) -> Callable[[], None]:
-    def apply() -> None:  # in the child, before exec
-        cpu = int(timeout_s) + 1
-        resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu))
-        resource.setrlimit(resource.RLIMIT_AS, (MEMORY_BYTES, MEMORY_BYTES))
-        resource.setrlimit(resource.RLIMIT_FSIZE, (OUTPUT_CAP_BYTES, OUTPUT_CAP_BYTES))
-        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-    return apply
-
-
 def ending(code: int | None) -> str:
     """A process's ending in words."""
     if code is not None and code < 0:
@@ -51,31 +44,60 @@ def ending(code: int | None) -> str:
     return f"exit status {code}"
 
 
+def _install_root(tool: Path) -> Path:
+    """The folder a tool's files live in: a wheel's ``data/`` (``data/bin/clang-tidy``
+    reads ``data/lib/clang/...``), else the folder of the binary itself."""
+    real = tool.resolve()
+    return real.parent.parent if real.parent.name == "bin" and (
+        real.parent.parent / "lib").is_dir() else real.parent
+
+
+def _readable_by(path: Path, user: tuple[int, int] | None) -> bool:
+    """Whether ``user`` (None: the grader's own) may read ``path`` by its permissions."""
+    if user is None:
+        return True
+    try:
+        return bool(path.stat().st_mode & 0o004) and all(
+            folder.stat().st_mode & 0o001 for folder in path.parents)
+    except OSError:
+        return False
+
+
 def run_on_copy(command: Callable[[Path], list[str]], sources: dict[str, bytes],
-                timeout_s: float) -> ToolRun:
-    """Run ``command(folder)`` in a fresh copy of ``sources`` (relative name -> bytes)."""
-    with tempfile.TemporaryDirectory(prefix="salamander-tool-") as tmp:
-        work = Path(tmp) / "src"
+                timeout_s: float, tool: Path) -> ToolRun:
+    """Run ``command(folder)`` (``tool`` and its arguments) in a fresh copy of ``sources``
+    (relative name -> bytes), confined as a compile is."""
+    from grader.sandbox.runtimes import c_build, c_compile
+
+    user = c_build.compile_user()
+    if user is not None and not _readable_by(tool.resolve(), user):
+        user = None  # the grader's own user, still under Landlock and the filter
+    parent = tempfile.gettempdir() if user is None else "/tmp"
+    with tempfile.TemporaryDirectory(prefix="salamander-tool-", dir=parent) as tmp:
+        root = Path(tmp)
+        work = root / "src"
         for name, data in sources.items():
             target = work / name
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_bytes(data)
-        out_path = Path(tmp) / "out.txt"
-        failure = ""
-        with open(out_path, "wb") as out:
-            proc = subprocess.Popen(command(work), cwd=work, stdin=subprocess.DEVNULL,
-                                    stdout=out, stderr=subprocess.STDOUT,
-                                    start_new_session=True, preexec_fn=_limits(timeout_s),
-                                    env={"PATH": "/usr/bin:/bin", "LC_ALL": "C", "LANG": "C",
-                                         "HOME": tmp, "TMPDIR": tmp})
-            try:
-                proc.wait(timeout=timeout_s)
-            except subprocess.TimeoutExpired:
-                failure = f"did not finish within {timeout_s:g} s"
-            finally:
-                with contextlib.suppress(ProcessLookupError, PermissionError):
-                    os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait()
-        output = out_path.read_bytes()[:OUTPUT_CAP_BYTES].decode("utf-8", "replace")
-        output = output.replace(f"{work}/", "").replace(str(work), ".")
-        return ToolRun(output, proc.returncode, failure)
+        os.chmod(root, 0o700)  # the student's files: no other user reads them
+        if user is not None:
+            for path in (root, *root.rglob("*")):
+                os.chown(path, *user)
+        bounds = c_compile.Bounds(wall_s=timeout_s, cpu_s=int(timeout_s) + 1,
+                                  memory_bytes=MEMORY_BYTES, file_size_bytes=OUTPUT_CAP_BYTES,
+                                  processes=16, output_bytes=OUTPUT_CAP_BYTES)
+        read = [*c_compile.TOOLCHAIN_READ_PATHS, str(_install_root(tool)),
+                str(c_build.INCLUDE_DIR)]
+        ran = c_compile.run_compiler(
+            command(work), root, cwd=work, read_paths=read, run_as=user, bounds=bounds,
+            env={"PATH": "/usr/bin:/bin", "LC_ALL": "C", "LANG": "C", "HOME": tmp,
+                 "TMPDIR": tmp})
+        if ran.confinement_failed:
+            return ToolRun("", None, f"could not be confined: {ran.confinement_failed}")
+        failure = "" if ran.returncode is not None else f"did not finish within {timeout_s:g} s"
+        code = ran.returncode
+        if code is not None and code > 128:  # the supervisor's 128 + N: killed by N
+            code = -(code - 128)
+        output = ran.output.replace(f"{work}/", "").replace(str(work), ".")
+        return ToolRun(output, code, failure)

@@ -8,6 +8,7 @@ import time
 import pytest
 
 from grader.sandbox import clang_tidy, tool_run
+from grader.sandbox.host import landlock_abi
 from tests.controllers import slip_variants
 
 GAIN = b"#define GAIN 2 / 3\nint main(void) { double x = GAIN * 1.5; return (int)x; }\n"
@@ -58,17 +59,33 @@ def test_includes_inside_the_submission_and_the_system_headers_are_analysed(cach
 
 
 def test_a_tool_that_hangs_is_stopped_with_its_whole_process_group(tmp_path):
-    marker = tmp_path / "child.pid"
     script = tmp_path / "hang.sh"
-    script.write_text(f"#!/bin/sh\nsleep 60 &\necho $! > {marker}\nsleep 60\n")
+    script.write_text("#!/bin/sh\nsleep 60 &\necho child=$!\nsleep 60\n")
     script.chmod(0o755)
     t0 = time.monotonic()
-    run = tool_run.run_on_copy(lambda _work: [str(script)], {"a.c": b""}, 1.0)
+    run = tool_run.run_on_copy(lambda _work: [str(script)], {"a.c": b""}, 1.0, script)
     assert time.monotonic() - t0 < 10
     assert "did not finish" in run.failure
-    child = int(marker.read_text())
+    child = int(run.output.split("child=", 1)[1].split()[0])
     time.sleep(0.2)
     assert not _running(child)  # nothing it started outlives it
+
+
+@pytest.mark.skipif(landlock_abi() < 1, reason="the kernel has no Landlock")
+def test_a_tool_reads_its_copy_and_nothing_else_of_ours(tmp_path):
+    """A tool reading a student's file is confined as the compile is: the copy it is
+    given, yes; a file of the grader's beside it (a reference, a hidden set), no."""
+    secret = tmp_path / "secret" / "assignment.yaml"
+    secret.parent.mkdir()
+    secret.write_text("hidden: yes\n")
+    script = tmp_path / "tool" / "peek.sh"
+    script.parent.mkdir()
+    script.write_text(f"#!/bin/sh\ncat a.c\ncat {secret} || echo refused\n")
+    script.chmod(0o755)
+    run = tool_run.run_on_copy(lambda _work: [str(script)], {"a.c": b"int own;\n"}, 5.0,
+                               script)
+    assert "int own;" in run.output
+    assert "hidden: yes" not in run.output and "refused" in run.output
 
 
 def _running(pid: int) -> bool:
@@ -85,7 +102,7 @@ def test_output_is_capped_and_stdin_is_closed(tmp_path):
     script.write_text("#!/bin/sh\nread line && echo read-something\n"
                       "yes 0123456789012345678901234567890123456789\n")
     script.chmod(0o755)
-    run = tool_run.run_on_copy(lambda _work: [str(script)], {"a.c": b""}, 5.0)
+    run = tool_run.run_on_copy(lambda _work: [str(script)], {"a.c": b""}, 5.0, script)
     assert "read-something" not in run.output
     assert len(run.output.encode()) <= tool_run.OUTPUT_CAP_BYTES
 
