@@ -101,7 +101,7 @@ fi
 "$VENV/bin/python" -m pip install -q --no-deps --no-index --force-reinstall wheels/*.whl
 "$VENV/bin/python" -c "import grader, pybullet, numpy; print('salamander-grader', \
   grader.__version__, 'ready')"
-"$VENV/bin/python" -c "from grader.distribution.wheel import RUNTIME_DEPENDENCIES as d; \
+"$VENV/bin/python" -c "from grader.distribution.wheel import runtime_dependencies as r; d = r(); \
   from importlib import metadata as m; import sys; \
   print('with Python', sys.version.split()[0] + ':', \
         ', '.join(n + ' ' + m.version(n) for n in d))"

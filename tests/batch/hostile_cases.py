@@ -54,9 +54,9 @@ CASES: dict[str, tuple[Path | None, set[str], bool | None]] = {
     "disk_fill": (HOSTILE / "disk_fill.py", {"disk_limit"}, True),
     "read_folder": (HOSTILE / "read_folder.py", {"ok"}, True),  # staged alone: reads nothing
     # issue 17: the C compile step; a folder whose "@opts.c" is a gcc response file
-    "c_response_file": (HOSTILE / "compile" / "response_file", {"error"}, False),
-    "c_error_flood": (HOSTILE / "compile" / "error_flood.c", {"error"}, False),
-    "c_define_webots": (HOSTILE / "compile" / "define_webots.c", {"error"}, False),
+    "c_response_file": (HOSTILE / "compile" / "response_file", {"not_compiled"}, False),
+    "c_error_flood": (HOSTILE / "compile" / "error_flood.c", {"not_compiled"}, False),
+    "c_define_webots": (HOSTILE / "compile" / "define_webots.c", {"not_compiled"}, False),
 }
 
 

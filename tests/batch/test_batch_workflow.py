@@ -156,7 +156,8 @@ def test_ctrl_c_prints_one_line_writes_what_is_done_and_resumes(tmp_path, sig):
     assert len(lines) == 1 and "interrupted: 1 graded, 2 left" in lines[0], stderr
     assert "Traceback" not in stderr and stdout == ""
     assert set(_rows(out)) == {"a_quick"}
-    plan = subprocess.run([*argv, "--dry-run"], capture_output=True, text=True, timeout=60)
+    plan = subprocess.run([*argv, "--dry-run"], capture_output=True, text=True, timeout=60,
+                          cwd=tmp_path)
     assert "a_quick: a_quick.py [already graded]" in plan.stdout
     assert "b_slow: b_slow.py [to grade]" in plan.stdout
     leftover = subprocess.run(["pgrep", "-f", str(folder)], capture_output=True, text=True)

@@ -42,7 +42,7 @@ echo "python $*" >> "$FAKE_LOG"
 if [ "$1" = -c ]; then
   case "$2" in
     *sysconfig.get_paths*) echo "$FAKE_PY_VERSION $FAKE_INCLUDE" ;;
-    *RUNTIME_DEPENDENCIES*) echo "with Python $FAKE_PY_VERSION: pybullet 3.2.7" ;;
+    *runtime_dependencies*) echo "with Python $FAKE_PY_VERSION: pybullet 3.2.7" ;;
     *c_build*) echo "C controllers: ready, cc" ;;
     *) echo "salamander-grader 0.1.0 ready" ;;
   esac

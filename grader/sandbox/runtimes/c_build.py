@@ -337,8 +337,11 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
                                  read_paths=[*c_compile.toolchain_read_paths(cc), *ours],
                                  run_as=user, bounds=bounds, env=env)
     if ran.confinement_failed:  # ours, never the student's
-        raise RuntimeError(f"the grader could not confine the C compiler: "
-                           f"{ran.confinement_failed}")
+        from grader.sandbox.host import SandboxError
+
+        raise SandboxError(f"the grader could not start the controller's sandbox (it "
+                           f"cannot confine the controller's C compiler on this machine: "
+                           f"{ran.confinement_failed}); this is not the student's doing")
     output = _clean_paths(ran.output.replace(str(lib_copy), "(the grader's Webots library)"),
                           root, include)
     included, output = split_includes(output)
