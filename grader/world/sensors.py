@@ -5,19 +5,22 @@ about z, ``ds_right`` at (0, -0.02, 0.03) turned -45 deg; 6 rays over an apertur
 0.8 rad, range 0.7 m, lookup table distance -> same distance, no noise, Webots'
 default type "generic".
 
-The rays are laid out as Webots lays them out (``src/webots/nodes/WbDistanceSensor.cpp``,
-``setupRayDirs``/``polarTo3d``): a predefined table of polar angles (alpha, theta) per
-number of rays, alpha turned by pi/2 (so that the pattern is left/right symmetric),
-theta scaled by aperture / 2. For 6 rays: one central ray and five on a cone 0.4 rad
-off the axis, one of them horizontal to the left, two up and two down (0.23 and 0.38
-rad below the horizontal). The reading of a "generic" sensor (``computeValue``) is the
-weighted mean of the rays' distances, a ray that hits nothing counting the full range,
-with the weights of ``setupRayWeights``: ``exp(-(theta / (aperture * gaussianWidth))^2)``,
-normalised (0.204 for the central ray, 0.159 for each cone ray).
+The rays are laid out as today's Webots lays them out (``src/webots/nodes/
+WbDistanceSensor.cpp``, ``setupRayDirs``/``polarTo3d``, in the Z-up frame that
+``salamander.wbt`` uses): a predefined table of polar angles (alpha, theta) per number
+of rays, alpha turned by pi/2 ("so that its initial angle looks upwards, that way we
+obtain a left/right symmetry"), theta scaled by aperture / 2, then ``x = cos(theta)``,
+``y = -sin(theta) cos(alpha)``, ``z = sin(theta) sin(alpha)``. For 6 rays: one central
+ray and five on a cone 0.4 rad off the axis: one straight up, two 0.12 rad above the
+horizontal and two 0.32 rad below it, the pattern symmetric left/right. The
+reading of a "generic" sensor (``computeValue``) is the weighted mean of the rays'
+distances, a ray that hits nothing counting the full range, with the weights of
+``setupRayWeights``: ``exp(-(theta / (aperture * gaussianWidth))^2)``, normalised (0.204
+for the central ray, 0.159 for each cone ray).
 
-So on flat land the eyes see the floor: the two down rays hit it at 0.32 and 0.20 m
-from an eye 0.074 m up, and an eye in open space there reads 0.56 m, not 0.7. Afloat,
-with nothing in range, it reads 0.7.
+So on flat land the eyes see the floor: the two down rays hit it at about 0.235 m
+from an eye 0.074 m up, and an eye in open space there reads 0.552 m, not 0.7; a
+level head reads the same in both eyes. Afloat, with nothing in range, it reads 0.7.
 
 All 12 rays are cast in one ``rayTestBatch``, with a collision mask that the robot's
 links are not in: the robot never sees itself (in Webots a sensor's rays ignore its
@@ -79,8 +82,8 @@ def ray_directions(n_rays: int = EYE_RAYS, aperture: float = EYE_APERTURE) -> np
     for alpha, theta in _POLAR[n_rays - 1]:
         alpha += _QUARTER  # turned so that the pattern is left/right symmetric
         theta *= aperture / 2
-        z0 = -math.sin(theta)
-        rows.append((math.cos(theta), -z0 * math.sin(alpha), z0 * math.cos(alpha)))
+        y0 = -math.sin(theta)  # turned about x (the central ray's axis), then about z
+        rows.append((math.cos(theta), y0 * math.cos(alpha), -y0 * math.sin(alpha)))
     return np.array(rows)
 
 

@@ -19,7 +19,7 @@ from grader.world import robot_model as m
 from grader.world.arena import ArenaSpec, Plane
 from grader.world.bullet import pb
 from grader.world.robot import MAX_VELOCITY
-from grader.world.sensors import EYE_RANGE, ray_directions, ray_weights
+from grader.world.sensors import ENVIRONMENT_GROUP, EYE_RANGE, Eyes, ray_directions, ray_weights
 from grader.world.simulation import PHYSICS_STEP, SUBSTEPS, Simulation
 from grader.world.worlds import get_world
 from tests.world.handout_driver import Gait, drive
@@ -27,18 +27,30 @@ from tests.world.handout_driver import Gait, drive
 # -- eyes: WbDistanceSensor.cpp, 6 rays, aperture 0.8, gaussianWidth 1 ------------------
 
 
-def test_eye_rays_are_webots_predefined_layout_for_six_rays() -> None:
-    """POLAR[5] = (0,0), (0,1), (2pi/5,1) .. (8pi/5,1); alpha += pi/2, theta *= 0.4;
-    x = cos(theta), y = sin(theta) sin(alpha), z = -sin(theta) cos(alpha)."""
+def test_eye_rays_are_todays_webots_layout_for_six_rays() -> None:
+    """WbDistanceSensor.cpp (cyberbotics/webots 39f30af, the Z-up version that
+    salamander.wbt uses), ``polarTo3d``: POLAR[5] = (0,0), (0,1), (2pi/5,1) .. (8pi/5,1);
+    alpha += pi/2, theta *= aperture / 2 = 0.4; x = cos(theta), y = -sin(theta),
+    then z = -y sin(alpha), y *= cos(alpha)."""
     s, c = math.sin(0.4), math.cos(0.4)
-    expected = [(1.0, 0.0, 0.0), (c, s, 0.0)]
-    for k in range(1, 5):
+    expected = [(1.0, 0.0, 0.0)]
+    for k in range(5):
         alpha = k * 2 * math.pi / 5 + math.pi / 2
-        expected.append((c, s * math.sin(alpha), -s * math.cos(alpha)))
-    assert ray_directions() == pytest.approx(np.array(expected), abs=1e-12)
-    # one ray horizontal to the left, two up, two down at 0.23 and 0.38 rad
-    elevation = sorted(np.arcsin(ray_directions()[:, 2]))
-    assert elevation[:2] == pytest.approx([-0.3794, -0.2309], abs=1e-4)
+        y = -s
+        expected.append((c, y * math.cos(alpha), -y * math.sin(alpha)))
+    rays = ray_directions()
+    assert rays == pytest.approx(np.array(expected), abs=1e-12)
+    # the first cone ray straight up; the pattern left/right symmetric: for every ray
+    # its mirror image (y negated) is a ray too
+    assert rays[1] == pytest.approx([c, 0.0, s], abs=1e-12)
+    mirrored = rays * [1.0, -1.0, 1.0]
+    for ray in mirrored:
+        assert np.min(np.linalg.norm(rays - ray, axis=1)) < 1e-12
+    # two rays 0.32 rad below the horizontal, two 0.12 above it
+    elevation = sorted(np.arcsin(rays[:, 2]))
+    assert elevation[:2] == pytest.approx([-math.asin(s * math.cos(math.pi / 5))] * 2,
+                                          abs=1e-12)
+    assert elevation[:2] == pytest.approx([-0.3205] * 2, abs=1e-4)
 
 
 def test_eye_ray_weights_are_webots_gaussian() -> None:
@@ -60,21 +72,71 @@ def _held_over_floor(height: float) -> Simulation:
     return sim
 
 
+def _floor_distance(h: float) -> list[float]:
+    """Each ray's distance to a floor ``h`` below a level eye (0.7 for none in range)."""
+    return [min(h / -z, EYE_RANGE) if z < 0 else EYE_RANGE for z in ray_directions()[:, 2]]
+
+
 def test_an_eye_in_open_space_on_flat_land_sees_the_floor() -> None:
     """At the proto's stance (head 0.044 m up, eyes 0.03 higher: h = 0.074) the two
-    down rays (sin = 0.2289, 0.3704 below the horizontal) hit the floor at h / sin;
-    the other four see nothing and count the full 0.7."""
+    down rays (z = -sin(0.4) cos(pi/5) = -0.315) hit the floor at h / 0.315 = 0.235 m;
+    the other four see nothing and count the full 0.7: 0.204 * 0.7 + 0.159 * (3 * 0.7 +
+    2 * 0.235) = 0.552."""
     h = 0.044 + 0.03
     w0, wc = ray_weights(ray_directions())[:2]
-    down = [h / (math.sin(0.4) * abs(math.cos(k * 2 * math.pi / 5 + math.pi / 2)))
-            for k in (3, 4)]
-    expected = w0 * EYE_RANGE + wc * (3 * EYE_RANGE + sum(down))
-    assert expected == pytest.approx(0.5605, abs=1e-4)
+    down = h / (math.sin(0.4) * math.cos(math.pi / 5))
+    expected = w0 * EYE_RANGE + wc * (3 * EYE_RANGE + 2 * down)
+    assert expected == pytest.approx(0.5520, abs=1e-4)
+    assert float(np.dot(ray_weights(ray_directions()), _floor_distance(h))) == \
+        pytest.approx(expected, abs=1e-12)
     sim = _held_over_floor(0.044)
     readings = sim.step(np.zeros(10))
     sim.close()
     assert readings.ds_left == pytest.approx(expected, abs=1e-4)
     assert readings.ds_right == pytest.approx(expected, abs=1e-4)
+
+
+@pytest.mark.parametrize("pitch_deg", [-4.0, 0.0, 4.0, 10.0])
+def test_a_level_or_pitched_head_over_flat_land_reads_the_same_in_both_eyes(
+        pitch_deg: float) -> None:
+    """Webots' layout is left/right symmetric and the eyes are mirror images (+-45 deg,
+    y = +-0.02): over a flat floor, whatever the head's pitch, eyeR - eyeL is 0 (the
+    proto's yaws, 0.785205 and -0.785795, differ by 6e-4 rad: a few 1e-5 at most)."""
+    c = pb.connect(pb.DIRECT)
+    try:
+        floor = pb.createMultiBody(0.0, pb.createCollisionShape(pb.GEOM_PLANE,
+                                                                physicsClientId=c),
+                                   physicsClientId=c)
+        pb.setCollisionFilterGroupMask(floor, -1, ENVIRONMENT_GROUP, 0xFFFF, physicsClientId=c)
+        eyes = Eyes(c)
+        pitch = math.radians(pitch_deg)  # positive: nose down
+        rot = np.array(pb.getMatrixFromQuaternion(
+            pb.getQuaternionFromEuler((0.0, pitch, 0.0)))).reshape(3, 3)
+        left, right = eyes.read(np.array([0.0, 0.0, 0.044]), rot)
+    finally:
+        pb.disconnect(c)
+    assert abs(right - left) < 1e-4
+    if pitch_deg == 0.0:
+        assert left == pytest.approx(0.552, abs=1e-3)
+
+
+def test_a_wall_straight_ahead_reads_the_same_in_both_eyes() -> None:
+    """A wall square across the robot's path, 0.3 m ahead, head level, afloat (no floor
+    in range): each eye's rays are the mirror images of the other's, so the wall is at
+    the same distances: eyeR - eyeL = 0, the sample's straight-ahead (the layout of the
+    2019 Y-up formula gave 0.015 here). The proto's yaws differ by 6e-4 rad, which
+    leaves 2e-4 in Webots too."""
+    c = pb.connect(pb.DIRECT)
+    try:
+        wall = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=(0.05, 2.0, 1.0),
+                                       physicsClientId=c)
+        body = pb.createMultiBody(0.0, wall, -1, (0.35, 0.0, 0.0), physicsClientId=c)
+        pb.setCollisionFilterGroupMask(body, -1, ENVIRONMENT_GROUP, 0xFFFF, physicsClientId=c)
+        left, right = Eyes(c).read(np.zeros(3), np.eye(3))
+    finally:
+        pb.disconnect(c)
+    assert left < 0.6
+    assert abs(right - left) < 1e-3
 
 
 def test_afloat_in_open_water_the_eyes_read_the_range() -> None:
