@@ -28,7 +28,7 @@ from grader.analysis.mode_switch import (
     switches,
 )
 from grader.analysis.waveform import fit_body
-from grader.tasks.context import ScenarioRun, TaskContext
+from grader.tasks.context import SAMPLE_PARK_RAD, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
@@ -77,7 +77,8 @@ SPEC = TaskSpec(
     tolerances={
         "switch_rows": (2.0, "control steps a switch may come early or late"),
         "mode_feature_rad": (0.05, "legs/body equal within this to tell the mode"),
-        "park_angle_rad": (0.35, "parked legs' distance from backward (0 mod 2*pi)"),
+        "park_angle_rad": (0.35, "parked legs' distance from 0 mod 2*pi (or the sample's "
+                           "-pi/2)"),
         "handover_jump_rad": (0.2, "leg 1 jump at SWIM->WALK beyond a phase step"),
         "reach_water_within_s": (15.0, "time allowed to reach the water (s)"),
         "min_swim_s": (4.0, "time to spend swimming after the switch (s)"),
@@ -212,7 +213,10 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         rows = slice(k, min(k + rec.rows_spanning(PARKED_ROWS * 0.032), rec.n))
         legs = cmd[rows, 6:]
         held = bool(np.all(parked_rows(cmd[:, 6:], tol["mode_feature_rad"])[rows]))
-        away = float(np.max(circular_distance(legs, 0.0))) if len(legs) else math.pi
+        # the handout's 0 mod 2*pi (down in Webots) or the sample's -pi/2 (backward)
+        away = float(min(np.max(circular_distance(legs, 0.0)),
+                         np.max(circular_distance(legs, SAMPLE_PARK_RAD)))
+                     ) if len(legs) else math.pi
         card.metrics["legs_at_switch_rad"] = np.round(cmd[k, 6:], 4).tolist()
         card.metrics["legs_at_switch_from_backward_rad"] = round(away, 4)
         card.check("legs_parked_at_switch", held and away <= tol["park_angle_rad"], Diagnostic(
@@ -220,8 +224,9 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
             f"At the switch to swimming (t = {into_swim.t:.2f} s) the leg targets are "
             f"{np.round(cmd[k, 6:], 3).tolist()} rad"
             + ("" if held else ", and they do not stay put")
-            + f"; all four must be parked pointing backward (0 modulo 2*pi; up to "
-            f"{away:.2f} rad away): phase - fmod(phase, 2*pi), as the given switch does.",
+            + f"; all four must be parked at 0 modulo 2*pi (up to {away:.2f} rad away): "
+            "phase - fmod(phase, 2*pi), as the given switch does (or the Webots sample's "
+            "- pi/2 on that).",
             measured={"legs_rad": np.round(cmd[k, 6:], 4).tolist(), "held": held,
                       "from_backward_rad": round(away, 4)},
             expected={"from_backward_rad": tol["park_angle_rad"]}))

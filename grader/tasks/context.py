@@ -18,7 +18,7 @@ from grader.analysis.mode_switch import (
     switches,
 )
 from grader.world.recording import N_BODY, N_MOTORS, SWIM, WALK, Recording
-from grader.world.robot_model import BODY_JOINT_LIMIT, EYE_RANGE
+from grader.world.robot_model import BODY_JOINT_LIMIT, EYE_RANGE, LEG_BACKWARD
 
 if TYPE_CHECKING:  # the configuration layer reads the tasks' specs: types only here
     from grader.config.model import Assignment, Scenario, TaskConfig
@@ -30,6 +30,9 @@ LEGS = slice(N_BODY, N_MOTORS)
 ALL_MOTORS = slice(0, N_MOTORS)
 #: the body joints' limit (rad), as Webots reports it; the template clamps to it
 BODY_LIMIT_RAD = BODY_JOINT_LIMIT
+#: where the Webots sample parks its swimming legs: a quarter turn back from the
+#: handout's 0 mod 2*pi (down in Webots), pointing backward
+SAMPLE_PARK_RAD = LEG_BACKWARD
 
 
 @dataclass

@@ -1,9 +1,11 @@
-"""Task swim_legs: legs held backward in swim mode, with one quick full turn per cycle.
+"""Task swim_legs: legs held in swim mode, with one quick full turn per cycle.
 
 The handout's ``phase - fmod(phase, 2*pi)`` holds each leg at a whole number of turns
-(0 mod 2*pi: pointing backward) and steps it by one full turn each time ``phase``
-crosses a multiple of 2*pi, i.e. once per wave cycle. Judged as leg motion: positions
-modulo 2*pi, turns from the raw targets (see grader.analysis.legs).
+(0 mod 2*pi, which in Webots' leg frame points the leg down) and steps it by one full
+turn each time ``phase`` crosses a multiple of 2*pi, i.e. once per wave cycle. The
+Webots sample's ``phase - fmod(phase, 2*pi) - pi/2`` (-pi/2 mod 2*pi: pointing backward,
+streamlined) is accepted too, with a note. Judged as leg motion: positions modulo 2*pi,
+turns from the raw targets (see grader.analysis.legs).
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from typing import TYPE_CHECKING
 
 from grader.analysis.legs import LegMotion, circular_distance, leg_motion
 from grader.analysis.reference import align, reference_for
-from grader.tasks.context import ALL_MOTORS, LEGS, TaskContext
+from grader.tasks.context import ALL_MOTORS, LEGS, SAMPLE_PARK_RAD, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure
 from grader.tasks.reference_source import trace_for
@@ -28,9 +30,10 @@ if TYPE_CHECKING:  # the configuration layer reads the tasks' specs: types only 
 
 DESCRIPTION = (
     "In swim mode (on the stand) the four leg targets target_angle[6..9] must hold the legs "
-    "pointing backward (angle 0 modulo 2*pi) and turn them one full revolution per wave "
-    "cycle, as phase - fmod(phase, 2*pi) does. Angles a whole turn apart are the same leg "
-    "position: Python's % in place of math.fmod is accepted."
+    "at angle 0 modulo 2*pi (pointing down in Webots) and turn them one full revolution per "
+    "wave cycle, as phase - fmod(phase, 2*pi) does; the Webots sample's -pi/2 (pointing "
+    "backward) is accepted too. Angles a whole turn apart are the same leg position: "
+    "Python's % in place of math.fmod is accepted."
 )
 
 SPEC = TaskSpec(
@@ -40,7 +43,8 @@ SPEC = TaskSpec(
     weights={"parked": 3, "angle": 5, "turns": 2},
     tolerances={
         "park_fraction": (0.9, "fraction of the time the leg must hold one angle"),
-        "park_angle_rad": (0.35, "distance from the backward angle (0 mod 2*pi)"),
+        "park_angle_rad": (0.35, "distance from the held angle (0 mod 2*pi, or the "
+                           "sample's -pi/2)"),
         "turns_per_cycle_tol": (0.25, "error allowed on full turns per wave cycle"),
     },
 )
@@ -74,20 +78,36 @@ def _parked(card: Scorecard, w: _Legs) -> bool:
 
 
 def _angle(card: Scorecard, w: _Legs, parked_ok: bool) -> None:
-    """The held angle points backward (judged only once the legs are parked)."""
+    """The held angle is the handout's, or the sample's quarter turn back (judged only
+    once the legs are parked)."""
     motions, names, tol = w.motions, w.names, w.tol
     target = w.reference.hold_angle
     off = [float(circular_distance(m.hold_angle, target)) for m in motions]
-    wrong = [names[j] for j in range(4) if off[j] > tol["park_angle_rad"]]
+    back = [float(circular_distance(m.hold_angle, target + SAMPLE_PARK_RAD))
+            for m in motions]
+    wrong = [names[j] for j in range(4) if min(off[j], back[j]) > tol["park_angle_rad"]]
     card.check("angle", parked_ok and not wrong, None if not parked_ok else Diagnostic(
         "legs_wrong_angle",
         f"{', '.join(wrong)} are held at "
         f"{[round(math.degrees(m.hold_angle)) for m in motions]} deg (mod 360); they must "
-        f"point backward, at {round(math.degrees(target))} deg: phase - fmod(phase, 2*pi) "
-        "with nothing added (in this world leg angle 0 already points backward).",
+        f"be held at {round(math.degrees(target))} deg, phase - fmod(phase, 2*pi) with "
+        "nothing added (pointing down in Webots), or at the Webots sample's "
+        f"{round(math.degrees(target + SAMPLE_PARK_RAD))} deg, phase - fmod(phase, "
+        "2*pi) - pi/2 (pointing backward).",
         measured={"hold_angle_deg": [round(math.degrees(m.hold_angle), 1) for m in motions]},
         expected={"hold_angle_deg": round(math.degrees(target), 1),
+                  "or_hold_angle_deg": round(math.degrees(target + SAMPLE_PARK_RAD), 1),
                   "tolerance_deg": round(math.degrees(tol["park_angle_rad"]), 1)}))
+    sample = [names[j] for j in range(4) if back[j] <= tol["park_angle_rad"] < off[j]]
+    if parked_ok and not wrong and sample:
+        card.add(Diagnostic(
+            "legs_parked_backward",
+            f"{', '.join(sample)} are held at the Webots sample's angle, phase - fmod(phase, "
+            "2*pi) - pi/2: in Webots that points the legs backward along the body "
+            "(streamlined), where the handout's phase - fmod(phase, 2*pi) points them "
+            "down. Accepted.", severity="info",
+            measured={"hold_angle_deg": [round(math.degrees(m.hold_angle), 1)
+                                         for m in motions]}))
 
 
 def _turns(card: Scorecard, w: _Legs, parked_ok: bool) -> None:
@@ -110,7 +130,7 @@ def _turns(card: Scorecard, w: _Legs, parked_ok: bool) -> None:
     if parked_ok and bad and still:
         card.add(Diagnostic(
             "legs_held_still",
-            "The legs hold still pointing backward instead of making the handout's quick full "
+            "The legs hold still instead of making the handout's quick full "
             "turn once per cycle (as phase - fmod(phase, 2*pi) does when phase is kept in "
             "[0, 2*pi), e.g. by phase %= 2*pi): a full turn ends where it began, so the legs "
             "are in the same place. Accepted.", severity="info",
@@ -120,7 +140,7 @@ def _turns(card: Scorecard, w: _Legs, parked_ok: bool) -> None:
 def grade(ctx: TaskContext) -> TaskResult:
     card = Scorecard(ctx, DESCRIPTION)
     c = ctx.assignment.constants
-    # the legs may rightly stand still (held backward); nothing moving at all is no motion
+    # the legs may rightly stand still (held); nothing moving at all is no motion
     bench = card.opening(SWIM, ALL_MOTORS, "Nothing moves in swim mode: the leg targets "
                          "target_angle[6..9] must be phase - fmod(phase, 2*pi), and phase must "
                          "change at every step (phase -= FREQUENCY*2*pi*CONTROL_STEP/1000).")
@@ -153,6 +173,7 @@ def grade(ctx: TaskContext) -> TaskResult:
 DEFINITION = TaskDefinition(SPEC, DESCRIPTION, grade, codes=(
     "legs_not_parked",
     "legs_wrong_angle",
+    "legs_parked_backward",
     "legs_not_rotating",
     "legs_held_still",
 ))

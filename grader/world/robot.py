@@ -24,11 +24,15 @@ POSITION_CONTROL, whose motor row asks for ``kp * error / dt + v + kd * (v_targe
   iterations (``numNonContactInnerIterations``): swimming, the joints are then 0.002
   rad rms off the ideal servo (0.02 with one sweep, 0.0007 with 5, each sweep costing
   about 5 % of a step). A 7 g leg pressing a 1.85 kg body against the ground converges
-  slowly: with 10 solver iterations the legs on land fall whole turns behind their
-  servo and a legs-only walk does not move; with :data:`CONTACT_SOLVER_ITERATIONS` they
-  follow within 0.33 rad rms and it walks 0.40 BL/s (0.40 with 100 too). So while the
-  robot touches anything, :meth:`SalamanderBody.tune_solver` raises the iterations to
-  that, and lowers them again when it touches nothing (in water: no cost).
+  slowly (the mass ratio is 250): with 10 solver iterations the legs on land fall whole
+  turns behind their servo; with 50 they are 0.24 rad rms off it (a legs-only walk) and
+  0.3-0.5 rad with a moving body; with 200, 0.04-0.08; with
+  :data:`CONTACT_SOLVER_ITERATIONS` and PyBullet's early exit at a residual of
+  :data:`CONTACT_RESIDUAL` they follow within 0.01-0.02 rad rms (legs only, the
+  handout's walk, the Webots sample's walk), as Webots' exact servo does, for about 2.5
+  times the cost of 50 iterations on land. So while the robot touches anything,
+  :meth:`SalamanderBody.tune_solver` raises the iterations to that, and lowers them
+  again when it touches nothing (in water: no cost).
 """
 
 from __future__ import annotations
@@ -51,7 +55,12 @@ VELOCITY_GAIN = 1.0
 #: Sweeps over the motor rows per solver iteration (see the module docstring).
 MOTOR_INNER_ITERATIONS = 3
 #: Solver iterations while the robot touches anything (see the module docstring).
-CONTACT_SOLVER_ITERATIONS = 50
+CONTACT_SOLVER_ITERATIONS = 800
+#: PyBullet's ``solverResidualThreshold`` while it touches anything: the solver stops
+#: early once its residual is below it (most steps need far fewer than 800 sweeps).
+CONTACT_RESIDUAL = 1e-4
+#: PyBullet's default ``solverResidualThreshold``, kept while it touches nothing.
+FREE_RESIDUAL = 1e-7
 #: Each motor's own velocity cap (rad/s), in target order: Webots' ``maxVelocity``.
 MAX_VELOCITY = np.array([m.BODY_MAX_VELOCITY] * len(m.BODY_MOTORS)
                         + [m.LEG_MAX_VELOCITY] * len(m.LEG_MOTORS))
@@ -247,14 +256,17 @@ class SalamanderBody:
         self.set_velocity_caps(np.maximum(np.abs(self._signed_velocities), 1e-9))
 
     def tune_solver(self) -> None:
-        """Before a control step: :data:`CONTACT_SOLVER_ITERATIONS` if the robot touched
-        anything at the end of the last step, the client's own otherwise (a function
-        of the state: runs stay deterministic)."""
+        """Before a control step: :data:`CONTACT_SOLVER_ITERATIONS` (and
+        :data:`CONTACT_RESIDUAL`) if the robot touched anything at the end of the last
+        step, the client's own otherwise (a function of the state: runs stay
+        deterministic)."""
         touching = bool(pb.getContactPoints(bodyA=self.id, physicsClientId=self.client))
         wanted = CONTACT_SOLVER_ITERATIONS if touching else self._free_iterations
         if wanted != self._iterations:
-            pb.setPhysicsEngineParameter(numSolverIterations=wanted,
-                                         physicsClientId=self.client)
+            pb.setPhysicsEngineParameter(
+                numSolverIterations=wanted,
+                solverResidualThreshold=CONTACT_RESIDUAL if touching else FREE_RESIDUAL,
+                physicsClientId=self.client)
             self._iterations = wanted
 
     def joint_angles(self) -> np.ndarray:

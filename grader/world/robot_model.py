@@ -122,12 +122,12 @@ SPINE: tuple[SpineBody, ...] = (
 class LegGeometry:
     """A wheel-leg: a femur along the hinge axis, a tibia bent 60 deg from it, a foot.
 
-    At joint angle 0 the tibia points backwards (and outwards), so the handout's
-    ``phase - fmod(phase, 2*pi)`` parks the legs backwards. The hinge axis is
-    (0, -1, 0): a growing angle swings the foot backward -> down -> forward -> up, so a
-    *decreasing* angle sweeps the foot backward along the ground and walks forward.
-    (Webots' own leg frame has angle 0 pointing down; the sample parks legs at
-    ``... - pi/2`` for that reason.)
+    Webots' leg frame: at joint angle 0 the tibia points down (and outwards), so the
+    robot stands on its legs at t = 0. The hinge axis is (0, -1, 0): a growing angle
+    swings the foot down -> forward -> up -> backward, so a *decreasing* angle sweeps
+    the foot backward along the ground and walks forward. The handout's
+    ``phase - fmod(phase, 2*pi)`` holds a leg at 0 mod 2*pi, pointing down; the sample's
+    ``phase - fmod(phase, 2*pi) - pi/2`` holds it at -pi/2, pointing backward.
     """
 
     hinge_x: float = -0.02
@@ -192,6 +192,10 @@ LEGS: tuple[LegMount, ...] = (
     LegMount("motor_leg_3", "pelvis", +1),  # hind left
     LegMount("motor_leg_4", "pelvis", -1),  # hind right
 )
+
+#: The leg angle (mod 2*pi) that points a leg backward in Webots' frame, where the
+#: Webots sample parks its legs to swim (``phase - fmod(phase, 2*pi) - pi/2``).
+LEG_BACKWARD = -math.pi / 2
 
 #: Contact friction from ``salamander.wbt``: legs on the floor 5, body on the floor 0.2.
 LEG_FRICTION = 5.0

@@ -78,9 +78,10 @@ def _segment_link(body: m.SpineBody) -> str:
 
 
 def tibia_direction(side: int) -> tuple[float, float, float]:
-    """Unit vector of the tibia in the leg frame at joint angle 0: backward and outward."""
+    """Unit vector of the tibia in the leg frame at joint angle 0: down and outward (the
+    proto's frame: Webots' leg angle 0 points the leg down)."""
     bend = m.LEG.tibia_bend
-    return (-math.sin(bend), side * math.cos(bend), 0.0)
+    return (0.0, side * math.cos(bend), -math.sin(bend))
 
 
 def foot_position(side: int) -> tuple[float, float, float]:
@@ -109,17 +110,15 @@ def leg_inertial(side: int) -> tuple[float, tuple[float, float, float],
 
     The proto's femur and tibia are two solids fixed together: their ``centerOfMass``
     and ``inertiaMatrix`` are taken from each solid's frame into the leg frame here
-    and combined (parallel axis theorem). The proto's leg frame at Webots' angle 0
-    points the leg down; this grader's angle 0 points it backwards, a quarter turn
-    about the hinge axis (0, -1, 0) earlier, i.e. +pi/2 about y.
+    and combined (parallel axis theorem). The leg frame is the proto's: at angle 0
+    the leg points down.
     """
     leg = m.LEG
     # the proto's right legs: centres of mass with y negated, the femur's iyz negated
     # (its ixy is 0), the tibia's inertia the same as on the left
     mirror = np.diag([1.0, float(side), 1.0])
     rot = leg.femur_rotation_left if side > 0 else leg.femur_rotation_right
-    to_ours = _rotation((0.0, 1.0, 0.0), math.pi / 2)
-    femur = to_ours @ _rotation(rot[:3], rot[3])
+    femur = _rotation(rot[:3], rot[3])
     tibia = femur @ _rotation((0.0, 0.0, 1.0), leg.tibia_rotation_z)
     knee = femur @ np.array([-side * leg.tibia_offset, 0.0, 0.0])
     parts = [
@@ -151,9 +150,9 @@ def _leg_link(name: str, side: int) -> str:
          (0.0, side * leg.femur_length / 2, 0.0), femur_rpy),
         ("capsule", (leg.tibia_radius, leg.tibia_length - 2 * leg.tibia_radius), tibia_mid,
          tibia_rpy),
-        # the disc's axis along x in the leg frame: vertical when the leg points down
+        # the disc's axis along z in the leg frame: vertical when the leg points down
         ("cylinder", (leg.foot_radius, leg.foot_thickness), foot_position(side),
-         (0.0, math.pi / 2, 0.0)),
+         (0.0, 0.0, 0.0)),
     ]
     mass, com, inertia = leg_inertial(side)
     return (f"  <link name={quoteattr(name)}>\n{_inertial(mass, com, inertia)}\n"

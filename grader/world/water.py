@@ -32,9 +32,10 @@ matrix products included (see :meth:`Water._compute`).
 Simplified against Webots: a box's projected areas, and a cylinder's immersed area, are
 those of a level geometry (Webots cuts a tilted one exactly; the robot floats level
 within a few degrees).
-Not in Webots at all: :attr:`Fluid.heave_damping` (see there), and the forces are
-recomputed every :data:`UPDATE_EVERY` physics steps rather than every one (0.220 against
-0.223 BL/s).
+Nothing is added that Webots lacks: like ``dFluidDynamicsStep``, only buoyancy, drag
+and viscous torque, as explicit forces (no damping of heave: a robot bobs at the
+surface as it does in Webots). Not as in Webots: the forces are recomputed every
+:data:`UPDATE_EVERY` physics steps rather than every one (0.220 against 0.223 BL/s).
 """
 
 from __future__ import annotations
@@ -68,12 +69,6 @@ class Fluid:
     level: float = 0.0
     density: float = 1000.0
     viscosity: float = 0.001
-    #: Linear damping of vertical motion at the surface, per unit of waterplane area
-    #: and of density (m/s). Not in Webots' model: a floating body loses heave energy
-    #: by making waves, which neither Webots nor this model simulates, and without it
-    #: the robot bobs at its heave resonance (~3 Hz) whenever the legs flick round.
-    #: Webots' own solver damps that bobbing numerically; this term does it openly.
-    heave_damping: float = 1.2
 
 
 @dataclass
@@ -94,7 +89,6 @@ class HydroElements:
     #: (E,) immersed area / whole area = area_depth * fraction + area_base * (wet or not)
     area_depth: np.ndarray
     area_base: np.ndarray
-    waterplane: np.ndarray  # (E,) area seen from above (spine bodies; 0 for limbs)
 
 
 def _along(axis: np.ndarray, length: float, radius: float) -> np.ndarray:
@@ -115,12 +109,11 @@ def build_elements(link_index: dict[str, int]) -> HydroElements:
         box_area = 2 * (by * bz + bx * bz + bx * by)
         rows.append((link, (s.box_offset_x, 0.0, 0.0), (bx / 2, by / 2, bz / 2), bx * by * bz,
                      c * np.array([by * bz, bx * bz, bx * by]), 0.0, 0.0,
-                     hydro.viscous_torque, (by * bz + bx * bz) / box_area, bx * by / box_area,
-                     bx * by))
+                     hydro.viscous_torque, (by * bz + bx * bz) / box_area, bx * by / box_area))
         # a cylinder wet to depth d: its bottom disc and side, 2 pi r (r + d), over the whole
         rows.append((link, (0.0, 0.0, 0.0), (r, r, h / 2), math.pi * r * r * h,
                      c * np.array([r * h, r * h, math.pi * r * r]), 1.0, 0.0,
-                     hydro.viscous_torque, h / (r + h), r / (r + h), 0.5 * math.pi * r * r))
+                     hydro.viscous_torque, h / (r + h), r / (r + h)))
     leg = m.LEG
     r = leg.femur_radius
     for mount in m.LEGS:
@@ -155,14 +148,14 @@ def build_elements(link_index: dict[str, int]) -> HydroElements:
         centre = volumes @ centres / volumes.sum()
         half = np.max([np.abs(g[1] - centre) + g[2] for g in geoms], axis=0)
         rows.append((link, tuple(centre), tuple(half), float(volumes.sum()), np.zeros(3),
-                     0.0, sum(g[0].drag[0] * g[4] for g in geoms), 0.0, 0.0, 0.0, 0.0))
+                     0.0, sum(g[0].drag[0] * g[4] for g in geoms), 0.0, 0.0, 0.0))
     cols = list(zip(*rows, strict=True))
     return HydroElements(
         link=np.array(cols[0]), offset=np.array(cols[1], dtype=float),
         half_extent=np.array(cols[2], dtype=float), volume=np.array(cols[3]),
         coeff_area=np.array(cols[4]), upright_rule=np.array(cols[5]),
         coeff_wet=np.array(cols[6]), viscous=np.array(cols[7]), area_depth=np.array(cols[8]),
-        area_base=np.array(cols[9]), waterplane=np.array(cols[10]),
+        area_base=np.array(cols[9]),
     )
 
 
@@ -209,17 +202,15 @@ class Water:
         rho = fluid.density
         spine = self._n_spine
         assert np.all(el.coeff_area[spine:] == 0)  # the limbs have no projected areas
-        assert np.all(el.waterplane[spine:] == 0)  # nor heave damping
         assert np.array_equal(self._row[0:spine:2], np.arange(len(m.SPINE)))
         assert np.array_equal(self._row[1:spine:2], np.arange(len(m.SPINE)))
         # per geometry: its centre from its link's centre of mass and its half-extents
         # (link frame), -rho c_i A_i, whether its projected areas always count (not a
-        # cylinder), buoyancy when immersed, heave damping, its immersed-area ratio's
+        # cylinder), buoyancy when immersed, its immersed-area ratio's
         # terms; per limb: -rho c_x A_wet
         geometry = list(zip(*self._d_col[:, :, 0].T.tolist(), *el.half_extent.T.tolist(),
                             *(-(el.coeff_area * rho)).T.tolist(), (el.upright_rule == 0).tolist(),
                             (el.volume * rho * GRAVITY).tolist(),
-                            (fluid.heave_damping * rho * el.waterplane).tolist(),
                             el.area_depth.tolist(), el.area_base.tolist(), strict=True))
         neg_viscous = (-(el.viscous[0:spine:2] * fluid.viscosity)).tolist()
         #: per spine body: its row in :attr:`links`, its link, its two geometries (box,
@@ -301,7 +292,7 @@ class Water:
             a0, a1, a2 = abs(r20), abs(r21), abs(r22)  # world z in the body frame
             upright = a2 > _UPRIGHT_COS
             ratio = 0.0  # immersed area over the whole, both geometries
-            for (dx, dy, dz, hx, hy, hhz, ax, ay, az, always, buoy, heave, depth,
+            for (dx, dy, dz, hx, hy, hhz, ax, ay, az, always, buoy, depth,
                  base) in geometries:
                 hz = a0 * hx + a1 * hy + a2 * hhz  # vertical half-extent
                 pz = cz + (r20 * dx + r21 * dy + r22 * dz)
@@ -313,7 +304,7 @@ class Water:
                 else:  # a cylinder's areas count only within 0.001 rad of upright
                     counted = always or upright
                 ratio += depth * frac + base
-                lift = frac * (buoy - heave * vz)
+                lift = frac * buoy
                 if counted:  # x and y scale with the depth, z is whole once wet
                     bx, by, bz = ax * qx * frac, ay * qy * frac, az * qz
                     force = [r00 * bx + r01 * by + r02 * bz, r10 * bx + r11 * by + r12 * bz,

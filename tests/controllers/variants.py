@@ -97,13 +97,6 @@ MISTAKES: dict[str, Variant] = {
              '# TODO 3: the swimming legs.\n            target_angle[i] = phase'),
         ),
     ),
-    "swim_legs_webots_offset": Variant(
-        "The swimming legs copy the Webots sample's -pi/2 (its leg 0 points down): parked pointing down, not backward.",
-        (
-            ('# TODO 3: the swimming legs.\n            target_angle[i] = phase - math.fmod(phase, 2.0 * math.pi)',
-             '# TODO 3: the swimming legs.\n            target_angle[i] = phase - math.fmod(phase, 2.0 * math.pi) - math.pi / 2'),
-        ),
-    ),
     "two_waves": Variant(
         'The swimming wave uses 4*pi/L: two waves along the body.',
         (
@@ -214,6 +207,14 @@ MISTAKES: dict[str, Variant] = {
 # robot swims faster, that gentler gain touches the pool's wall at t = 14.2 s: graded on
 # that outcome, it is not a controller that must get full marks.)
 CORRECT: dict[str, Variant] = {
+    "swim_legs_webots_sample_park": Variant(
+        "the swimming legs parked as the Webots sample parks them, phase - fmod(phase, 2*pi) "
+        "- pi/2: backward in Webots, accepted with a note.",
+        (
+            ('# TODO 3: the swimming legs.\n            target_angle[i] = phase - math.fmod(phase, 2.0 * math.pi)',
+             '# TODO 3: the swimming legs.\n            target_angle[i] = phase - math.fmod(phase, 2.0 * math.pi) - math.pi / 2'),
+        ),
+    ),
     "trot_numbered_other_way": Variant(
         "the trot with the legs numbered the other way round: [phase+pi, phase, phase, "
         "phase+pi]; the handover still takes phase from target_angle[6].",

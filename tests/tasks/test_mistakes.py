@@ -35,7 +35,6 @@ EXPECTED = {
     "envelope_wrong_end": {"swim_body_wave": "wrong_amplitude_envelope"},
     "walk_ampl_in_swim": {"swim_body_wave": "wrong_amplitude"},
     "swim_legs_turning": {"swim_legs": "legs_not_parked"},
-    "swim_legs_webots_offset": {"swim_legs": "legs_wrong_angle"},
     "walk_body_travelling": {"walk_body": "travelling_wave_in_walk"},
     "walk_legs_in_phase": {"walk_legs": "wrong_gait_phase"},
     "walk_legs_backward": {"walk_legs": "walks_backward"},

@@ -35,7 +35,7 @@ MISTAKES = {
         swim_body=lambda i, p, o: 0.5 * _env(i) * math.sin(TWO_PI * i / 5 + p) + o)),
     "legs_not_parked": ("swim_legs", Student(swim_legs=lambda j, p: p)),
     "legs_wrong_angle": ("swim_legs", Student(
-        swim_legs=lambda j, p: p - math.fmod(p, TWO_PI) - math.pi / 2)),
+        swim_legs=lambda j, p: p - math.fmod(p, TWO_PI) + math.pi / 2)),
     "travelling_wave_in_walk": ("walk_body", Student(
         walk_body=lambda i, p, o: 0.6 * math.sin(TWO_PI * i / 5 + p) + o)),
     "wrong_gait_phase": ("walk_legs", Student(walk_legs=lambda j, p: p)),

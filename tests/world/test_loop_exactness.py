@@ -55,8 +55,7 @@ def vectorised_forces(water: Water) -> tuple[list, list]:
     v_leg = v_world[legs]
     force[legs] += ((-(el.coeff_wet[legs] * fluid.density) * frac[legs]
                      * np.sqrt(np.add.reduce(v_leg * v_leg, axis=1)))[:, None] * v_leg)
-    force[:, 2] += frac * (el.volume * fluid.density * GRAVITY
-                           - fluid.heave_damping * fluid.density * el.waterplane * v_world[:, 2])
+    force[:, 2] += frac * (el.volume * fluid.density * GRAVITY)
     point[:, 2] -= (1.0 - frac) * hz
     spine = int(np.argmax(legs))
     ratio = el.area_depth * frac + el.area_base * wet

@@ -26,21 +26,55 @@ def test_model_matches_the_proto() -> None:
     assert len(m.BODY_MOTORS) == 6 and len(m.LEG_MOTORS) == 4
 
 
-@pytest.mark.parametrize("angle", [0.0, 2 * math.pi, -4 * math.pi])
-def test_leg_at_zero_mod_two_pi_points_backwards(angle: float) -> None:
+def _leg_boxes(angle: float) -> tuple[Simulation, list[tuple[np.ndarray, tuple, tuple]]]:
+    """On the bench, every leg held at ``angle``: (sim, [(hinge, aabb_min, aabb_max)])."""
     sim = _bench()
     for _ in range(40):  # two full turns at 20 rad/s take 0.63 s
         sim.step(np.array([0.0] * 6 + [angle] * 4))
     body = sim.robot
-    head = np.array(sim.recording.base_pos[sim.recording.n - 1])
+    boxes = []
     for leg in body.leg_links:
         hinge = np.array(pb.getLinkState(body.id, leg, computeForwardKinematics=1,
                                          physicsClientId=sim.client)[4])
-        aabb_min, _aabb_max = pb.getAABB(body.id, leg, physicsClientId=sim.client)
-        tip_x = aabb_min[0]  # facing +x: backwards is -x
-        assert tip_x < hinge[0] - 0.03, "leg does not reach backwards"
-        # pointing down it would reach 0.043 m below the hinge; the foot disc is 0.013
-        assert aabb_min[2] > hinge[2] - 0.02, "leg points down, not backwards"
+        boxes.append((hinge, *pb.getAABB(body.id, leg, physicsClientId=sim.client)))
+    return sim, boxes
+
+
+@pytest.mark.parametrize("angle", [0.0, 2 * math.pi, -4 * math.pi])
+def test_leg_at_zero_mod_two_pi_points_down_as_in_webots(angle: float) -> None:
+    """Salamander.proto: a leg at angle 0 points its tibia down, the foot disc 0.043 m
+    below the hinge (the robot stands on its legs at t = 0, its root 0.044 m up)."""
+    sim, boxes = _leg_boxes(angle)
+    for hinge, low, high in boxes:
+        # (PyBullet's boxes are a few mm loose: its collision margins)
+        assert hinge[2] - 0.055 < low[2] < hinge[2] - 0.040, "leg not down"
+        assert low[0] > hinge[0] - 0.025 and high[0] < hinge[0] + 0.025
+    sim.close()
+
+
+def test_at_t0_the_robot_stands_on_its_legs_as_in_webots() -> None:
+    """Legs held at 0 on flat land: the root stays near the proto's 0.044 m (the feet's
+    lowest point is 0.0427 below the hinges; here 0.040, PyBullet's contact margins
+    taking 3 mm). On its belly, the boxes' bottom 0.028 below the root, it would sit at
+    0.028."""
+    sim = Simulation("walk_flat", duration_s=1.0)
+    sim.reset()
+    for _ in range(30):
+        sim.step(np.zeros(10))
+    z = sim.recording.base_pos[: sim.recording.n, 2]
+    sim.close()
+    assert z.min() > 0.038
+    assert z[-1] == pytest.approx(m.REST_HEIGHT, abs=0.005)
+
+
+@pytest.mark.parametrize("angle", [-math.pi / 2, 1.5 * math.pi, -2.5 * math.pi])
+def test_leg_at_minus_half_pi_points_backwards(angle: float) -> None:
+    """salamander.c parks the legs at phase - fmod(phase, 2*pi) - pi/2: backward."""
+    sim, boxes = _leg_boxes(angle)
+    head = np.array(sim.recording.base_pos[sim.recording.n - 1])
+    for hinge, low, _high in boxes:
+        assert low[0] < hinge[0] - 0.03, "leg does not reach backwards"
+        assert low[2] > hinge[2] - 0.02, "leg points down, not backwards"
         assert hinge[0] < head[0]
     sim.close()
 

@@ -102,3 +102,22 @@ def test_a_leg_drags_straight_against_its_own_motion() -> None:
         assert fx < 0 and fy < 0
         assert fy / fx == pytest.approx(0.1 / 0.2, rel=1e-6)  # isotropic: -c A |v| v
     assert links[limb_rows[0]] != links[0]
+
+
+def _lift(vz: float) -> float:
+    """The water's total vertical force (N) on the robot afloat, level, moving at vz."""
+    forces, _ = _water_after(0.0, (0.0, 0.0, vz))
+    return sum(f[1][2] for f in forces)
+
+
+def test_heave_is_buoyancy_and_quadratic_drag_only_as_in_webots() -> None:
+    """dFluidDynamicsStep (src/ode/ode/src/fluid_dynamics) applies buoyancy, drag
+    -rho c A |v| v and viscous torque, nothing else: the vertical force of a body moving
+    up or down is buoyancy minus a drag even and quadratic in the speed (no linear
+    damping of heave), so the drag at 0.1 m/s is four times that at 0.05, and the mean
+    of both directions is the force at rest."""
+    rest = _lift(0.0)
+    drag = {v: _lift(-v) - _lift(v) for v in (0.05, 0.1)}
+    assert drag[0.05] > 0.1  # the drag is there: 2 rho c_z A_z v^2 of every wet body
+    assert drag[0.1] == pytest.approx(4 * drag[0.05], rel=1e-6)
+    assert (_lift(0.1) + _lift(-0.1)) / 2 == pytest.approx(rest, rel=1e-6)

@@ -23,6 +23,7 @@ from grader.world.sensors import ENVIRONMENT_GROUP, EYE_RANGE, Eyes, ray_directi
 from grader.world.simulation import PHYSICS_STEP, SUBSTEPS, Simulation
 from grader.world.worlds import get_world
 from tests.world.handout_driver import Gait, drive
+from tests.world.webots_sample import drive_sample
 
 # -- eyes: WbDistanceSensor.cpp, 6 rays, aperture 0.8, gaussianWidth 1 ------------------
 
@@ -218,13 +219,20 @@ def test_swimming_joints_follow_the_ideal_servo() -> None:
     assert np.sqrt(np.mean(err**2)) < 0.003
 
 
-def test_on_land_the_legs_turn_with_their_servo() -> None:
-    """Legs pressing on the ground: within 0.5 rad rms of the ideal servo (with 10
-    solver iterations they fell behind by whole turns and the robot did not walk)."""
-    rec = drive("walk_flat", 4.0, Gait(mode="walk", walk_body=False))
+@pytest.mark.parametrize("walker", ["legs only", "handout", "webots sample"])
+def test_on_land_the_legs_follow_the_ideal_servo(walker: str) -> None:
+    """WbMotor.cpp / WbHingeJoint.cpp: Webots solves the servo exactly, on land as in
+    water. Legs pressing on the ground, the body still, the handout's C-shaped walk or
+    the sample's S-shaped one: within 0.05 rad rms of the ideal servo (with 50 solver
+    iterations 0.24, 0.49 and 0.30)."""
+    if walker == "webots sample":
+        rec = drive_sample("walk_flat", 4.0)
+    else:
+        rec = drive("walk_flat", 4.0, Gait(mode="walk", walk_body=walker == "handout"))
     ideal = _ideal_servo(rec.applied, np.zeros(10))
     err = rec.measured[:, 6:] - ideal[:, 6:]
-    assert np.sqrt(np.mean(err**2)) < 0.5
+    assert np.sqrt(np.mean(err**2)) < 0.05
+    assert np.abs(err).max() < 0.5
 
 
 def _bench_sim() -> Simulation:
@@ -237,14 +245,14 @@ def _bench_sim() -> Simulation:
 
 
 def test_leg_mass_centre_and_inertia_are_the_protos() -> None:
-    """By hand from the proto: in the leg frame at angle 0 (leg backwards), the femur's
-    centre of mass (0, 0.012, 0 in its frame) lies 0.012 m forward of the hinge and the
-    tibia's (0, 0.03, 0 in the tibia frame, turned 60 deg, 0.024 out) at (0.015, 0.050,
-    0); the leg's inertia about the hinge axis is the two solids' own (femur Ixx; tibia
+    """By hand from Salamander.proto: in Webots' leg frame at angle 0 (leg down), the
+    femur's centre of mass (0, 0.012, 0 in its frame) lies 0.012 m above the hinge and
+    the tibia's (0, 0.03, 0 in the tibia frame, turned 60 deg, 0.024 out) at (0, 0.050,
+    0.015); the leg's inertia about the hinge axis is the two solids' own (femur Ixx; tibia
     about (-0.5, 0.866, 0) in its frame) plus m r^2 about the axis."""
     leg = m.LEG
     mf, mt = leg.femur_mass, leg.tibia_mass
-    com = (mf * np.array([0.012, 0.0, 0.0]) + mt * np.array([0.015, 0.05, 0.0])) / (mf + mt)
+    com = (mf * np.array([0.0, 0.0, 0.012]) + mt * np.array([0.0, 0.05, 0.015])) / (mf + mt)
     ixx, iyy, _izz, ixy, _ixz, _iyz = leg.tibia_inertia
     tibia_own = 0.25 * ixx + 0.75 * iyy - 2 * 0.5 * math.sqrt(3) / 2 * ixy
     about_hinge = leg.femur_inertia[0] + mf * 0.012**2 + tibia_own + mt * 0.015**2

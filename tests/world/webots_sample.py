@@ -7,10 +7,8 @@ S-shaped standing wave on land (``A = {-0.7, 1, 1, 0, -1, -1}``, WALK_AMPL 0.6) 
 legs turning in a trot, and in water a travelling wave of ``2*pi/6`` per joint with the
 ``(i+5)/10`` envelope (SWIM_AMPL 1.0), the legs left parked backwards.
 
-One change of frame only: Webots' leg angle 0 points the leg down, this grader's points
-it backwards (a quarter turn earlier), so every leg target is ``+ pi/2`` here
-(:data:`LEG_FRAME`) and ``phase = target_position[6]`` reads it back ``- pi/2``.
-``eyes=False`` is the same controller blind: its spine offset stays 0.
+The world uses Webots' leg frame (angle 0 points the leg down), so the targets go to
+the motors unchanged. ``eyes=False`` is the same controller blind: its spine offset stays 0.
 """
 
 from __future__ import annotations
@@ -29,8 +27,6 @@ WALK_AMPL = 0.6
 SWIM_AMPL = 1.0
 WATER_LEVEL = 0.0
 A = (-0.7, 1.0, 1.0, 0.0, -1.0, -1.0)
-#: this grader's leg angle minus Webots' for the same leg pose
-LEG_FRAME = math.pi / 2
 WALK, SWIM = "walk", "swim"
 
 
@@ -42,7 +38,7 @@ class WebotsSample:
         self.phase = 0.0
         self.locomotion = WALK
         self.spine_offset = 0.0
-        #: target_position[] in Webots' leg frame
+        #: target_position[]
         self.target = np.zeros(10)
 
     def step(self, left: float, right: float, elevation: float) -> np.ndarray:
@@ -65,9 +61,7 @@ class WebotsSample:
                 target[i] = (SWIM_AMPL * math.sin(phase + i * (2 * math.pi / 6)) * ((i + 5) / 10.0)
                              + self.spine_offset)
         target[:] = clamp_to_limits(target)
-        ours = target.copy()
-        ours[6:] += LEG_FRAME
-        return ours
+        return target.copy()
 
 
 def drive_sample(world: str | WorldSpec, duration_s: float, *, eyes: bool = True) -> Recording:
