@@ -300,6 +300,37 @@ def _switch_figure(run: ScenarioRun, modes: np.ndarray, expected_rows: np.ndarra
     )
 
 
+#: returns to walk mode after reaching the water that make a robot "caught at the shore"
+SHORE_RETURNS = 3
+#: highest GPS elevation (m) of a robot still at the water's edge: standing in the
+#: shallows on legs pointing down puts the head at most a few mm above the surface
+SHORE_ELEVATION = 0.02
+
+
+def _caught_at_shore(rec: Recording, k: int, swim_rows: np.ndarray,
+                     tol: dict[str, float]) -> int | None:
+    """How many times the GPS rule went back to walking after row ``k`` (the first in
+    the water), if the robot is caught at the water's edge by legs parked pointing down;
+    None if it is not.
+
+    In Webots' leg frame the handout's ``phase - fmod(phase, 2*pi)`` (0 mod 2*pi) points
+    the legs down: where the pool is shallower than the legs are long the robot stands
+    on them, its head rises above WATER_LEVEL - 0.003, the GPS rule switches it back to
+    walking, the walking legs carry it back up, and so on: a consequence of the
+    handout's formula (graded, and accepted, by swim_legs), not of the swimming.
+    """
+    if not len(swim_rows):
+        return None
+    # (not the first row of each stretch in swim mode: it still holds the walking
+    # commands, the controller seeing the GPS one step later)
+    held = swim_rows[rec.mode[swim_rows - 1] == SWIM]
+    legs = rec.commanded[held, 6:]
+    down = len(held) > 0 and bool(np.all(circular_distance(legs, 0.0) <= tol["park_angle_rad"]))
+    returns = int(np.sum((rec.mode[k:-1] == SWIM) & (rec.mode[k + 1:] == WALK)))
+    at_edge = float(np.max(rec.gps[k:, 2])) <= SHORE_ELEVATION
+    return returns if down and at_edge and returns >= SHORE_RETURNS else None
+
+
 def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     """webots_world: down the slope, into the water, swimming on, no contact."""
     tol = ctx.config.tolerances
@@ -392,7 +423,19 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     else:
         what = (f"in {swim_time:.1f} s of swim mode after reaching the water the robot swam "
                 f"only {swim_dist:.2f} m (at least {tol['min_swim_distance_m']:g} m expected)")
-    if card.judged_unless_failed("swims_on", swimming, "the swimming wave"):
+    shore = _caught_at_shore(rec, k, swim_rows, tol) if short_time or short_dist else None
+    if shore is not None:
+        card.metrics["returns_to_walk_at_shore"] = shore
+        card.not_judged("swims_on", (
+            f"'swims_on' is not judged: in swim mode the legs are held at 0 modulo 2*pi (the "
+            f"handout's phase - fmod(phase, 2*pi)), which in Webots points them down, so in "
+            f"the shallows the robot stands on them: its GPS elevation rose back above "
+            f"WATER_LEVEL - 0.003 {shore} times after t = {t_water:.1f} s and it stayed at "
+            f"the water's edge, switching between walking and swimming, as it does in "
+            f"Webots. Parked at the Webots sample's -pi/2 (phase - fmod(phase, 2*pi) - pi/2) "
+            f"the legs point backward and it swims off; swim_legs grades the legs."),
+            ctx.earned(["swim_legs"]))
+    elif card.judged_unless_failed("swims_on", swimming, "the swimming wave"):
         card.check("swims_on", not short_time and not short_dist, Diagnostic(
             "slow_swim", f"In {run.name}, {what}.",
             measured={"swim_distance_m": round(swim_dist, 3),

@@ -15,10 +15,12 @@ import math
 import numpy as np
 import pytest
 
+from grader.analysis.reference import walk_targets
 from grader.config.model import Scenario, TaskConfig
 from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.registry import TASKS
 from grader.tasks.scoring import Scorecard
+from grader.world.recording import WALK
 from tests.tasks.synthetic import TWO_PI, Student, bench_run
 from tests.tasks.synthetic_world import world_run
 
@@ -300,3 +302,44 @@ def test_a_swimming_world_is_judged_by_where_the_robot_is_not_by_the_mode(config
     r = grade(config, Student(), "obstacle_avoidance", extra={run.name: run})
     assert r.metrics["components"]["world_avoids_walls"]["passed"] is False
     assert r.status != "passed" and "wall_contact" in codes(r)
+
+
+def _caught_at_shore(config, legs_offset: float = 0.0):
+    """Reaches the water at 7.5 s, then stands in the shallows: every 8 rows, 3 in swim
+    mode (GPS -0.018 m, the swimming commands, legs parked at 0 mod 2*pi plus
+    ``legs_offset``) and 5 back in walk mode (GPS -0.001 m, standing on its legs), going
+    nowhere."""
+    run = webots_world(config, speed_m_s=0.2, swim_from_s=7.5, stops_at_s=7.6)
+    rec = run.recording
+    after = np.nonzero(rec.t >= 7.5)[0]
+    walking = after[(after - after[0]) % 8 >= 3]
+    rec.mode[walking] = WALK
+    rec.gps[walking, 2] = -0.001
+    rec.gps[after[(after - after[0]) % 8 < 3], 2] = -0.018
+    walk = walk_targets(config.assignment.constants,
+                        -2 * math.pi * config.assignment.constants.FREQUENCY * rec.t)
+    rec.commanded[walking] = walk[walking]
+    swimming = np.setdiff1d(after, walking)
+    rec.commanded[swimming, 6:] += legs_offset
+    rec.applied[:] = rec.commanded
+    return run
+
+
+def test_a_robot_caught_at_the_shore_by_legs_parked_down_is_not_charged_for_it(config):
+    """webots_world: the handout's legs (0 mod 2*pi) point down in Webots, so in the
+    shallows the robot stands on them and the GPS rule switches it back and forth; that
+    is the handout's formula in Webots, not a swimming mistake: swims_on not judged."""
+    run = _caught_at_shore(config)
+    r = grade(config, Student(), "amphibious_course", extra={run.name: run})
+    assert "slow_swim" not in codes(r)
+    assert "swims_on" in r.metrics["not_judged"]
+    assert "-pi/2" in r.metrics["not_judged"]["swims_on"]
+    assert r.metrics["returns_to_walk_at_shore"] >= 3
+
+
+def test_caught_at_the_shore_with_legs_at_another_angle_is_still_slow_swim(config):
+    """Legs parked forward (+pi/2) do not stand the robot up: the rule does not apply."""
+    run = _caught_at_shore(config, legs_offset=math.pi / 2)
+    r = grade(config, Student(), "amphibious_course", extra={run.name: run})
+    assert "slow_swim" in codes(r)
+    assert "swims_on" not in r.metrics.get("not_judged", {})

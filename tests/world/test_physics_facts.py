@@ -79,7 +79,7 @@ def test_eyes_turn_it_away_from_the_wall_in_water() -> None:
 
 def test_the_webots_samples_eyes_turn_it_away_from_the_wall_on_land() -> None:
     """The sample's controller (S-shaped walking body) avoids the wall with its eyes,
-    which on land also see the floor (0.56 m each in open space); blind, it walks into
+    which on land also see the floor (0.552 m each in open space); blind, it walks into
     it. (The handout's C-shaped walking body crabs to the left, parallel to this wall,
     so it misses it blind too: the sample's walk is the one that shows the eyes.)"""
     avoiding = drive_sample("walk_wall", 25.0)
@@ -131,28 +131,48 @@ def _on_the_slope(x: float, y: float) -> object:
     return get_world("webots_world").with_start(x=x, y=y, z=ground + 0.049)
 
 
-def test_webots_world_walks_down_the_slope_into_the_pool_and_swims_on() -> None:
-    """With the body held straight on land (the handout's C-shaped walking body makes
-    walking chaotic; see Simulation's ``hold_body``), the legs walk it into the pool."""
-    rec = drive(_on_the_slope(-3.0, -1.5), 30.0, Gait(mode="auto", spine_offset=None),
+def test_from_the_slope_the_handouts_legs_catch_it_at_the_shore() -> None:
+    """Webots' leg frame: the handout's swimming legs, phase - fmod(phase, 2*pi), point
+    down. With the body held straight on land (see Simulation's ``hold_body``) the legs
+    walk it down the slope into the water; there, in the shallows, it stands on its
+    parked legs, its head rises above WATER_LEVEL - 0.003 and the GPS rule sends it
+    back to walking, again and again: it stays at the water's edge (y < 0.7 m, where
+    the pool is shallower than the legs are long, 0.043 m below the 0.015 switch)."""
+    rec = drive(_on_the_slope(-3.0, -1.5), 15.0, Gait(mode="auto", spine_offset=None),
                 hold_body="walking")
     assert rec.mode.any(), "never switched to swimming"
     first_swim = int(np.argmax(rec.mode == SWIM))
-    assert rec.gps[first_swim, 1] > -0.5  # it walked to the shore (y = 0)
-    assert rec.mode[first_swim:].mean() > 0.9
-    assert rec.gps[-1, 1] > rec.gps[first_swim, 1] + 1.0  # and swam on into the pool
+    assert -0.5 < rec.gps[first_swim, 1] < 0.7  # at the shore (y = 0)
+    returns = int(np.sum((rec.mode[first_swim:-1] == SWIM) & (rec.mode[first_swim + 1:] != SWIM)))
+    assert returns >= 10
+    assert rec.gps[first_swim:, 1].max() < 0.7
+    assert rec.gps[first_swim:, 2].max() < 0.02
 
 
-def test_from_the_samples_own_start_it_walks_into_the_pool_and_swims() -> None:
-    """The sample's behaviour, for this exact input: from the plateau, body free (the
-    handout's gait), down the slope into the pool within a minute. Chaotic like all
-    walking with that body: nudges of 1e-12 to 1e-6 rad reach the water after 14 to
-    27 s, one of 1e-4 not within 60 s; graded runs start on the slope, body held."""
-    rec = drive("webots_world", 60.0, Gait(mode="auto", spine_offset=None))
+def test_from_the_slope_the_samples_backward_legs_swim_off_the_shore() -> None:
+    """The sample's controller parks its legs backward (- pi/2): it walks into the pool,
+    switches to swimming once and swims on, touching nothing."""
+    rec = drive_sample(_on_the_slope(-3.0, -1.5), 15.0)
+    first_swim = int(np.argmax(rec.mode == SWIM))
+    assert rec.mode.any() and rec.t[first_swim] < 8.0
+    assert np.all(rec.mode[first_swim:] == SWIM)
+    assert rec.gps[-1, 1] > rec.gps[first_swim, 1] + 1.5
+    assert rec.wall_contacts.sum() == 0
+
+
+@pytest.mark.parametrize("nudge", [0.0, 1e-9, 1e-3])
+def test_from_the_samples_own_start_its_controller_swims_within_12_s(nudge: float) -> None:
+    """The sample's behaviour in Webots (salamander.wbt, salamander.c): from its start
+    on the plateau it walks down the slope, reaches the pool and swims on with no
+    contact; here within 12 s, for a nudge of target_position[0] of 0, 1e-9 or 1e-3 rad
+    (benchmarks/measure_physics_facts.py runs 1e-12 .. 1e-3)."""
+    rec = drive_sample("webots_world", 16.0, nudge=nudge)
     assert rec.mode.any(), "never reached the water"
     first_swim = int(np.argmax(rec.mode == SWIM))
-    assert rec.gps[first_swim, 1] > -0.5  # at the shore (y = 0), down the slope
-    assert rec.gps[-1, 1] > 2.0  # and swam on into the pool
+    assert rec.t[first_swim] <= 12.0
+    assert np.all(rec.mode[first_swim:] == SWIM)
+    assert rec.gps[-1, 1] > rec.gps[first_swim, 1] + 0.5
+    assert rec.wall_contacts.sum() == 0
 
 
 def test_holding_the_body_makes_the_land_to_water_walk_robust() -> None:

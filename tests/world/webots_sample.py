@@ -33,8 +33,11 @@ WALK, SWIM = "walk", "swim"
 class WebotsSample:
     """``main()``'s loop body of salamander.c: :meth:`step` maps readings to targets."""
 
-    def __init__(self, eyes: bool = True) -> None:
+    def __init__(self, eyes: bool = True, nudge: float = 0.0) -> None:
+        """``nudge`` (rad) is added to target_position[0] every step, after the clamp: a
+        tiny difference, to probe how sensitive a run is."""
         self.eyes = eyes
+        self.nudge = nudge
         self.phase = 0.0
         self.locomotion = WALK
         self.spine_offset = 0.0
@@ -61,14 +64,17 @@ class WebotsSample:
                 target[i] = (SWIM_AMPL * math.sin(phase + i * (2 * math.pi / 6)) * ((i + 5) / 10.0)
                              + self.spine_offset)
         target[:] = clamp_to_limits(target)
-        return target.copy()
+        out = target.copy()
+        out[0] += self.nudge
+        return out
 
 
-def drive_sample(world: str | WorldSpec, duration_s: float, *, eyes: bool = True) -> Recording:
+def drive_sample(world: str | WorldSpec, duration_s: float, *, eyes: bool = True,
+                 nudge: float = 0.0) -> Recording:
     """Run the sample's controller in ``world`` for ``duration_s``; the recording."""
     sim = Simulation(world, duration_s=duration_s)
     readings = sim.reset()
-    controller = WebotsSample(eyes)
+    controller = WebotsSample(eyes, nudge)
     while not sim.done:
         readings = sim.step(controller.step(readings.ds_left, readings.ds_right,
                                             readings.gps[2]))
