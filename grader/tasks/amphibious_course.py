@@ -382,7 +382,10 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     card.metrics["out_of_water_after_switch_s"] = round(left_water, 3)
 
     # switched: the commands while the GPS rule says swim form a travelling wave
-    settled = swim_rows[rec.t[swim_rows] >= t_water + 1.0]
+    # (not the first row of a stretch in swim mode: the controller sees the GPS one step
+    # later, so that row still holds its walking commands; it matters for a robot that
+    # switches back and forth at the shore)
+    settled = swim_rows[(rec.t[swim_rows] >= t_water + 1.0) & (rec.mode[swim_rows - 1] == SWIM)]
     lag_deg, amp = 0.0, 0.0
     if len(settled) > 16:
         wave = fit_body(rec.t[settled], rec.commanded[settled, :6])

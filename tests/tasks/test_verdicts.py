@@ -318,8 +318,11 @@ def _caught_at_shore(config, legs_offset: float = 0.0):
     rec.gps[after[(after - after[0]) % 8 < 3], 2] = -0.018
     walk = walk_targets(config.assignment.constants,
                         -2 * math.pi * config.assignment.constants.FREQUENCY * rec.t)
+    # the controller sees the GPS a step later: each stretch's first swim row still walks
+    lagging = after[(after - after[0]) % 8 == 0]
     rec.commanded[walking] = walk[walking]
-    swimming = np.setdiff1d(after, walking)
+    rec.commanded[lagging] = walk[lagging]
+    swimming = np.setdiff1d(after, np.union1d(walking, lagging))
     rec.commanded[swimming, 6:] += legs_offset
     rec.applied[:] = rec.commanded
     return run
@@ -335,6 +338,9 @@ def test_a_robot_caught_at_the_shore_by_legs_parked_down_is_not_charged_for_it(c
     assert "swims_on" in r.metrics["not_judged"]
     assert "-pi/2" in r.metrics["not_judged"]["swims_on"]
     assert r.metrics["returns_to_walk_at_shore"] >= 3
+    # the wave is judged from the rows that hold the swimming commands: 72 deg
+    assert r.metrics["components"]["mode_transition"]["passed"]
+    assert r.metrics["lag_after_switch_deg"] == pytest.approx(72.0, abs=3.0)
 
 
 def test_caught_at_the_shore_with_legs_at_another_angle_is_still_slow_swim(config):
