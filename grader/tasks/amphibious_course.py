@@ -3,7 +3,8 @@
 Two kinds of run feed it. On the stand (``bench_mode_switch``) the GPS elevation is
 scripted to sink through WATER_LEVEL - 0.015 and rise back through WATER_LEVEL - 0.003:
 from the commands alone, the controller must switch at those elevations (the sample's
-hysteresis), park the legs backward at the switch to swimming, and hand the phase over
+hysteresis), park the legs at the switch to swimming (0 mod 2*pi, or the sample's -pi/2),
+and hand the phase over
 to the walking legs at the switch back (the legs carry on without a jump).
 In ``webots_world`` (started on the slope, the body held straight while walking: see
 docs/grading.md) the robot must walk down to the water, switch to swimming (its commands
@@ -41,7 +42,8 @@ DESCRIPTION = (
     "On the stand, with the GPS elevation scripted to sink below WATER_LEVEL - 0.015 and "
     "rise back above WATER_LEVEL - 0.003, the commands must switch to swimming and back at "
     "those elevations (the given mode switch, with its hysteresis), the legs must be parked "
-    "backward at the switch to swimming, and at the switch back the walking legs must carry "
+    "(0 mod 2*pi, or the sample's -pi/2) at the switch to swimming, and at the switch back "
+    "the walking legs must carry "
     "on without a jump (phase = target_angle[6]: whichever leg numbering, one leg moves by a "
     "step of phase and none by a whole turn). Every switch counts: one that chatters is "
     "seen. In webots_world, "
@@ -198,7 +200,7 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
                       "tolerance_rows": tol["switch_rows"]}))
     switch_credit = card.components.get("switch_elevation", 0.0)
 
-    # legs parked backward at the switch to swimming
+    # legs parked at the switch to swimming
     into_swim = matched.get(SWIM)
     if "swim_legs" in ctx.failed_prerequisites:
         card.not_judged("legs_parked_at_switch",
