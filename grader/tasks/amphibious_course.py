@@ -407,7 +407,23 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         why = (f"the body commands in the water are not a swimming wave (neighbour lag "
                f"{lag_deg:.0f} deg), and the mode switch fails on the stand too: keep the given "
                "mode switch")
-    if card.judged_unless_failed("mode_transition", swimming, "the swimming wave"):
+    shore = _caught_at_shore(rec, k, swim_rows, tol)
+    at_shore = None if shore is None else (
+        f"in swim mode the legs are held at 0 modulo 2*pi (the handout's phase - "
+        f"fmod(phase, 2*pi)), which in Webots points them down, so in the shallows the robot "
+        f"stands on them: its GPS elevation rose back above WATER_LEVEL - 0.003 {shore} times "
+        f"after t = {t_water:.1f} s and it stayed at the water's edge, switching between "
+        f"walking and swimming, as it does in Webots. Parked at the Webots sample's -pi/2 "
+        f"(phase - fmod(phase, 2*pi) - pi/2) the legs point backward and it swims off")
+    if shore is not None:
+        card.metrics["returns_to_walk_at_shore"] = shore
+    if at_shore is not None and not ok_switch:
+        # a few rows at a time in swim mode: too little of the wave to fit; the bench
+        # (swim_body_wave) judges the wave
+        card.not_judged("mode_transition", f"'mode_transition' is not judged: {at_shore}; "
+                        "swim_body_wave judges the swimming wave on the stand.",
+                        ctx.earned(["swim_body_wave"]))
+    elif card.judged_unless_failed("mode_transition", swimming, "the swimming wave"):
         card.check("mode_transition", ok_switch, Diagnostic(
             "no_mode_transition",
             f"In {run.name} the GPS elevation fell below WATER_LEVEL - 0.015 at t = "
@@ -428,18 +444,9 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     else:
         what = (f"in {swim_time:.1f} s of swim mode after reaching the water the robot swam "
                 f"only {swim_dist:.2f} m (at least {tol['min_swim_distance_m']:g} m expected)")
-    shore = _caught_at_shore(rec, k, swim_rows, tol) if short_time or short_dist else None
-    if shore is not None:
-        card.metrics["returns_to_walk_at_shore"] = shore
-        card.not_judged("swims_on", (
-            f"'swims_on' is not judged: in swim mode the legs are held at 0 modulo 2*pi (the "
-            f"handout's phase - fmod(phase, 2*pi)), which in Webots points them down, so in "
-            f"the shallows the robot stands on them: its GPS elevation rose back above "
-            f"WATER_LEVEL - 0.003 {shore} times after t = {t_water:.1f} s and it stayed at "
-            f"the water's edge, switching between walking and swimming, as it does in "
-            f"Webots. Parked at the Webots sample's -pi/2 (phase - fmod(phase, 2*pi) - pi/2) "
-            f"the legs point backward and it swims off; swim_legs grades the legs."),
-            ctx.earned(["swim_legs"]))
+    if at_shore is not None and (short_time or short_dist):
+        card.not_judged("swims_on", f"'swims_on' is not judged: {at_shore}; swim_legs grades "
+                        "the legs.", ctx.earned(["swim_legs"]))
     elif card.judged_unless_failed("swims_on", swimming, "the swimming wave"):
         card.check("swims_on", not short_time and not short_dist, Diagnostic(
             "slow_swim", f"In {run.name}, {what}.",

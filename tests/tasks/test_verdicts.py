@@ -20,7 +20,7 @@ from grader.config.model import Scenario, TaskConfig
 from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.registry import TASKS
 from grader.tasks.scoring import Scorecard
-from grader.world.recording import WALK
+from grader.world.recording import SWIM, WALK
 from tests.tasks.synthetic import TWO_PI, Student, bench_run
 from tests.tasks.synthetic_world import world_run
 
@@ -349,3 +349,17 @@ def test_caught_at_the_shore_with_legs_at_another_angle_is_still_slow_swim(confi
     r = grade(config, Student(), "amphibious_course", extra={run.name: run})
     assert "slow_swim" in codes(r)
     assert "swims_on" not in r.metrics.get("not_judged", {})
+
+
+def test_at_the_shore_too_little_of_the_wave_to_fit_is_left_to_the_bench(config):
+    """Caught at the shore with the swimming rows too few or too broken to fit a wave
+    (here flat): mode_transition is not judged there (swim_body_wave judges the wave on
+    the stand), rather than charged as no_mode_transition."""
+    run = _caught_at_shore(config)
+    rec = run.recording
+    swimming = (rec.t >= 7.5) & (rec.mode == SWIM)
+    rec.commanded[swimming, :6] = 0.0
+    r = grade(config, Student(), "amphibious_course", extra={run.name: run})
+    assert "no_mode_transition" not in codes(r)
+    assert "mode_transition" in r.metrics["not_judged"]
+    assert "swim_body_wave" in r.metrics["not_judged"]["mode_transition"]
