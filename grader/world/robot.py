@@ -29,10 +29,10 @@ POSITION_CONTROL, whose motor row asks for ``kp * error / dt + v + kd * (v_targe
   0.3-0.5 rad with a moving body; with 200, 0.04-0.08; with
   :data:`CONTACT_SOLVER_ITERATIONS` and PyBullet's early exit at a residual of
   :data:`CONTACT_RESIDUAL` they follow within 0.01-0.02 rad rms (legs only, the
-  handout's walk, the Webots sample's walk), as Webots' exact servo does, for about 2.5
-  times the cost of 50 iterations on land. So while the robot touches anything,
-  :meth:`SalamanderBody.tune_solver` raises the iterations to that, and lowers them
-  again when it touches nothing (in water: no cost).
+  handout's walk, the Webots sample's walk), as Webots' exact servo does, for about 3.3
+  times the CPU time of 50 iterations on land (5.3 against 1.6 s for 12 s of walking).
+  So while the robot touches anything, :meth:`SalamanderBody.tune_solver` raises the
+  iterations to that, and lowers them again when it touches nothing (in water: no cost).
 """
 
 from __future__ import annotations
