@@ -422,7 +422,7 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         # (swim_body_wave) judges the wave
         card.not_judged("mode_transition", f"'mode_transition' is not judged: {at_shore}; "
                         "swim_body_wave judges the swimming wave on the stand.",
-                        ctx.earned(["swim_body_wave"]))
+                        ctx.earned(["swim_body_wave", *ctx.failed_prerequisites]))
     elif card.judged_unless_failed("mode_transition", swimming, "the swimming wave"):
         card.check("mode_transition", ok_switch, Diagnostic(
             "no_mode_transition",
@@ -445,8 +445,9 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         what = (f"in {swim_time:.1f} s of swim mode after reaching the water the robot swam "
                 f"only {swim_dist:.2f} m (at least {tol['min_swim_distance_m']:g} m expected)")
     if at_shore is not None and (short_time or short_dist):
+        # (never more than a failed prerequisite earned: where it went decides the rest)
         card.not_judged("swims_on", f"'swims_on' is not judged: {at_shore}; swim_legs grades "
-                        "the legs.", ctx.earned(["swim_legs"]))
+                        "the legs.", ctx.earned(["swim_legs", *ctx.failed_prerequisites]))
     elif card.judged_unless_failed("swims_on", swimming, "the swimming wave"):
         card.check("swims_on", not short_time and not short_dist, Diagnostic(
             "slow_swim", f"In {run.name}, {what}.",
