@@ -3,7 +3,8 @@
 Two kinds of run feed it. On the stand (``bench_mode_switch``) the GPS elevation is
 scripted to sink through WATER_LEVEL - 0.015 and rise back through WATER_LEVEL - 0.003:
 from the commands alone, the controller must switch at those elevations (the sample's
-hysteresis), park the legs backward at the switch to swimming, and hand the phase over
+hysteresis), park the legs at the switch to swimming (0 mod 2*pi, or the sample's -pi/2),
+and hand the phase over
 to the walking legs at the switch back (the legs carry on without a jump).
 In ``webots_world`` (started on the slope, the body held straight while walking: see
 docs/grading.md) the robot must walk down to the water, switch to swimming (its commands
@@ -29,7 +30,7 @@ from grader.analysis.mode_switch import (
     switches,
 )
 from grader.analysis.waveform import fit_body
-from grader.tasks.context import ScenarioRun, TaskContext
+from grader.tasks.context import SAMPLE_PARK_RAD, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import path_figure
 from grader.tasks.result import Diagnostic, Figure, Series, TaskResult
@@ -42,7 +43,8 @@ DESCRIPTION = (
     "On the stand, with the GPS elevation scripted to sink below WATER_LEVEL - 0.015 and "
     "rise back above WATER_LEVEL - 0.003, the commands must switch to swimming and back at "
     "those elevations (the given mode switch, with its hysteresis), the legs must be parked "
-    "backward at the switch to swimming, and at the switch back the walking legs must carry "
+    "(0 mod 2*pi, or the sample's -pi/2) at the switch to swimming, and at the switch back "
+    "the walking legs must carry "
     "on without a jump (phase = target_angle[6]: whichever leg numbering, one leg moves by a "
     "step of phase and none by a whole turn). Every switch counts: one that chatters is "
     "seen. In webots_world, "
@@ -92,7 +94,8 @@ SPEC = TaskSpec(
     tolerances={
         "switch_rows": (2.0, "control steps a switch may come early or late"),
         "mode_feature_rad": (0.05, "legs/body equal within this to tell the mode"),
-        "park_angle_rad": (0.35, "parked legs' distance from backward (0 mod 2*pi)"),
+        "park_angle_rad": (0.35, "parked legs' distance from 0 mod 2*pi (or the sample's "
+                           "-pi/2)"),
         "handover_jump_rad": (0.2, "leg 1 jump at SWIM->WALK beyond a phase step"),
         "reach_water_within_s": (15.0, "time allowed to reach the water (s)"),
         "min_swim_s": (4.0, "time to spend swimming after the switch (s)"),
@@ -213,7 +216,7 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
                       "tolerance_rows": tol["switch_rows"]}))
     switch_credit = card.components.get("switch_elevation", 0.0)
 
-    # legs parked backward at the switch to swimming
+    # legs parked at the switch to swimming
     into_swim = matched.get(SWIM)
     if into_swim is None:
         card.not_judged("legs_parked_at_switch",
@@ -224,7 +227,10 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         rows = slice(k, min(k + rec.rows_spanning(PARKED_ROWS * 0.032), rec.n))
         legs = cmd[rows, 6:]
         held = bool(np.all(parked_rows(cmd[:, 6:], tol["mode_feature_rad"])[rows]))
-        away = float(np.max(circular_distance(legs, 0.0))) if len(legs) else math.pi
+        # the handout's 0 mod 2*pi (down in Webots) or the sample's -pi/2 (backward)
+        away = float(min(np.max(circular_distance(legs, 0.0)),
+                         np.max(circular_distance(legs, SAMPLE_PARK_RAD)))
+                     ) if len(legs) else math.pi
         card.metrics["legs_at_switch_rad"] = np.round(cmd[k, 6:], 4).tolist()
         card.metrics["legs_at_switch_from_backward_rad"] = round(away, 4)
         card.judge("legs_parked_at_switch", held and away <= tol["park_angle_rad"], Diagnostic(
@@ -232,8 +238,9 @@ def _bench_switch(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
             f"At the switch to swimming (t = {into_swim.t:.2f} s) the leg targets are "
             f"{np.round(cmd[k, 6:], 3).tolist()} rad"
             + ("" if held else ", and they do not stay put")
-            + f"; all four must be parked pointing backward (0 modulo 2*pi; up to "
-            f"{away:.2f} rad away): phase - fmod(phase, 2*pi), as the given switch does.",
+            + f"; all four must be parked at 0 modulo 2*pi (up to {away:.2f} rad away): "
+            "phase - fmod(phase, 2*pi), as the given switch does (or the Webots sample's "
+            "- pi/2 on that).",
             measured={"legs_rad": np.round(cmd[k, 6:], 4).tolist(), "held": held,
                       "from_backward_rad": round(away, 4)},
             expected={"from_backward_rad": tol["park_angle_rad"]}), ("swim_legs",))
@@ -308,6 +315,37 @@ def _switch_figure(run: ScenarioRun, modes: np.ndarray, expected_rows: np.ndarra
     )
 
 
+#: returns to walk mode after reaching the water that make a robot "caught at the shore"
+SHORE_RETURNS = 3
+#: highest GPS elevation (m) of a robot still at the water's edge: standing in the
+#: shallows on legs pointing down puts the head at most a few mm above the surface
+SHORE_ELEVATION = 0.02
+
+
+def _caught_at_shore(rec: Recording, k: int, swim_rows: np.ndarray,
+                     tol: dict[str, float]) -> int | None:
+    """How many times the GPS rule went back to walking after row ``k`` (the first in
+    the water), if the robot is caught at the water's edge by legs parked pointing down;
+    None if it is not.
+
+    In Webots' leg frame the handout's ``phase - fmod(phase, 2*pi)`` (0 mod 2*pi) points
+    the legs down: where the pool is shallower than the legs are long the robot stands
+    on them, its head rises above WATER_LEVEL - 0.003, the GPS rule switches it back to
+    walking, the walking legs carry it back up, and so on: a consequence of the
+    handout's formula (graded, and accepted, by swim_legs), not of the swimming.
+    """
+    if not len(swim_rows):
+        return None
+    # (not the first row of each stretch in swim mode: it still holds the walking
+    # commands, the controller seeing the GPS one step later)
+    held = swim_rows[rec.mode[swim_rows - 1] == SWIM]
+    legs = rec.commanded[held, 6:]
+    down = len(held) > 0 and bool(np.all(circular_distance(legs, 0.0) <= tol["park_angle_rad"]))
+    returns = int(np.sum((rec.mode[k:-1] == SWIM) & (rec.mode[k + 1:] == WALK)))
+    at_edge = float(np.max(rec.gps[k:, 2])) <= SHORE_ELEVATION
+    return returns if down and at_edge and returns >= SHORE_RETURNS else None
+
+
 def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     """webots_world: down the slope, into the water, swimming on, no contact."""
     tol = ctx.config.tolerances
@@ -353,7 +391,10 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     card.metrics["out_of_water_after_switch_s"] = round(left_water, 3)
 
     # switched: the commands while the GPS rule says swim form a travelling wave
-    settled = swim_rows[rec.t[swim_rows] >= t_water + 1.0]
+    # (not the first row of a stretch in swim mode: the controller sees the GPS one step
+    # later, so that row still holds its walking commands; it matters for a robot that
+    # switches back and forth at the shore)
+    settled = swim_rows[(rec.t[swim_rows] >= t_water + 1.0) & (rec.mode[swim_rows - 1] == SWIM)]
     lag_deg, amp = 0.0, 0.0
     if len(settled) > 16:
         wave = fit_body(rec.t[settled], rec.commanded[settled, :6])
@@ -373,12 +414,29 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
         why = (f"the body commands in the water are not a swimming wave (neighbour lag "
                f"{lag_deg:.0f} deg), and the mode switch fails on the stand too: keep the given "
                "mode switch")
-    card.judge("mode_transition", ok_switch, Diagnostic(
-        "no_mode_transition",
-        f"In {run.name} the GPS elevation fell below WATER_LEVEL - 0.015 at t = "
-        f"{t_water:.1f} s, but {why}.",
-        measured={"lag_deg": round(lag_deg, 1), "swim_time_s": round(swim_time, 2)},
-        expected={"min_lag_deg": 20}), swimming, ("switch_elevation",))
+    shore = _caught_at_shore(rec, k, swim_rows, tol)
+    at_shore = None if shore is None else (
+        f"in swim mode the legs are held at 0 modulo 2*pi (the handout's phase - "
+        f"fmod(phase, 2*pi)), which in Webots points them down, so in the shallows the robot "
+        f"stands on them: its GPS elevation rose back above WATER_LEVEL - 0.003 {shore} times "
+        f"after t = {t_water:.1f} s and it stayed at the water's edge, switching between "
+        f"walking and swimming, as it does in Webots. Parked at the Webots sample's -pi/2 "
+        f"(phase - fmod(phase, 2*pi) - pi/2) the legs point backward and it swims off")
+    if shore is not None:
+        card.metrics["returns_to_walk_at_shore"] = shore
+    if at_shore is not None and not ok_switch:
+        # a few rows at a time in swim mode: too little of the wave to fit; the bench
+        # (swim_body_wave) judges the wave
+        card.not_judged("mode_transition", f"'mode_transition' is not judged: {at_shore}; "
+                        "swim_body_wave judges the swimming wave on the stand.",
+                        ctx.earned(["swim_body_wave", *ctx.failed_prerequisites]))
+    else:
+        card.judge("mode_transition", ok_switch, Diagnostic(
+            "no_mode_transition",
+            f"In {run.name} the GPS elevation fell below WATER_LEVEL - 0.015 at t = "
+            f"{t_water:.1f} s, but {why}.",
+            measured={"lag_deg": round(lag_deg, 1), "swim_time_s": round(swim_time, 2)},
+            expected={"min_lag_deg": 20}), swimming, ("switch_elevation",))
 
     last = int(swim_rows[-1]) if len(swim_rows) else k
     swim_dist = float(np.linalg.norm(rec.base_pos[last, :2] - rec.base_pos[k, :2]))
@@ -393,12 +451,17 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     else:
         what = (f"in {swim_time:.1f} s of swim mode after reaching the water the robot swam "
                 f"only {swim_dist:.2f} m (at least {tol['min_swim_distance_m']:g} m expected)")
-    card.judge("swims_on", not short_time and not short_dist, Diagnostic(
-        "slow_swim", f"In {run.name}, {what}.",
-        measured={"swim_distance_m": round(swim_dist, 3),
-                  "swim_time_s": round(swim_time, 2)},
-        expected={"min_swim_distance_m": tol["min_swim_distance_m"],
-                  "min_swim_s": tol["min_swim_s"]}), swimming, ("mode_transition",))
+    if at_shore is not None and (short_time or short_dist):
+        # (never more than a failed prerequisite earned: where it went decides the rest)
+        card.not_judged("swims_on", f"'swims_on' is not judged: {at_shore}; swim_legs grades "
+                        "the legs.", ctx.earned(["swim_legs", *ctx.failed_prerequisites]))
+    else:
+        card.judge("swims_on", not short_time and not short_dist, Diagnostic(
+            "slow_swim", f"In {run.name}, {what}.",
+            measured={"swim_distance_m": round(swim_dist, 3),
+                      "swim_time_s": round(swim_time, 2)},
+            expected={"min_swim_distance_m": tol["min_swim_distance_m"],
+                      "min_swim_s": tol["min_swim_s"]}), swimming, ("mode_transition",))
     contacts = int(np.sum(rec.wall_contacts > 0))
     card.metrics["wall_contact_steps"] = contacts
     first = float(rec.t[int(np.argmax(rec.wall_contacts > 0))]) if contacts else None
