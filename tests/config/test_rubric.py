@@ -49,7 +49,7 @@ def test_rubric_prints_a_sets_own_assignment(tmp_path, capsys) -> None:
     out = capsys.readouterr().out
     assert "swim_legs: Swimming: legs, 15 points" in out
     line = next(x for x in out.splitlines() if "tolerances.park_angle_rad" in x)
-    assert " 0.2 " in line and "backward angle" in line
+    assert " 0.2 " in line and "held angle" in line
     assert main(["rubric"]) == 0
     assert "swim_legs: Swimming: legs, 10 points" in capsys.readouterr().out
 
