@@ -70,19 +70,25 @@ def test_its_legs_walk_it_forward_on_land(tmp_path: Path) -> None:
     assert summary["mode_time_s"]["swim"] == 0.0
 
 
-def test_in_the_webots_world_it_walks_into_the_pool_and_swims_on(tmp_path: Path) -> None:
+def test_in_the_webots_world_it_walks_into_the_pool_and_stands_in_the_shallows(
+        tmp_path: Path) -> None:
+    """The handout's swimming legs, phase - fmod(phase, 2*pi), are held at 0, which in
+    Webots' leg frame points them down: in the shallows past the shore the robot stands
+    on them, its head rises above WATER_LEVEL - 0.003 and the GPS rule switches it back
+    to walking (docs/grading.md, amphibious_course; the sample's -pi/2 parking, which
+    swims off, is tests/world/test_physics_facts.py's). It walks down the slope, reaches
+    the water and switches to swimming there, past the shore, touching no wall."""
     summary = run(controller(tmp_path), "webots_world", tmp_path)
-    assert summary["mode_time_s"]["walk"] > 1.0 and summary["mode_time_s"]["swim"] > 5.0
-    assert summary["final_position"][1] > 1.0  # past the shore (y = 0), into the pool
+    assert summary["mode_time_s"]["walk"] > 1.0 and summary["mode_time_s"]["swim"] > 1.0
+    assert 0.0 < summary["final_position"][1] < 1.0  # past the shore (y = 0), in the shallows
     assert summary["wall_contacts"] == 0
 
 
 def test_from_the_samples_own_start_it_walks_on_the_plateau(tmp_path: Path) -> None:
     """`run --world webots_world`: the sample's start on the plateau, body free, as in
-    Webots. Walking with the handout's C-shaped body is chaotic (see tests/world and the
-    README): whether it finds the slope within a minute depends on the last bits of its
-    commands, so only what holds for any such input is asserted here: the run ends
-    normally, it walks (and never swims) on land, and it gets somewhere."""
+    Webots. Where a walk from there ends depends on small differences (docs/world.md
+    gives its spread), so only what holds for any such input is asserted here: the run
+    ends normally, it walks on land, and it gets somewhere."""
     out = tmp_path / "wbt.json"
     assert cli.main(["run", str(REFERENCE), "--world", "webots_world", "--duration", "60",
                      "--json", str(out)]) == 0
