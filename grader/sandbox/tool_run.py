@@ -16,11 +16,13 @@ from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import signal
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+
+from grader.sandbox.scratch import make_scratch
 
 #: the most output kept (a diagnostic per line of a huge file stops here)
 OUTPUT_CAP_BYTES = 256 * 1024
@@ -52,17 +54,6 @@ def _install_root(tool: Path) -> Path:
         real.parent.parent / "lib").is_dir() else real.parent
 
 
-def _readable_by(path: Path, user: tuple[int, int] | None) -> bool:
-    """Whether ``user`` (None: the grader's own) may read ``path`` by its permissions."""
-    if user is None:
-        return True
-    try:
-        return bool(path.stat().st_mode & 0o004) and all(
-            folder.stat().st_mode & 0o001 for folder in path.parents)
-    except OSError:
-        return False
-
-
 def run_on_copy(command: Callable[[Path], list[str]], sources: dict[str, bytes],
                 timeout_s: float, tool: Path) -> ToolRun:
     """Run ``command(folder)`` (``tool`` and its arguments) in a fresh copy of ``sources``
@@ -70,18 +61,17 @@ def run_on_copy(command: Callable[[Path], list[str]], sources: dict[str, bytes],
     from grader.sandbox.runtimes import c_build, c_compile
 
     user = c_build.compile_user()
-    if user is not None and not _readable_by(tool.resolve(), user):
+    if user is not None and not c_build.readable_by(tool.resolve(), user):
         user = None  # the grader's own user, still under Landlock and the filter
-    parent = tempfile.gettempdir() if user is None else "/tmp"
-    with tempfile.TemporaryDirectory(prefix="salamander-tool-", dir=parent) as tmp:
-        root = Path(tmp)
+    scratch = make_scratch("tool", c_build.build_parent(user))  # removed if we are killed
+    try:
+        root = scratch / "t"
         work = root / "src"
-        for name, data in sources.items():
-            target = work / name
-            target.parent.mkdir(parents=True, exist_ok=True)
-            target.write_bytes(data)
+        work.mkdir(parents=True)
+        c_build.write_sources(work, sources)
         os.chmod(root, 0o700)  # the student's files: no other user reads them
-        if user is not None:
+        if user is not None:  # the tool's user enters ``scratch`` and owns its folder
+            os.chmod(scratch, 0o711)
             for path in (root, *root.rglob("*")):
                 os.chown(path, *user)
         bounds = c_compile.Bounds(wall_s=timeout_s, cpu_s=int(timeout_s) + 1,
@@ -91,8 +81,8 @@ def run_on_copy(command: Callable[[Path], list[str]], sources: dict[str, bytes],
                 str(c_build.INCLUDE_DIR)]
         ran = c_compile.run_compiler(
             command(work), root, cwd=work, read_paths=read, run_as=user, bounds=bounds,
-            env={"PATH": "/usr/bin:/bin", "LC_ALL": "C", "LANG": "C", "HOME": tmp,
-                 "TMPDIR": tmp})
+            env={"PATH": "/usr/bin:/bin", "LC_ALL": "C", "LANG": "C", "HOME": str(root),
+                 "TMPDIR": str(root)})
         if ran.confinement_failed:
             return ToolRun("", None, f"could not be confined: {ran.confinement_failed}")
         failure = "" if ran.returncode is not None else f"did not finish within {timeout_s:g} s"
@@ -101,3 +91,5 @@ def run_on_copy(command: Callable[[Path], list[str]], sources: dict[str, bytes],
             code = -(code - 128)
         output = ran.output.replace(f"{work}/", "").replace(str(work), ".")
         return ToolRun(output, code, failure)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)

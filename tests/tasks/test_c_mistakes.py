@@ -8,24 +8,11 @@ source is C, the findings say so in C's terms (grader/tasks/c_terms.py).
 
 from __future__ import annotations
 
-import shutil
-
 import pytest
 
-from grader.config import default_scenarios_dir, load_config
 from grader.grading import grade
 from tests.controllers import c_variants
 from tests.tasks.test_mistakes import EXPECTED
-
-
-@pytest.fixture(scope="module")
-def bench_config(tmp_path_factory):
-    d = tmp_path_factory.mktemp("bench_set")
-    for f in default_scenarios_dir().glob("*.yaml"):
-        text = f.read_text()
-        if f.name == "assignment.yaml" or "world: bench" in text:
-            shutil.copy(f, d)
-    return load_config(d)
 
 
 @pytest.fixture(scope="module")

@@ -8,18 +8,16 @@ C and in Python.
 
 from __future__ import annotations
 
-import shutil
-
 import numpy as np
 import pytest
 
-from grader.config import default_scenarios_dir, load_config
 from grader.episode import run_in_simulation
 from grader.experiment import MAX_RUNS, Experimenter
 from grader.grading import grade
 from grader.tasks.result import Diagnostic, TaskResult
 from tests.controllers import c_variants, variants
 from tests.sandbox.fake_simulation import FakeSimulation
+from tests.tasks.conftest import scenario_subset
 
 OFFSET = 0.2
 
@@ -27,12 +25,8 @@ OFFSET = 0.2
 @pytest.fixture(scope="module")
 def swim_config(tmp_path_factory):
     """The swimming bench and open water: what swim_body_wave feeds on."""
-    d = tmp_path_factory.mktemp("swim_set")
-    for f in default_scenarios_dir().glob("*.yaml"):
-        text = f.read_text()
-        if f.name == "assignment.yaml" or f.stem == "swim_open_water" or "world: bench" in text:
-            shutil.copy(f, d)
-    return load_config(d)
+    return scenario_subset(tmp_path_factory.mktemp("swim_set"), lambda f, text:
+                           f.stem == "swim_open_water" or "world: bench" in text)
 
 
 def _offset_controllers(folder):

@@ -12,14 +12,13 @@ template gets <= 10 with no_motion. Each controller is graded once per module.
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import pytest
 
-from grader.config import default_scenarios_dir, load_config
 from grader.grading import grade
 from tests.controllers import variants
+from tests.tasks.conftest import scenario_subset
 
 ROOT = Path(__file__).resolve().parents[2]
 CORRECT = ROOT / "tests" / "controllers" / "correct"
@@ -69,12 +68,8 @@ NOT_SAID = {
 @pytest.fixture(scope="module")
 def bench_config(tmp_path_factory):
     """The shipped set reduced to its bench scenarios (plus what amphibious needs to load)."""
-    d = tmp_path_factory.mktemp("bench_set")
-    for f in default_scenarios_dir().glob("*.yaml"):
-        text = f.read_text()
-        if f.name == "assignment.yaml" or "world: bench" in text or "amphibious" in text:
-            shutil.copy(f, d)
-    return load_config(d)
+    return scenario_subset(tmp_path_factory.mktemp("bench_set"), lambda _f, text:
+                           "world: bench" in text or "amphibious" in text)
 
 
 @pytest.fixture(scope="module")

@@ -9,23 +9,10 @@ right.
 
 from __future__ import annotations
 
-import shutil
-
 import pytest
 
-from grader.config import default_scenarios_dir, load_config
 from grader.grading import grade
 from tests.controllers import slip_variants
-
-
-@pytest.fixture(scope="module")
-def bench_config(tmp_path_factory):
-    d = tmp_path_factory.mktemp("bench_set")
-    for f in default_scenarios_dir().glob("*.yaml"):
-        text = f.read_text()
-        if f.name == "assignment.yaml" or "world: bench" in text:
-            shutil.copy(f, d)
-    return load_config(d)
 
 
 @pytest.fixture(scope="module")

@@ -200,7 +200,7 @@ def build(sources: dict[str, bytes], *, run_as: tuple[int, int] | None = None) -
     if found is not None:
         return found
     user = compile_user() if run_as is None else run_as
-    scratch = make_scratch("cbuild", _build_parent(user))
+    scratch = make_scratch("cbuild", build_parent(user))
     try:
         built, cacheable, program = _compile(cc, flags, library, sources, scratch, user)
         if cacheable:
@@ -239,7 +239,15 @@ def compile_user() -> tuple[int, int] | None:
     return entry.pw_uid, entry.pw_gid
 
 
-def _build_parent(user: tuple[int, int] | None) -> str | None:
+def write_sources(folder: Path, sources: dict[str, bytes]) -> None:
+    """The student's files (relative name -> bytes) written into ``folder``."""
+    for name, data in sources.items():
+        target = folder / name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(data)
+
+
+def build_parent(user: tuple[int, int] | None) -> str | None:
     """Where the build folder goes: the temporary directory, unless the compiler's user
     could not reach it (a root grader's private TMPDIR): then /tmp."""
     parent = tempfile.gettempdir()
@@ -299,20 +307,17 @@ def _compile(cc: str, flags: tuple[str, ...], library: Path, sources: dict[str, 
     work, tmp, out = root / "src", root / "tmp", root / "out"
     for folder in (work, tmp, out):
         folder.mkdir(parents=True)
-    for name, data in sources.items():
-        target = work / name
-        target.parent.mkdir(parents=True, exist_ok=True)
-        target.write_bytes(data)
+    write_sources(work, sources)
     # our headers and library where they are, if the compiler's user may read them there
     # (Landlock then allows them alone); else copies (the cache is private to the grader)
     include = INCLUDE_DIR
-    if not _readable_by(INCLUDE_DIR / "webots" / "robot.h", user):
+    if not readable_by(INCLUDE_DIR / "webots" / "robot.h", user):
         include = root / "include"
         (include / "webots").mkdir(parents=True)
         for header in INCLUDE_DIR.glob("webots/*.h"):
             shutil.copyfile(header, include / "webots" / header.name)
     lib_copy = library
-    if not _readable_by(library, user):
+    if not readable_by(library, user):
         lib_copy = root / library.name
         shutil.copyfile(library, lib_copy)
     program = out / PROGRAM_NAME
@@ -439,7 +444,7 @@ def split_includes(output: str) -> tuple[list[str], str]:
     return included, "".join(f"{line}\n" for line in rest)
 
 
-def _readable_by(path: Path, user: tuple[int, int] | None) -> bool:
+def readable_by(path: Path, user: tuple[int, int] | None) -> bool:
     """Whether ``user`` (None: the grader's own) may read ``path`` by its permissions."""
     if user is None:
         return True
