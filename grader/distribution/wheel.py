@@ -92,11 +92,12 @@ def _version(text: str) -> tuple[int, ...]:
 
 
 def oldest_python() -> tuple[int, ...]:
-    """The lower bound of the grader's own ``requires-python`` (``(3, 10)``)."""
-    text = (source_root() / "pyproject.toml").read_text()
-    found = re.search(r'^requires-python\s*=\s*">=\s*([0-9.]+)"', text, re.M)
+    """The lower bound of the grader's own ``requires-python`` (``(3, 10)``), from the
+    installed metadata, as the dependencies are."""
+    found = re.fullmatch(r">=\s*([0-9.]+)",
+                         metadata.metadata("salamander-grader").get("Requires-Python") or "")
     if not found:
-        raise DistributionError("pyproject.toml has no requires-python = \">=X.Y\"")
+        raise DistributionError("the grader's metadata has no Requires-Python >=X.Y")
     return _version(found[1])
 
 
