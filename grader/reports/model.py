@@ -2,8 +2,8 @@
 
 ``grader.grading.grade()`` builds one :class:`GradeReport` per controller; every writer
 in ``grader.reports`` (console, JSON, HTML, JUnit, Gradescope) renders it and nothing
-else. The dict form (:meth:`GradeReport.to_dict`) *is* the ``check --json`` contract
-(issue 4, item 6), so ``grades.json`` of a batch and a single ``check --json`` agree.
+else. The dict form (:meth:`GradeReport.to_dict`) *is* the ``check --json`` contract,
+so ``grades.json`` of a batch and a single ``check --json`` agree.
 
 What the builder (``grading.grade``) fills in:
 
