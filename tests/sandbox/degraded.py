@@ -24,6 +24,7 @@ import functools
 import json
 import os
 import shutil
+import stat
 import subprocess
 import sys
 import tempfile
@@ -190,9 +191,27 @@ def reachable_python() -> str:
     site = venv / "lib" / version / "site-packages"
     (site / "salamander_test.pth").write_text(
         "import site; " + "; ".join(f"site.addsitedir({p!r})" for p in packages) + "\n")
+    import grader
+
+    _open_to_others([Path(grader.__file__).parent, *map(Path, packages),
+                     Path(__file__).resolve().parent])
     python = str(venv / "bin" / "python")
     check = subprocess.run([python, "-c", "import grader, numpy"], capture_output=True)
     return python if check.returncode == 0 else ""
+
+
+def _open_to_others(paths: list[Path]) -> None:
+    """Let other users enter the folders down to ``paths`` (the x bit only, as the
+    grader's own message advises a TA to), for a checkout or venv in a private folder
+    (``mktemp -d``). Left so at exit: another test process may still be using them."""
+    for path in paths:
+        for folder in [path.resolve(), *path.resolve().parents]:
+            try:
+                mode = folder.stat().st_mode
+                if not mode & stat.S_IXOTH and folder.stat().st_uid == os.geteuid():
+                    os.chmod(folder, stat.S_IMODE(mode) | stat.S_IXOTH)
+            except OSError:
+                pass
 
 
 def remove_reachable_python() -> None:
