@@ -249,6 +249,17 @@ class Scorecard:
         motion = float(np.max(np.std(cmd[:, columns], axis=0))) if len(cmd) else 0.0
         self.metrics["motion_rms_rad"] = round(motion, 4)
         if motion < threshold:
+            means = np.mean(cmd[:, columns], axis=0) if len(cmd) else np.zeros(1)
+            held = float(np.max(np.abs(means)))
+            # a shape that differs joint by joint (a frozen wave or gait, not one constant
+            # bend): the expressions are there, what changes them with time is not
+            if held >= threshold and float(np.ptp(means)) >= threshold:
+                nothing_moves = (
+                    f"The targets hold one shape all the run (up to {held:.2f} rad) and never "
+                    f"change in {name} mode: the expressions are written, but nothing in them "
+                    "changes with time. phase must change at every step (phase -= "
+                    "FREQUENCY*2*pi*CONTROL_STEP/1000); an integer or floor division in that "
+                    "product makes it 0.")
             self.fail_all(Diagnostic("no_motion", nothing_moves,
                                      measured={"motion_rms_rad": round(motion, 4)},
                                      expected={"min_motion_rms_rad": threshold}))

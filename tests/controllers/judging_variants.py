@@ -39,6 +39,8 @@ class Expectation:
     also: frozenset[str] = frozenset()
     #: other tasks checked with it (their runs are in view)
     with_tasks: tuple[str, ...] = ()
+    #: text the first finding must hold (the cause, in the student's terms)
+    says: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -120,6 +122,24 @@ PAIRS: dict[str, Pair] = {
         ((OFFSET_PY, "    spine_offset = 10 * (eyeR_val - eyeL_val)\n"),),
         ((OFFSET_C, "    spine_offset = 10 * (eyeR_val - eyeL_val);\n"),),
         (Expectation("obstacle_avoidance", None, never=frozenset({"bang_bang_avoidance"})),)),
+    # a wave that holds still: frozen in time (the phase never changes) against one
+    # constant bend (no wave at all): only the first says the phase is at fault
+    "phase_frozen_by_integer_division": Pair(
+        "The phase step computed with an integer or floor division: it is 0, so the wave's "
+        "expressions give one shape that never changes.",
+        ((PHASE_PY, "    phase -= FREQUENCY * 2 * math.pi * CONTROL_STEP // 1000\n"),),
+        ((PHASE_C, "    phase -= FREQUENCY * 2 * M_PI * (CONTROL_STEP / 1000);\n"),),
+        (Expectation("swim_body_wave", "no_motion", says=("phase must change",),
+                     never_says=("write the swimming body wave",)),),
+    ),
+    "constant_bend_no_wave": Pair(
+        "The swimming body expression replaced by a constant: every joint holds the same "
+        "bend, and no wave is written.",
+        ((WAVE_PY, "0.3"),),
+        ((WAVE_C, "0.3"),),
+        (Expectation("swim_body_wave", "no_motion", says=("write the swimming body wave",),
+                     never_says=("phase must change",)),),
+    ),
 }
 
 

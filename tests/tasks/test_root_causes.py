@@ -48,6 +48,7 @@ def test_the_first_finding_names_the_root_cause(name, language, expect, bench_co
     codes = [d.code for d in task.diagnostics]
     first = first_diagnostic(task.diagnostics)
     assert (first.code if first else None) == expect.first, (codes, first)
+    assert all(x in first.message for x in expect.says), first.message if first else None
     assert not expect.never & set(codes), codes
     assert expect.also <= set(codes), codes
     text = " ".join(d.message for d in task.diagnostics)
