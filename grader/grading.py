@@ -52,8 +52,10 @@ def scenario_world(scenario: Scenario) -> Any:
         import math
 
         x, y, z = scenario.start.position
-        yaw = None if scenario.start.yaw_deg is None else math.radians(scenario.start.yaw_deg)
-        spec = spec.with_start(x, y, z, yaw)
+        start = scenario.start
+        yaw = None if start.yaw_deg is None else math.radians(start.yaw_deg)
+        pitch = None if start.pitch_deg is None else math.radians(start.pitch_deg)
+        spec = spec.with_start(x, y, z, yaw, pitch=pitch)
     return spec
 
 

@@ -12,4 +12,5 @@ hold_body: walking
 start:
   position: [-3.0, -1.5, 0.180]   # on the slope: z = -0.25*y/2.86 + 0.049
   yaw_deg: 90
+  pitch_deg: 5.0                  # along the slope (5 deg down toward the pool)
 feeds: [amphibious_course]

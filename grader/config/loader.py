@@ -151,7 +151,7 @@ def load_scenario(path: str | Path, task_ids: list[str] | None = None) -> Scenar
     start = None
     if "start" in data:
         start = StartPose(tuple(float(v) for v in data["start"]["position"]),  # type: ignore[arg-type]
-                          data["start"].get("yaw_deg"))
+                          data["start"].get("yaw_deg"), data["start"].get("pitch_deg"))
     return Scenario(
         name=p.stem,
         path=p,

@@ -108,6 +108,8 @@ class SensorScriptConfig:
 class StartPose:
     position: tuple[float, float, float]
     yaw_deg: float | None = None
+    #: about the robot's own left axis, nose down positive: to stand it along a slope
+    pitch_deg: float | None = None
 
 
 @dataclass(frozen=True)

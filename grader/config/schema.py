@@ -139,7 +139,8 @@ SCENARIO_SCHEMA: dict[str, Any] = {
             "type": "object",
             "additionalProperties": False,
             "required": ["position"],
-            "properties": {"position": _VEC3, "yaw_deg": _NUMBER},
+            "properties": {"position": _VEC3, "yaw_deg": _NUMBER,
+                           "pitch_deg": {"type": "number", "minimum": -90, "maximum": 90}},
         },
         "sensors": {
             "type": "object",

@@ -97,14 +97,15 @@ class SalamanderBody:
     """One salamander loaded in a client. Link index -1 is the head (the root)."""
 
     def __init__(self, client: int, position: tuple[float, float, float], yaw: float,
-                 fixed_base: bool = False, visuals: bool = True, *,
+                 fixed_base: bool = False, visuals: bool = True, *, pitch: float = 0.0,
                  step_s: float = 0.004, solver_iterations: int = 10) -> None:
         """``visuals=False`` leaves out the shapes that only a camera sees: nothing in the
         physics changes, and loading takes half the time (a fixed cost of every run).
+        ``pitch``: about the robot's left axis, nose down positive (after it, ``yaw``).
         ``step_s``: the physics step, which Webots' soft contacts depend on;
         ``solver_iterations``: the client's, used while the robot touches nothing."""
         self.client = client
-        orientation = pb.getQuaternionFromEuler((0.0, 0.0, yaw))
+        orientation = pb.getQuaternionFromEuler((0.0, pitch, yaw))  # pitch, then yaw
         flags = pb.URDF_USE_INERTIA_FROM_FILE
         if not visuals:
             flags |= pb.URDF_IGNORE_VISUAL_SHAPES

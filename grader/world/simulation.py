@@ -137,7 +137,8 @@ class Simulation:
         contacts.set_world_parameters(c)
         self.obstacles = set(arena_mod.build(c, self.spec.arena, step_s=PHYSICS_STEP))
         x, y, z, yaw = self.spec.start
-        self.robot = SalamanderBody(c, (x, y, z), yaw, fixed_base=self.spec.fixed_base,
+        self.robot = SalamanderBody(c, (x, y, z), yaw, pitch=self.spec.start_pitch,
+                                    fixed_base=self.spec.fixed_base,
                                     visuals=self.gui or self.replay_options is not None,
                                     step_s=PHYSICS_STEP, solver_iterations=SOLVER_ITERATIONS)
         rid = self.robot.id

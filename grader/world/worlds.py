@@ -28,12 +28,17 @@ class WorldSpec:
     fluid: Fluid | None = None
     #: the robot hangs on a stand: its head is fixed in space
     fixed_base: bool = False
+    #: the start's pitch (rad) about the robot's own left axis, nose down positive: on a
+    #: slope, the robot stands along it instead of with its tail in the ground
+    start_pitch: float = 0.0
 
     def with_start(self, x: float | None = None, y: float | None = None,
-                   z: float | None = None, yaw: float | None = None) -> WorldSpec:
+                   z: float | None = None, yaw: float | None = None, *,
+                   pitch: float | None = None) -> WorldSpec:
         sx, sy, sz, syaw = self.start
         return replace(self, start=(sx if x is None else x, sy if y is None else y,
-                                    sz if z is None else z, syaw if yaw is None else yaw))
+                                    sz if z is None else z, syaw if yaw is None else yaw),
+                       start_pitch=self.start_pitch if pitch is None else pitch)
 
 
 def _wall_at_45(floor: tuple[Box | Plane, ...], base_z: float) -> tuple[Box | Plane, ...]:

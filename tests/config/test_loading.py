@@ -137,8 +137,18 @@ def test_hold_body_and_start_pose_are_read_and_default_to_never():
     course = cfg.scenarios["webots_world"]
     assert course.hold_body == "walking"
     assert course.start.position == (-3.0, -1.5, 0.18) and course.start.yaw_deg == 90
+    assert course.start.pitch_deg == 5.0
+    assert cfg.scenarios["walk_flat"].start is None
     assert cfg.scenarios["walk_wall"].hold_body == "never"
     assert cfg.scenarios["swim_wall"].hold_body == "never"
+
+
+def test_a_start_pitch_beyond_a_quarter_turn_is_an_error(tmp_path):
+    p = tmp_path / "s.yaml"
+    p.write_text("world: webots_world\nduration_s: 5\nfeeds: [amphibious_course]\n"
+                 "start: {position: [0, 0, 0.1], pitch_deg: 120}\n")
+    with pytest.raises(ConfigError, match="pitch_deg"):
+        load_config(tmp_path)
 
 
 def test_hold_body_must_be_a_known_choice(tmp_path):
