@@ -144,7 +144,8 @@ def servo() -> None:
 
 
 def course() -> None:
-    slope = get_world("webots_world").with_start(x=-3.0, y=-1.5, z=0.25 * 1.5 / 2.86 + 0.049)
+    slope = get_world("webots_world").with_start(x=-3.0, y=-1.5, z=0.25 * 1.5 / 2.86 + 0.049,
+                                                 pitch=math.atan(0.25 / 2.86))
     for nudge in (0.0, 1e-9):
         rec = drive(slope, 20.0, Gait(mode="auto", spine_offset=None, nudge=nudge),
                     hold_body="walking")

@@ -67,7 +67,8 @@ def drive(sim: Simulation) -> Recording:
 
 
 def runs() -> dict[str, Simulation]:
-    slope = get_world("webots_world").with_start(x=-3.0, y=-1.5, z=-0.25 * -1.5 / 2.86 + 0.049)
+    slope = get_world("webots_world").with_start(x=-3.0, y=-1.5, z=-0.25 * -1.5 / 2.86 + 0.049,
+                                                 pitch=math.atan(0.25 / 2.86))
     bench_script = SensorScript(eyes=lambda t: (0.7, 0.3 if t > 1.0 else 0.7),
                                 gps=lambda t: (0.0, 0.0, -0.1 if t < 1.5 else 0.1))
     return {

@@ -19,26 +19,27 @@ POSITION_CONTROL, whose motor row asks for ``kp * error / dt + v + kd * (v_targe
   body, the last one set: it is left at its default, 100 rad/s, out of the way.)
   :meth:`SalamanderBody.set_velocity_caps` takes one cap per motor.
 - ``force`` = the proto's ``maxTorque`` (100 N m).
-- solved exactly, as ODE does, as nearly as PyBullet's iterative solver allows: it
-  sweeps the motor rows :data:`MOTOR_INNER_ITERATIONS` times in each of its
-  iterations (``numNonContactInnerIterations``): swimming, the joints are then 0.002
-  rad rms off the ideal servo (0.02 with one sweep, 0.0007 with 5, each sweep costing
-  about 5 % of a step). A 7 g leg pressing a 1.85 kg body against the ground converges
-  slowly (the mass ratio is 250): with 10 solver iterations the legs on land fall whole
-  turns behind their servo; with 50 they are 0.24 rad rms off it (a legs-only walk) and
-  0.3-0.5 rad with a moving body; with 200, 0.04-0.08; with
-  :data:`CONTACT_SOLVER_ITERATIONS` and PyBullet's early exit at a residual of
-  :data:`CONTACT_RESIDUAL` they follow within 0.01-0.02 rad rms (legs only, the
-  handout's walk, the Webots sample's walk), as Webots' exact servo does, for about 3.3
-  times the CPU time of 50 iterations on land (5.3 against 1.6 s for 12 s of walking).
-  So while the robot touches anything, :meth:`SalamanderBody.tune_solver` raises the
-  iterations to that, and lowers them again when it touches nothing (in water: no cost).
+- solved exactly, as Webots solves it: Webots steps ODE with ``dWorldStep``
+  (``WbSimulationCluster::step``), ODE's exact big-matrix LCP solver, not the iterative
+  ``dWorldQuickStep``. Here PyBullet's exact MLCP solver (:data:`SOLVER`, Dantzig's
+  algorithm), with WorldInfo's default ``CFM`` of 1e-5 (:data:`SOLVER_CFM`): the joints
+  follow the ideal servo to within rounding, in water and on land alike (0.0000 rad rms
+  on flat land, legs only, the handout's walk and the sample's walk). PyBullet's
+  iterative solver, its default, converges slowly where a 7 g leg presses a 1.85 kg
+  body against the ground (a mass ratio of 250): with 50 iterations the legs on land are
+  0.24-0.49 rad rms off the servo, with 800 still 0.01-0.02, at several times the exact
+  solver's cost (``benchmarks/measure_physics_facts.py``). :data:`MOTOR_INNER_ITERATIONS`
+  is what the iterative solver would sweep the motor rows (kept for the fallback PyBullet
+  uses when a problem has no exact solution).
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
-from collections.abc import Sequence
+import os
+import sys
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,13 +55,12 @@ POSITION_GAIN = WEBOTS_P * 0.004
 VELOCITY_GAIN = 1.0
 #: Sweeps over the motor rows per solver iteration (see the module docstring).
 MOTOR_INNER_ITERATIONS = 3
-#: Solver iterations while the robot touches anything (see the module docstring).
-CONTACT_SOLVER_ITERATIONS = 800
-#: PyBullet's ``solverResidualThreshold`` while it touches anything: the solver stops
-#: early once its residual is below it (most steps need far fewer than 800 sweeps).
-CONTACT_RESIDUAL = 1e-4
-#: PyBullet's default ``solverResidualThreshold``, kept while it touches nothing.
-FREE_RESIDUAL = 1e-7
+#: PyBullet's constraint solver for the robot's world: the exact MLCP one, as Webots'
+#: ``dWorldStep`` (see the module docstring); ``globalCFM``: WorldInfo's default ``CFM``
+#: (``resources/nodes/WorldInfo.wrl``), which also keeps the problem well-posed when
+#: contacts are redundant.
+SOLVER = pb.CONSTRAINT_SOLVER_LCP_DANTZIG
+SOLVER_CFM = 1e-5
 #: Each motor's own velocity cap (rad/s), in target order: Webots' ``maxVelocity``.
 MAX_VELOCITY = np.array([m.BODY_MAX_VELOCITY] * len(m.BODY_MOTORS)
                         + [m.LEG_MAX_VELOCITY] * len(m.LEG_MOTORS))
@@ -103,10 +103,13 @@ class SalamanderBody:
         physics changes, and loading takes half the time (a fixed cost of every run).
         ``pitch``: about the robot's left axis, nose down positive (after it, ``yaw``).
         ``step_s``: the physics step, which Webots' soft contacts depend on;
-        ``solver_iterations``: the client's, used while the robot touches nothing."""
+        ``solver_iterations``: the client's (the exact solver's fallback)."""
         self.client = client
         orientation = pb.getQuaternionFromEuler((0.0, pitch, yaw))  # pitch, then yaw
-        flags = pb.URDF_USE_INERTIA_FROM_FILE
+        # the proto's Cylinder bounding objects are ODE cylinders (dCreateCylinder), not
+        # the convex hulls PyBullet makes of a URDF cylinder by default (and dearer to
+        # collide)
+        flags = pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER
         if not visuals:
             flags |= pb.URDF_IGNORE_VISUAL_SHAPES
         self.id = pb.loadURDF(
@@ -141,10 +144,11 @@ class SalamanderBody:
         self.velocity_caps = np.full(len(self.motor_joints), np.inf)
         self._targets = [0.0] * len(self.motor_joints)  # the joints start at 0
         self.set_velocity_caps(MAX_VELOCITY)
-        self._free_iterations = solver_iterations
-        self._iterations = solver_iterations
         pb.setPhysicsEngineParameter(numNonContactInnerIterations=MOTOR_INNER_ITERATIONS,
                                      physicsClientId=client)
+        with quiet_stdout():  # PyBullet prints the solver's name when it changes
+            pb.setPhysicsEngineParameter(constraintSolverType=SOLVER, globalCFM=SOLVER_CFM,
+                                         physicsClientId=client)
         n = len(self.motor_joints)
         self._zeros, self._kp, self._kd = [0.0] * n, [POSITION_GAIN] * n, [VELOCITY_GAIN] * n
         # PyBullet puts the base at its principal axes of inertia (the proto's inertia
@@ -256,20 +260,6 @@ class SalamanderBody:
                                    for v, c in zip(velocities, vmax, strict=True)]
         self.set_velocity_caps(np.maximum(np.abs(self._signed_velocities), 1e-9))
 
-    def tune_solver(self) -> None:
-        """Before a control step: :data:`CONTACT_SOLVER_ITERATIONS` (and
-        :data:`CONTACT_RESIDUAL`) if the robot touched anything at the end of the last
-        step, the client's own otherwise (a function of the state: runs stay
-        deterministic)."""
-        touching = bool(pb.getContactPoints(bodyA=self.id, physicsClientId=self.client))
-        wanted = CONTACT_SOLVER_ITERATIONS if touching else self._free_iterations
-        if wanted != self._iterations:
-            pb.setPhysicsEngineParameter(
-                numSolverIterations=wanted,
-                solverResidualThreshold=CONTACT_RESIDUAL if touching else FREE_RESIDUAL,
-                physicsClientId=self.client)
-            self._iterations = wanted
-
     def joint_angles(self) -> np.ndarray:
         states = pb.getJointStates(self.id, self.motor_joints, physicsClientId=self.client)
         return np.array([s[0] for s in states])
@@ -279,3 +269,19 @@ class SalamanderBody:
         lin, ang = pb.getBaseVelocity(self.id, physicsClientId=self.client)
         return RobotState(np.array(pos), np.array(quat), np.array(lin), np.array(ang),
                           self.joint_angles())
+
+
+@contextlib.contextmanager
+def quiet_stdout() -> Iterator[None]:
+    """Standard output (file descriptor 1) sent to /dev/null meanwhile: PyBullet's C++
+    side prints there, and the grader's output is the student's report."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(null)

@@ -56,9 +56,8 @@ PHYSICS_STEP = PHYSICS_STEP_MS / 1000.0
 #: the template's control step (the default; a controller may step any multiple of 4 ms)
 CONTROL_STEP = 0.032
 SUBSTEPS = round(CONTROL_STEP / PHYSICS_STEP)
-#: Sequential-impulse iterations. 10 is PyBullet's speed sweet spot and enough for
-#: this light robot in water; while it touches anything the robot asks for more
-#: (``SalamanderBody.tune_solver``: its legs' servo on the ground needs them).
+#: PyBullet's solver iterations: the robot's world is solved exactly (``robot.SOLVER``);
+#: these are what PyBullet falls back to for a problem with no exact solution.
 SOLVER_ITERATIONS = 10
 #: The controller's WATER_LEVEL: the GPS rule's reference, whatever the world.
 CONTROLLER_WATER_LEVEL = 0.0
@@ -256,7 +255,6 @@ class Simulation:
             self._replay_with_stepping()  # from here on the physics answers
         robot = self.robot
         robot.drive(applied, velocities)
-        robot.tune_solver()
         servo = robot.needs_servo_steps  # a body joint in velocity control
         state = self._state  # as the last step (or reset) left it: driving moves nothing
         samples: dict[int, SensorReadings] = {}

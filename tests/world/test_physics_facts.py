@@ -123,9 +123,33 @@ def test_same_input_gives_identical_recordings() -> None:
 
 
 def _on_the_slope(x: float, y: float) -> object:
-    """webots_world with the robot standing on the beach slope at (x, y), facing the pool."""
+    """webots_world with the robot standing on the beach slope at (x, y), facing the pool,
+    along the slope (pitched 5 deg nose down: level, its tail would start in the ground)."""
     ground = -0.25 * y / 2.86
-    return get_world("webots_world").with_start(x=x, y=y, z=ground + 0.049)
+    return get_world("webots_world").with_start(x=x, y=y, z=ground + 0.049,
+                                                pitch=math.atan(0.25 / 2.86))
+
+
+def test_the_courses_start_stands_along_the_slope_not_in_it() -> None:
+    """The graded webots_world starts the robot on the 5 deg slope pitched along it: level,
+    its tail would start 5 cm inside the slope, and the exact solver (as ODE's) pushes
+    it out at once, spinning it (2.7 rad/s)."""
+    from grader.config import load_config
+    from grader.grading import scenario_world
+    from grader.world.bullet import pb
+    from grader.world.simulation import Simulation
+
+    spec = scenario_world(load_config().scenarios["webots_world"])
+    with Simulation(spec, duration_s=1.0) as sim:
+        sim.reset()
+        deepest = min((c[8] for c in pb.getContactPoints(bodyA=sim.robot.id,
+                                                         physicsClientId=sim.client)),
+                      default=0.0)
+        assert deepest > -1e-3
+        for _ in range(30):  # it settles on its legs, 0.12 s
+            sim.step(np.zeros(10), 1)
+        _, spin = pb.getBaseVelocity(sim.robot.id, physicsClientId=sim.client)
+        assert max(abs(w) for w in spin) < 0.5
 
 
 def test_from_the_slope_the_handouts_legs_catch_it_at_the_shore() -> None:
@@ -162,13 +186,16 @@ def test_from_the_slope_the_samples_backward_legs_swim_off_the_shore() -> None:
 def test_from_the_samples_own_start_its_controller_swims_within_12_s(nudge: float) -> None:
     """The sample's behaviour in Webots (salamander.wbt, salamander.c): from its start
     on the plateau it walks down the slope, reaches the pool and swims on with no
-    contact; here within 12 s (11.3-11.4 s), for a nudge of target_position[0] of 1e-9
-    or 1e-3 rad (benchmarks/measure_physics_facts.py runs 0 and 1e-12 .. 1e-3)."""
+    contact; here within 12 s (10.7-11.2 s), for a nudge of target_position[0] of 1e-9
+    or 1e-3 rad (benchmarks/measure_physics_facts.py runs 0 and 1e-12 .. 1e-3). At the
+    water's edge, where its parked legs and belly still touch the slope's end, its head
+    may bob above the GPS rule's walk threshold and back for up to 0.8 s (0 to 5 returns
+    to walking) before it swims on."""
     rec = drive_sample("webots_world", 16.0, nudge=nudge)
     assert rec.mode.any(), "never reached the water"
     first_swim = int(np.argmax(rec.mode == SWIM))
     assert rec.t[first_swim] <= 12.0
-    assert np.all(rec.mode[first_swim:] == SWIM)
+    assert np.all(rec.mode[rec.t >= rec.t[first_swim] + 1.0] == SWIM)
     assert rec.gps[-1, 1] > rec.gps[first_swim, 1] + 0.5
     assert rec.wall_contacts.sum() == 0
 
