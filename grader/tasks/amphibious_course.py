@@ -346,6 +346,37 @@ def _caught_at_shore(rec: Recording, k: int, swim_rows: np.ndarray,
     return returns if down and at_edge and returns >= SHORE_RETURNS else None
 
 
+def _held_rows(run: ScenarioRun) -> np.ndarray:
+    """Rows whose step the fixture drove with the body joints held straight (hold_body):
+    by the GPS rule's mode as the step began (the row before's), as the world holds it."""
+    rec = run.recording
+    assert rec is not None
+    hold = run.scenario.hold_body
+    if hold == "always":
+        return np.ones(rec.n, dtype=bool)
+    if hold != "walking":
+        return np.zeros(rec.n, dtype=bool)
+    before = np.concatenate((rec.mode[:1], rec.mode[:-1]))
+    return before == WALK
+
+
+def _steps(n: int) -> str:
+    return f"{n} control step" + ("" if n == 1 else "s")
+
+
+def _steered(run: ScenarioRun, k: int, caught_at_shore: bool) -> np.ndarray:
+    """Rows where where the robot went was its controller's steering: not while the
+    fixture held its body straight (its eyes' offset then moves nothing), and, once it is
+    caught at the shore (see :func:`_caught_at_shore`), not after it reached the water,
+    where the switching back and forth moves it."""
+    rec = run.recording
+    assert rec is not None
+    steered = ~_held_rows(run)
+    if caught_at_shore:
+        steered &= np.arange(rec.n) < k
+    return steered
+
+
 def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
     """webots_world: down the slope, into the water, swimming on, no contact."""
     tol = ctx.config.tolerances
@@ -462,9 +493,30 @@ def _course(ctx: TaskContext, card: Scorecard, run: ScenarioRun) -> None:
                       "swim_time_s": round(swim_time, 2)},
             expected={"min_swim_distance_m": tol["min_swim_distance_m"],
                       "min_swim_s": tol["min_swim_s"]}), swimming, ("mode_transition",))
-    contacts = int(np.sum(rec.wall_contacts > 0))
+    touching = rec.wall_contacts > 0
+    excused = touching & ~_steered(run, k, at_shore is not None)
+    contacts = int(np.sum(touching & ~excused))
     card.metrics["wall_contact_steps"] = contacts
-    first = float(rec.t[int(np.argmax(rec.wall_contacts > 0))]) if contacts else None
+    if int(np.sum(excused)):
+        card.metrics["wall_contact_steps_not_steered"] = int(np.sum(excused))
+    if not contacts and excused.any():
+        when = float(rec.t[int(np.argmax(excused))])
+        held = excused & _held_rows(run)
+        reasons = []
+        if held.any():
+            reasons.append(f"while the fixture held its body straight (hold_body: "
+                           f"{run.scenario.hold_body}; {_steps(int(held.sum()))}), so that its "
+                           "eyes could not steer it")
+        if (excused & ~held).any():
+            reasons.append("while it stayed at the water's edge, switching between walking "
+                           f"and swimming ({_steps(int((excused & ~held).sum()))}), where the "
+                           "switching moves it")
+        card.not_judged("avoids_walls", (
+            f"'avoids_walls' is not judged: the robot touched a wall or island (first at "
+            f"t = {when:.1f} s), but only {' and '.join(reasons)}; obstacle_avoidance judges "
+            "the eyes."), ctx.earned(["obstacle_avoidance", *ctx.failed_prerequisites]))
+        return
+    first = float(rec.t[int(np.argmax(touching & ~excused))]) if contacts else None
     card.judge("avoids_walls", contacts <= tol["max_wall_contacts"], Diagnostic(
         "wall_contact",
         f"The robot touched an island or a wall ({contacts} control steps, first at "

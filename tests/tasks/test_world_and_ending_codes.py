@@ -14,6 +14,7 @@ import math
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from grader.config import default_scenarios_dir, load_config
@@ -34,12 +35,14 @@ def codes(result) -> list[str]:
     return [d.code for d in result.diagnostics]
 
 
-def grade_task(config, task_id: str, world) -> object:
-    """``task_id`` on the correct synthetic student's bench runs plus one world run."""
+def grade_task(config, task_id: str, world, earned: dict[str, float] | None = None) -> object:
+    """``task_id`` on the correct synthetic student's bench runs plus one world run
+    (``earned``: the prerequisites' shares of their points)."""
     runs = {s.name: bench_run(Student(), s) for s in config.scenarios_for([task_id])
             if s.is_bench}
     runs[world.name] = world
-    ctx = TaskContext(config.assignment, config.assignment.tasks[task_id], runs)
+    ctx = TaskContext(config.assignment, config.assignment.tasks[task_id], runs,
+                      prerequisite_credit=dict(earned or {}))
     return TASKS[task_id](ctx)
 
 
@@ -103,6 +106,32 @@ def test_walking_on_in_the_water_is_no_mode_transition(config):
     assert "no_mode_transition" in codes(r) and "never_reached_water" not in codes(r)
     assert r.score <= 0.5 * r.max_score
     assert r.metrics["components"]["reached_water"]["passed"] is True
+
+
+def test_a_wall_touched_while_swimming_is_wall_contact(config):
+    run = webots_world(config, speed_m_s=0.1, swim_from_s=7.5)
+    run.recording.wall_contacts[run.recording.t >= 12.0] = 1
+    r = grade_task(config, "amphibious_course", run)
+    assert "wall_contact" in codes(r)
+    assert r.metrics["components"]["avoids_walls"]["passed"] is False
+    assert r.metrics["wall_contact_steps"] == int(np.sum(run.recording.t >= 12.0))
+
+
+def test_a_wall_touched_while_the_fixture_held_the_body_is_not_charged(config):
+    """webots_world holds the body straight while the GPS rule says walk (hold_body:
+    walking): the eyes' offset cannot steer then, so a contact then is not the
+    controller's; swimming, it is (above)."""
+    assert config.scenarios["webots_world"].hold_body == "walking"
+    run = webots_world(config, speed_m_s=0.1, swim_from_s=7.5)
+    walking = run.recording.t < 7.0
+    run.recording.wall_contacts[walking & (run.recording.t >= 5.0)] = 2
+    r = grade_task(config, "amphibious_course", run, earned={"obstacle_avoidance": 1.0})
+    assert "wall_contact" not in codes(r)
+    assert r.metrics["wall_contact_steps"] == 0
+    assert r.metrics["wall_contact_steps_not_steered"] > 0
+    note = next(d for d in r.diagnostics if "avoids_walls" in d.message)
+    assert "held its body straight" in note.message and "t = 5.0 s" in note.message
+    assert r.score == r.max_score
 
 
 @pytest.fixture(scope="module")
