@@ -34,13 +34,14 @@ SOFT_CFM = 0.001
 BOUNCE = 0.5
 BOUNCE_VELOCITY = 0.01
 DEFAULT_FRICTION = 1.0
-#: How far apart two shapes still get a contact point (m). ODE's colliders, and so
-#: Webots (``WbSimulationCluster::odeNearCallback`` -> ``dCollide``), make contact joints
-#: only where geometries overlap; Bullet's default keeps "speculative" points out to
-#: 0.02 m, each one a row of the solver's problem. 1 mm keeps a point for a leg that
-#: lifts by less than it moves in a 4 ms step (so that a contact is not dropped and
-#: remade every step) and no more: on land it halves the cost of a step.
-CONTACT_DISTANCE = 0.001
+#: PyBullet's ``contactBreakingThreshold``. ODE's colliders, and so Webots
+#: (``WbSimulationCluster::odeNearCallback`` -> ``dCollide``, its contact joints emptied
+#: every step), make contact joints only where geometries overlap. Bullet keeps a contact
+#: point, a row of the solver's problem, while the shapes part, until they are this
+#: factor times a shape's bounding radius apart (and widens every bounding box by it): at
+#: its default 0.02, a lifted leg keeps its rows for 1-2 mm. At 0.001 points go within
+#: 0.1 mm of parting, as in ODE, and a step on land costs less than half as much.
+CONTACT_BREAKING = 0.001
 
 
 def spring_damper(step_s: float) -> tuple[float, float]:
@@ -55,10 +56,10 @@ def _soft(client: int, body: int, link: int, step_s: float, **extra: float) -> N
 
 
 def set_world_parameters(client: int) -> None:
-    """The global part: the bounce velocity, and contact points only where shapes
-    (nearly) overlap (:data:`CONTACT_DISTANCE`). Call before the bodies are made."""
+    """The global part: the bounce velocity, and contact points only while shapes
+    (nearly) overlap (:data:`CONTACT_BREAKING`). Call before the bodies are made."""
     pb.setPhysicsEngineParameter(restitutionVelocityThreshold=BOUNCE_VELOCITY,
-                                 contactBreakingThreshold=CONTACT_DISTANCE,
+                                 contactBreakingThreshold=CONTACT_BREAKING,
                                  physicsClientId=client)
 
 

@@ -337,3 +337,43 @@ def test_contacts_bounce_by_half_above_the_bounce_velocity() -> None:
     assert speed_out == pytest.approx(expected, abs=0.01)
     slow_in, slow_out = _drop_ball(0.005)
     assert abs(slow_out) < 0.1 * slow_in
+
+
+def test_the_protos_cylinders_collide_as_cylinders() -> None:
+    """Salamander.proto's bounding Cylinders are ODE cylinders (``dCreateCylinder``):
+    each spine body collides as a cylinder and a box, not as PyBullet's default convex
+    hull of a URDF cylinder."""
+    sim = Simulation("walk_flat", duration_s=0.1)
+    sim.reset()
+    for link in sim.robot.spine_links:
+        kinds = sorted(s[2] for s in pb.getCollisionShapeData(sim.robot.id, link,
+                                                              physicsClientId=sim.client))
+        assert kinds == sorted([pb.GEOM_CYLINDER, pb.GEOM_BOX]), (link, kinds)
+    sim.close()
+
+
+@pytest.mark.parametrize(("gap", "touching"), [(-0.0005, True), (0.0005, False)])
+def test_contact_points_go_when_shapes_part(gap: float, touching: bool) -> None:
+    """ODE's colliders (and so Webots, ``dCollide`` in ``odeNearCallback``) make a contact
+    joint only where two geometries overlap, anew every step; Bullet keeps a point while
+    the shapes part, up to its breaking threshold (at its default, a 2 cm ball lifted
+    0.5 mm off the floor keeps its point). Here a ball resting 0.5 mm into the floor has
+    a point, and lifted to 0.5 mm above it, none."""
+    c = pb.connect(pb.DIRECT)
+    try:
+        contacts.set_world_parameters(c)
+        floor = pb.createMultiBody(0.0, pb.createCollisionShape(pb.GEOM_PLANE,
+                                                                physicsClientId=c),
+                                   physicsClientId=c)
+        ball = pb.createMultiBody(0.1, pb.createCollisionShape(pb.GEOM_SPHERE, radius=0.02,
+                                                               physicsClientId=c),
+                                  -1, (0.0, 0.0, 0.0195), physicsClientId=c)
+        pb.performCollisionDetection(physicsClientId=c)
+        assert pb.getContactPoints(ball, floor, physicsClientId=c)
+        pb.resetBasePositionAndOrientation(ball, (0.0, 0.0, 0.02 + gap), (0, 0, 0, 1),
+                                           physicsClientId=c)
+        pb.performCollisionDetection(physicsClientId=c)
+        points = pb.getContactPoints(ball, floor, physicsClientId=c)
+        assert bool(points) is touching, points
+    finally:
+        pb.disconnect(c)
