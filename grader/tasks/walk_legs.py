@@ -112,7 +112,7 @@ SPEC = TaskSpec(
         "frequency_rel": (0.10, "relative error allowed on turns per second"),
         "gait_phase_deg": (30.0, "error allowed on each leg's phase in the gait"),
         "min_walk_speed_bl_s": (0.12, "forward speed in walk_flat, body held straight "
-                                "(BL/s; half the reference's 0.25)"),
+                                "(BL/s; half the reference's 0.24)"),
         "min_up_z": (0.3, "lowest allowed up-axis z of any spine body (1 = upright)"),
     },
     options=WALK_LEGS_OPTIONS,

@@ -92,7 +92,7 @@ def test_legs_walk_no_faster_than_they_roll() -> None:
     """Walking on the legs alone (body straight), the robot moves at most as fast as a
     wheel of the stance's radius (the hinges 0.044 m above the floor) turning at the
     phase's rate, 2*pi*1.4 rad/s * 0.044 m = 0.47 BL/s, and at least half that
-    (0.25 BL/s, the legs following Webots' servo within 0.01 rad rms)."""
+    (0.24 BL/s, the legs following Webots' servo exactly)."""
     walk = drive("walk_flat", 10.0, Gait(mode="walk"), hold_body="always")
     rolling = 2 * math.pi * 1.4 * m.REST_HEIGHT / m.body_length()
     assert 0.5 * rolling < forward_speed_bl_s(walk) <= rolling
@@ -107,7 +107,7 @@ def test_legs_turning_backward_walk_forward() -> None:
 
 
 def test_walks_forward_upright_with_the_handout_gait() -> None:
-    """The handout's C-shaped walking body on flat land: 0.62 BL/s (0.62-0.63 under
+    """The handout's C-shaped walking body on flat land: 0.74 BL/s (0.70-0.76 under
     nudges of 1e-12 to 1e-6 rad). Graded world runs hold the body straight on land
     (Simulation's ``hold_body``)."""
     rec = drive("walk_flat", 10.0, Gait(mode="walk"))
@@ -173,7 +173,7 @@ def test_from_the_slope_the_handouts_legs_catch_it_at_the_shore() -> None:
 def test_from_the_slope_the_samples_backward_legs_swim_off_the_shore() -> None:
     """The sample's controller parks its legs backward (- pi/2): it walks into the pool
     and swims on, touching nothing (at the water's edge it may switch back a few times
-    while its belly still touches the slope: 7 times from here, then no more)."""
+    while its belly still touches the slope: from here it does not)."""
     rec = drive_sample(_on_the_slope(-3.0, -1.5), 15.0)
     first_swim = int(np.argmax(rec.mode == SWIM))
     assert rec.mode.any() and rec.t[first_swim] < 8.0
