@@ -4,6 +4,9 @@
 ``--junit FILE`` -> :func:`write_junit`. Each is written atomically; an error writing
 one (a full disk, a folder that is a file) is raised as :class:`ReportWriteError`
 naming the file, after the others have been tried.
+
+The HTML writer (and with it matplotlib, for its figures) is imported only when an
+HTML report is asked for: a check without ``--report`` does not pay for it.
 """
 
 from __future__ import annotations
@@ -11,7 +14,6 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from grader.reports.html_report import write_html_report
 from grader.reports.json_report import write_json_report
 from grader.reports.junit import write_junit
 from grader.reports.model import GradeReport
@@ -21,6 +23,12 @@ HTML_NAME = "report.html"
 
 class ReportWriteError(Exception):
     """One or more output files could not be written; the message names each."""
+
+
+def _write_html(report: GradeReport, path: Path) -> Path:
+    from grader.reports.html_report import write_html_report
+
+    return write_html_report(report, path)
 
 
 def write_outputs(
@@ -35,7 +43,7 @@ def write_outputs(
     if json_path is not None:
         jobs.append((Path(json_path), write_json_report))
     if report_dir is not None:
-        jobs.append((Path(report_dir) / HTML_NAME, write_html_report))
+        jobs.append((Path(report_dir) / HTML_NAME, _write_html))
     if junit_path is not None:
         jobs.append((Path(junit_path), write_junit))
     written, errors = [], []
