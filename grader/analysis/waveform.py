@@ -66,14 +66,64 @@ def fit_sine(t: np.ndarray, y: np.ndarray, frequency: float) -> SineFit:
     )
 
 
+#: most sample-by-frequency products :func:`_explained` holds at once (memory bound)
+_CHUNK = 1 << 20
+#: smallest to largest eigenvalue of the columns' Gram matrix below which a frequency
+#: is left to np.linalg.lstsq (whose rank cut-off this ratio's root is far above)
+_WEAK = 1e-8
+
+
 def _explained(t: np.ndarray, Y: np.ndarray, freqs: np.ndarray) -> np.ndarray:
-    """Power explained by a sinusoid + offset at each frequency, summed over columns."""
+    """Power explained by a sinusoid + offset at each frequency, summed over columns.
+
+    That is ``||P Yc||^2`` for the projection ``P`` onto ``span{sin, cos, 1}`` and the
+    columns ``Yc`` of ``Y`` about their means, computed for all frequencies at once:
+    ``Yc`` has no part along ``1``, so ``P Yc`` is its projection onto the sine and
+    cosine taken about their own means, a 2x2 system per frequency, solved in closed
+    form. Time is counted from the first sample (the same span, a smaller argument). A
+    frequency where the three columns are far from independent (sampled at the sine's
+    zeros, a frequency near 0), where a least-squares solver may find them of lower rank
+    and drop one, is left to that solver, as each frequency once was.
+    """
     Yc = Y - Y.mean(axis=0)
+    tc = t - t[0]
+    freqs = np.asarray(freqs, float)
     out = np.empty(len(freqs))
-    for k, f in enumerate(freqs):
-        X = _design(t, f)
-        coef, *_ = np.linalg.lstsq(X, Yc, rcond=None)
-        out[k] = float(np.sum((X @ coef) ** 2))
+    rows = max(1, _CHUNK // max(len(t), 1))
+    for start in range(0, len(freqs), rows):
+        f = freqs[start:start + rows]
+        arg = (2 * math.pi * f)[:, None] * tc[None, :]
+        S = np.sin(arg)
+        C = np.cos(arg)
+        ms = S.mean(axis=1)
+        mc = C.mean(axis=1)
+        S -= ms[:, None]
+        C -= mc[:, None]
+        ss = np.einsum("kn,kn->k", S, S)
+        cc = np.einsum("kn,kn->k", C, C)
+        sc = np.einsum("kn,kn->k", S, C)
+        bs = S @ Yc
+        bc = C @ Yc
+        det = ss * cc - sc * sc
+        with np.errstate(divide="ignore", invalid="ignore"):
+            power = np.sum(cc[:, None] * bs * bs - 2 * sc[:, None] * bs * bc
+                           + ss[:, None] * bc * bc, axis=1) / det
+        n = float(len(t))
+        gram = np.empty((len(f), 3, 3))  # of the raw columns sin, cos, 1
+        gram[:, 0, 0] = ss + n * ms * ms
+        gram[:, 1, 1] = cc + n * mc * mc
+        gram[:, 0, 1] = gram[:, 1, 0] = sc + n * ms * mc
+        gram[:, 0, 2] = gram[:, 2, 0] = n * ms
+        gram[:, 1, 2] = gram[:, 2, 1] = n * mc
+        gram[:, 2, 2] = n
+        eig = np.linalg.eigvalsh(gram)
+        # singular values 1e-4 apart at most: far above the solver's cut-off (about 1e-13)
+        weak = ~(eig[:, 0] > _WEAK * eig[:, 2]) | ~np.isfinite(power)
+        for k in np.flatnonzero(weak):
+            X = _design(t, float(f[k]))
+            coef, *_ = np.linalg.lstsq(X, Yc, rcond=None)
+            power[k] = float(np.sum((X @ coef) ** 2))
+        out[start:start + rows] = power
     return out
 
 
