@@ -15,7 +15,7 @@ import multiprocessing
 import os
 import time
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
@@ -37,7 +37,7 @@ from grader.tasks.registry import TASKS
 from grader.tasks.result import Diagnostic, TaskResult
 from grader.tasks.scoring import ENDING_CODES
 from grader.tasks.slip_causes import attach_slips
-from grader.tasks.source_causes import attach_sources, gather
+from grader.tasks.source_causes import SourceEvidence, attach_sources, gather
 
 #: progress(event, scenario_name, done_count, total_count)
 Progress = Callable[[str, str, int, int], None]
@@ -211,7 +211,9 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     if progress:
         for s in scenarios:
             progress("start", s.name, 0, total)
+    evidence: Future[SourceEvidence]  # started once the workers exist: see below
     if n_jobs == 1:
+        evidence = _gather_meanwhile(controller, language, build)
         for s in scenarios:
             runs[s.name] = run_scenario(controller, s, replay_dir, limits)
             if progress:
@@ -228,6 +230,9 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                                  initargs=(claimed, cores)) as pool:
             futures = {pool.submit(run_scenario, controller, s, replay_dir, limits): s
                        for s in ordered}
+            # every worker is forked by now (fork starts them all at the first submit,
+            # spawn forks none): no fork copies the thread that gathers the evidence
+            evidence = _gather_meanwhile(controller, language, build)
             for fut in as_completed(futures):
                 s = futures[fut]
                 runs[s.name] = fut.result()
@@ -240,7 +245,7 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
         return run_scenario(controller, run.scenario, None, limits, transform=transform)
 
     tasks = grade_runs(config, runs, wanted, experiment)
-    source_notes = _source_evidence(tasks, controller, language, build)
+    source_notes = _source_evidence(tasks, evidence.result())
     in_language(tasks, language)
     reason = _ungradable_reason(runs)
     summaries = [runs[n].summary for n in sorted(runs)]
@@ -299,11 +304,23 @@ def not_gradable(config: GradingConfig, task_ids: list[str], code: str, reason: 
                        max_score=config.assignment.max_score(task_ids), **report)
 
 
-def _source_evidence(tasks: list[TaskResult], controller: str, language: str,
-                     build: dict[str, Any]) -> dict[str, list[str]]:
+def _gather_meanwhile(controller: str, language: str, build: dict[str, Any]
+                      ) -> Future[SourceEvidence]:
+    """The source's evidence (its own checks: the AST's, ruff, clang-tidy), gathered in a
+    thread while the scenarios run: it reads the prepared source only, never a run, and
+    its tools wait on their own processes (a C file's clang-tidy takes as long as a
+    bench scenario). The thread ends with the tools' own time-outs."""
+    pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="source-evidence")
+    try:
+        return pool.submit(gather, controller, language, build.get("notes", []))
+    finally:
+        pool.shutdown(wait=False)
+
+
+def _source_evidence(tasks: list[TaskResult], evidence: SourceEvidence
+                     ) -> dict[str, list[str]]:
     """Join the source's own diagnostics to the findings they explain (in place); what
     stays a note, and which checks could not run, for the report's build section."""
-    evidence = gather(controller, language, build.get("notes", []))
     unjoined = attach_sources(tasks, evidence)
     out: dict[str, list[str]] = {}
     if unjoined:
