@@ -41,6 +41,7 @@ import termios
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 from typing import Literal
 
@@ -216,6 +217,27 @@ def check_child_can_read(lim: Limits) -> None:
     host.check_reachable(needed, lim.run_as, why)
 
 
+@cache
+def bootstrap_bytecode() -> None:
+    """Write the bytecode of the child's own modules (``webots/``) once per grader process,
+    where this Python may write bytecode at all.
+
+    The child runs with ``-B``: it never writes bytecode, neither beside the student's
+    files nor in ours (it could not: it may write its working folder only). Where the
+    installation's bytecode was never written (an editable install, ``pip install
+    --no-compile``), every child would compile ``controller.py`` and the bootstrap's
+    modules again, a quarter of a short run's CPU. The grader writes it instead, as
+    ``import`` would (atomically, checked against the source's time stamp); a child that
+    cannot read it compiles the source, as before.
+    """
+    if sys.dont_write_bytecode:
+        return
+    import compileall
+
+    with contextlib.suppress(OSError):
+        compileall.compile_dir(WEBOTS_DIR, maxlevels=0, quiet=2, optimize=0)
+
+
 class ControllerProcess:
     """One student controller in its own process; use as a context manager.
 
@@ -333,6 +355,7 @@ class ControllerProcess:
         self._from_child, from_child_w = os.pipe()
         self._supervisor, supervisor_w = os.pipe()
         child_limits["supervisor_fd"] = supervisor_w
+        bootstrap_bytecode()
         with open(self._log_path, "wb") as log, open(os.devnull, "rb") as devnull:
             self._proc = subprocess.Popen(
                 [

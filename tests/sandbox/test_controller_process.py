@@ -254,3 +254,58 @@ def test_the_childs_motor_order_is_the_worlds():
 
     assert proto.MOTOR_NAMES == robot_model.MOTORS
     assert len(robot_model.MOTORS) == proto.N_MOTORS
+
+
+# -- start-up -----------------------------------------------------------------------------
+
+
+def test_the_child_starts_without_the_modules_it_can_do_without(tmp_path):
+    """Paid on every run: the bootstrap and ``controller`` load no typing, json, runpy or
+    contextlib (a student's file may, at its own cost; the installation's own ``.pth``
+    files may, before any of ours runs, as in an editable install)."""
+    import subprocess
+    import sys
+
+    avoided = ("typing", "json", "runpy", "contextlib")
+    bare = subprocess.run([sys.executable, "-I", "-B", "-c",
+                           "import sys; print(' '.join(sys.modules))"],
+                          capture_output=True, text=True, check=True).stdout.split()
+    probe = tmp_path / "probe.py"
+    probe.write_text(
+        "import sys\n"
+        "from controller import Robot\n"
+        f"loaded = [m for m in {avoided!r} if m in sys.modules]\n"
+        "import json\n"
+        "print(json.dumps({'loaded_before': loaded}))\n"
+        "robot = Robot()\n"
+        "while robot.step(32) != -1:\n"
+        "    pass\n")
+    episode = run(probe, 0.2)
+    assert episode.status == "ok", episode.message
+    (name, loaded), = observations(episode.log)
+    assert name == "loaded_before" and set(loaded) <= set(bare), loaded
+    assert "typing" not in bare  # else this test would show nothing of typing
+
+
+def test_the_childs_own_modules_get_their_bytecode_where_python_writes_it(tmp_path,
+                                                                         monkeypatch):
+    """The child never writes bytecode (``-B``); the grader writes it for the child's own
+    modules once, unless this Python is told not to write any."""
+    import shutil
+    import sys
+
+    from grader.sandbox import process
+
+    copy = tmp_path / "webots"
+    shutil.copytree(process.WEBOTS_DIR, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(process, "WEBOTS_DIR", copy)
+    monkeypatch.setattr(sys, "dont_write_bytecode", True)
+    process.bootstrap_bytecode.__wrapped__()
+    assert not (copy / "__pycache__").exists()
+    monkeypatch.setattr(sys, "dont_write_bytecode", False)
+    process.bootstrap_bytecode.__wrapped__()
+    import importlib.util
+
+    for name in ("controller.py", "_grader_confine.py", "_grader_link.py"):
+        cached = Path(importlib.util.cache_from_source(str(copy / name), optimization=""))
+        assert cached.is_file(), name

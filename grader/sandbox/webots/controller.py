@@ -30,10 +30,13 @@ from __future__ import annotations
 import math
 import os
 import sys
-from typing import NoReturn
 
 import _grader_link
 import _grader_protocol as _proto
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:  # typing is a tenth of a run's start-up in the child: for checkers only
+    from typing import NoReturn
 
 __all__ = ["GPS", "Device", "DistanceSensor", "Keyboard", "Motor", "Node",
            "NotAvailableInGrader", "Robot"]
