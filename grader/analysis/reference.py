@@ -69,7 +69,8 @@ class FormulaReference:
     def frequency(self) -> float:
         return self.constants.FREQUENCY
 
-    def at(self, t: np.ndarray, shift: float = 0.0) -> np.ndarray:
+    def at(self, t: np.ndarray, shift: float | np.ndarray = 0.0) -> np.ndarray:
+        """The targets at times ``t`` (N, 10); ``shift``: one phase, or one per time."""
         phase = shift - 2 * math.pi * self.constants.FREQUENCY * np.asarray(t, float)
         return swim_targets(self.constants, phase) if self.mode == SWIM else walk_targets(
             self.constants, phase)
@@ -98,7 +99,8 @@ class TraceReference:
     targets: np.ndarray
     frequency: float
 
-    def at(self, t: np.ndarray, shift: float = 0.0) -> np.ndarray:
+    def at(self, t: np.ndarray, shift: float | np.ndarray = 0.0) -> np.ndarray:
+        """The targets at times ``t`` (N, 10); ``shift``: one phase, or one per time."""
         dt = shift / (2 * math.pi * self.frequency) if self.frequency > 0 else 0.0
         q = np.asarray(t, float) + dt
         t0, t1 = float(self.t[0]), float(self.t[-1])
@@ -200,18 +202,27 @@ def align(ref: Reference, t: np.ndarray, y: np.ndarray, columns: list[int] | sli
     # constant offsets (spine_offset) are the obstacle task's business, not the wave's
     y_sel = y[:, columns] - y[:, columns].mean(axis=0)
 
-    def err(shift: float) -> float:
-        r = ref.at(t, shift)[:, columns]
+    def err_of(r: np.ndarray) -> float:
         return float(np.mean((y_sel - (r - r.mean(axis=0))) ** 2))
 
+    def err(shift: float) -> float:
+        return err_of(ref.at(t, shift)[:, columns])
+
     grid = np.linspace(0, 2 * math.pi, 180, endpoint=False)
-    errors = np.array([err(s) for s in grid])
-    best = float(grid[int(np.argmin(errors))])
+    # the references at every grid shift in one call (``at`` is elementwise in the
+    # shift, so each block is what ``at(t, shift)`` gives), each error as ``err`` takes it
+    n = len(t)
+    blocks = ref.at(np.tile(np.asarray(t, float), len(grid)), np.repeat(grid, n))[:, columns]
+    errors = np.array([err_of(blocks[k * n:(k + 1) * n]) for k in range(len(grid))])
+    k = int(np.argmin(errors))
+    best, best_err = float(grid[k]), float(errors[k])
     step = grid[1] - grid[0]
     for _ in range(20):
         step /= 2
-        candidates = (best - step, best, best + step)
-        best = min(candidates, key=err)
+        # min() keeps the first of equal errors: the same order, best's error known
+        lower, upper = best - step, best + step
+        candidates = ((lower, err(lower)), (best, best_err), (upper, err(upper)))
+        best, best_err = min(candidates, key=lambda c: c[1])
     full = ref.at(t, best)
     r = full[:, columns] - full[:, columns].mean(axis=0)
     denom = float(np.sqrt(np.mean((r - r.mean(axis=0)) ** 2)))
