@@ -68,9 +68,13 @@ def fit_sine(t: np.ndarray, y: np.ndarray, frequency: float) -> SineFit:
 
 #: most sample-by-frequency products :func:`_explained` holds at once (memory bound)
 _CHUNK = 1 << 20
-#: smallest to largest eigenvalue of the columns' Gram matrix below which a frequency
-#: is left to np.linalg.lstsq (whose rank cut-off this ratio's root is far above)
-_WEAK = 1e-8
+#: below these, a frequency is left to np.linalg.lstsq: the Gram determinant of the
+#: columns sin, cos, 1 over the product of its diagonal (1: orthogonal columns), and a
+#: column's squared norm over the largest's. Above both, the smallest singular value of
+#: the columns is at least 2e-8 of the largest: far above the solver's rank cut-off
+#: (about 1e-13 of it), where it finds full rank and the same projection.
+_WEAK = 1e-6
+_SMALL = 1e-8
 
 
 def _explained(t: np.ndarray, Y: np.ndarray, freqs: np.ndarray) -> np.ndarray:
@@ -108,17 +112,16 @@ def _explained(t: np.ndarray, Y: np.ndarray, freqs: np.ndarray) -> np.ndarray:
         with np.errstate(divide="ignore", invalid="ignore"):
             power = np.sum(cc[:, None] * bs * bs - 2 * sc[:, None] * bs * bc
                            + ss[:, None] * bc * bc, axis=1) / det
+        # far from dependent (then a least-squares solver finds full rank and this is its
+        # projection): the Gram matrix of the raw columns sin, cos, 1 (its determinant is
+        # n * det, the means taken out) against the product of its diagonal, and no
+        # column small beside another
         n = float(len(t))
-        gram = np.empty((len(f), 3, 3))  # of the raw columns sin, cos, 1
-        gram[:, 0, 0] = ss + n * ms * ms
-        gram[:, 1, 1] = cc + n * mc * mc
-        gram[:, 0, 1] = gram[:, 1, 0] = sc + n * ms * mc
-        gram[:, 0, 2] = gram[:, 2, 0] = n * ms
-        gram[:, 1, 2] = gram[:, 2, 1] = n * mc
-        gram[:, 2, 2] = n
-        eig = np.linalg.eigvalsh(gram)
-        # singular values 1e-4 apart at most: far above the solver's cut-off (about 1e-13)
-        weak = ~(eig[:, 0] > _WEAK * eig[:, 2]) | ~np.isfinite(power)
+        g_ss = ss + n * ms * ms
+        g_cc = cc + n * mc * mc
+        largest = np.maximum(np.maximum(g_ss, g_cc), n)
+        weak = ~((det > _WEAK * g_ss * g_cc) & (np.minimum(g_ss, g_cc) > _SMALL * largest)
+                 & np.isfinite(power))
         for k in np.flatnonzero(weak):
             X = _design(t, float(f[k]))
             coef, *_ = np.linalg.lstsq(X, Yc, rcond=None)
