@@ -6,9 +6,10 @@ waits: the check lasts as long as that scenario's tail. Handing out the longest 
 cost. Simulated seconds are a poor guess (a second of walking, with its contacts, costs
 several seconds of swimming), so the guess is the wall time the same scenario took the
 last time it ran on this machine, kept in a small file of the grader's user
-(``$SALAMANDER_GRADER_COSTS``, else ``~/.cache/salamander-grader/scenario-seconds.json``,
-in a folder of mode 0700). Until every scenario of a check has such a time, the order is
-by simulated duration.
+(``$SALAMANDER_GRADER_COSTS``, else ``~/.cache/salamander-grader/scenario-seconds.json``:
+mode 0600, in a folder made 0700 if it makes one; it changes the mode of no folder it
+finds). Until every scenario of a check has such a time, the order is by simulated
+duration.
 
 The order changes no score: each scenario runs in a fresh world in its own process and
 results are collected by name. The file holds a hash per scenario (of its name, world,
@@ -74,8 +75,8 @@ def remember(wall_s: Iterable[tuple[Scenario, float]]) -> None:
         return
     path = costs_path()
     with contextlib.suppress(OSError):
-        path.parent.mkdir(parents=True, exist_ok=True)
-        os.chmod(path.parent, 0o700)
+        if not path.parent.is_dir():  # a folder of its own, private; never one it found
+            path.parent.mkdir(mode=0o700, parents=True)
         merged = {**{k: v for k, v in _read().items() if k not in fresh}, **fresh}
         if len(merged) > MAX_ENTRIES:
             merged = dict(list(merged.items())[-MAX_ENTRIES:])

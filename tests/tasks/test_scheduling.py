@@ -5,6 +5,7 @@ unwritable only leaves the order by simulated duration."""
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import replace
 from pathlib import Path
 
@@ -54,7 +55,18 @@ def test_the_record_holds_no_scenario_name_and_keeps_the_newest_time(costs, scen
     text = costs.read_text()
     assert all(s.name not in text and s.world not in text for s in scenarios[:2])
     assert sorted(json.loads(text).values()) == [0.25, 2.5]
-    assert oct(costs.parent.stat().st_mode & 0o777) == "0o700"
+    assert oct(costs.parent.stat().st_mode & 0o777) == "0o700"  # the folder it made
+    assert oct(costs.stat().st_mode & 0o777) == "0o600"
+
+
+def test_a_folder_it_finds_keeps_its_mode(tmp_path, monkeypatch, scenarios):
+    shared = tmp_path / "shared"
+    shared.mkdir()
+    os.chmod(shared, 0o1777)  # as /tmp is: the record must never take it private
+    monkeypatch.setenv("SALAMANDER_GRADER_COSTS", str(shared / "costs.json"))
+    scheduling.remember([(scenarios[0], 1.0)])
+    assert (shared / "costs.json").is_file()
+    assert oct(shared.stat().st_mode & 0o7777) == "0o1777"
 
 
 def test_a_changed_scenario_is_a_new_one(scenarios):
