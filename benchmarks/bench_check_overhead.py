@@ -44,9 +44,9 @@ print(json.dumps({"wall": time.perf_counter() - started,
 """
 
 
-def check(checkout: Path, costs: Path) -> dict[str, float]:
+def check(checkout: Path) -> dict[str, float]:
     """One whole check with ``checkout``'s grader (its own reference file)."""
-    env = {**os.environ, "PYTHONPATH": str(checkout), "SALAMANDER_GRADER_COSTS": str(costs)}
+    env = {**os.environ, "PYTHONPATH": str(checkout)}
     done = subprocess.run([sys.executable, "-c", CHECK,
                            str(checkout / "reference" / "salamander_reference.py")],
                           env=env, check=True, capture_output=True, text=True,
@@ -93,14 +93,13 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=10, help="of each analysis timing")
     args = parser.parse_args()
     if args.old is not None:
-        costs = Path(tempfile.mkdtemp()) / "scenario-seconds.json"
         sides = (("old", args.old.resolve()), ("new", ROOT))
-        for _, checkout in sides:  # a warm-up each (and the scenario times recorded)
-            check(checkout, costs)
+        for _, checkout in sides:  # a warm-up each
+            check(checkout)
         runs: dict[str, list[dict[str, float]]] = {"old": [], "new": []}
         for _ in range(args.rounds):
             for label, checkout in sides:
-                runs[label].append(check(checkout, costs))
+                runs[label].append(check(checkout))
         for key in ("wall", "main_cpu", "children_cpu"):
             old, new = (statistics.median(r[key] for r in runs[side]) for side in ("old", "new"))
             print(f"check {key}: old {old:.3f} s, new {new:.3f} s, new/old {new / old:.3f}")

@@ -31,7 +31,6 @@ from grader.reports.model import GradeReport
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import CoreSlots, claim_core
 from grader.sandbox.runtimes import PrepareError, prepare, runtime_for
-from grader.scheduling import costliest_first, remember
 from grader.tasks.c_terms import in_language
 from grader.tasks.context import ScenarioRun, TaskContext
 from grader.tasks.registry import TASKS
@@ -222,8 +221,8 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
             if progress:
                 progress("done", s.name, len(runs), total)
     else:
-        # costliest first, so that the pool is not left waiting on one long world at the end
-        ordered = costliest_first(scenarios)
+        # longest first, so that the pool is not left waiting on one long world at the end
+        ordered = sorted(scenarios, key=lambda s: (-s.duration_s, s.name))
         # each worker on a core of its own, so that no two pair up on one (see placement)
         context = multiprocessing.get_context()
         slots = CoreSlots(n_jobs)
@@ -241,8 +240,6 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                 runs[s.name] = fut.result()
                 if progress:
                     progress("done", s.name, len(runs), total)
-    remember((r.scenario, r.summary.get("wall_time_s")) for r in runs.values()
-             if r.status == "ok")  # a run cut short says nothing of its cost
     if replays_beside is not None and replay_dir is not None:
         _replays_beside(str(replays_beside), runs, replay_dir, limits)
 
