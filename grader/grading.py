@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import sys
 import time
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
@@ -228,8 +229,9 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
         slots = CoreSlots(n_jobs)
         cores = [core for core in (slots.take() for _ in range(n_jobs)) if core is not None]
         claimed = context.Value("i", 0)  # how many workers have taken their core
-        with ProcessPoolExecutor(max_workers=n_jobs, mp_context=context, initializer=claim_core,
-                                 initargs=(claimed, cores)) as pool:
+        with ProcessPoolExecutor(max_workers=n_jobs, mp_context=context,
+                                 initializer=_start_worker,
+                                 initargs=(claimed, cores, os.getpid())) as pool:
             futures = {pool.submit(run_scenario, controller, s, replay_dir, limits): s
                        for s in ordered}
             # every worker is forked by now (fork starts them all at the first submit,
@@ -268,6 +270,27 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     report.build = {**build, **source_notes}
     report.wall_time_s = time.perf_counter() - started
     return report
+
+
+def _start_worker(claimed: Any, cores: list[int], grader_pid: int) -> None:
+    """Pool initializer: the worker ends with the grader, then takes its core.
+
+    A grader killed (SIGTERM, SIGKILL) cannot shut its pool down, and its idle workers
+    would wait for work forever: on Linux each asks the kernel for SIGTERM when the
+    grader's process ends (``PR_SET_PDEATHSIG``), and leaves at once if it already has.
+    """
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+
+        ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+        if os.getppid() != grader_pid:  # it ended before the request was made
+            os._exit(1)
+    claim_core(claimed, cores)
+
+
+#: Linux's prctl option: the signal this process gets when its parent ends
+_PR_SET_PDEATHSIG = 1
 
 
 def _replays_beside(other: str, runs: dict[str, ScenarioRun], replay_dir: str,
