@@ -65,6 +65,23 @@ CONTROLLER_WATER_LEVEL = 0.0
 #: (see the module docstring); False steps them as any other world.
 BENCH_WITHOUT_STEPPING = True
 
+#: (process id, client) of the PyBullet DIRECT clients that no run holds. Connecting one
+#: costs 20-25 ms, a tenth of a bench run; ``resetSimulation`` (0.3 ms) deletes the
+#: dynamics world and makes a new one, so that a run on a client used before is a run
+#: on a fresh one (``tests/world/test_physics_facts.py``: identical recordings). A
+#: client made before a fork belongs to the parent: the child makes its own.
+_FREE_CLIENTS: list[tuple[int, int]] = []
+
+
+def _direct_client() -> int:
+    """A PyBullet DIRECT client for a run: one no run holds, or a new one."""
+    pid = os.getpid()
+    while _FREE_CLIENTS:
+        owner, client = _FREE_CLIENTS.pop()
+        if owner == pid and pb.isConnected(physicsClientId=client):
+            return client
+    return pb.connect(pb.DIRECT)
+
 
 class Simulation:
     """A world with the salamander in it. See the module docstring."""
@@ -126,7 +143,7 @@ class Simulation:
             self.client = pb.connect(pb.GUI)
             self._gui_started = time.perf_counter()
         else:
-            self.client = pb.connect(pb.DIRECT)
+            self.client = _direct_client()
         c = self.client
         pb.resetSimulation(physicsClientId=c)
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
@@ -195,7 +212,11 @@ class Simulation:
             if self.gif is not None:
                 self.replay_path = self.gif.write()
                 self.gif = None
-            pb.disconnect(self.client)
+            if self.gui:
+                pb.disconnect(self.client)
+            else:  # emptied now (its memory), and kept for the next run
+                pb.resetSimulation(physicsClientId=self.client)
+                _FREE_CLIENTS.append((os.getpid(), self.client))
             self.client = -1
 
     def __enter__(self) -> Simulation:

@@ -122,6 +122,23 @@ def test_same_input_gives_identical_recordings() -> None:
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
 
 
+def test_a_client_used_before_gives_the_recording_of_a_fresh_one() -> None:
+    """Runs reuse a process's PyBullet client (connecting costs 20-25 ms): after other
+    worlds on it (land, contacts, water), the same run gives the same recording."""
+    from grader.world import simulation
+
+    simulation._FREE_CLIENTS.clear()
+    first = drive("swim_wall", 3.0, Gait(spine_offset=None))
+    (_, client), = simulation._FREE_CLIENTS
+    drive_sample("webots_world", 2.0)
+    drive("walk_flat", 1.0, Gait(mode="walk"))
+    again = drive("swim_wall", 3.0, Gait(spine_offset=None))
+    assert [c for _, c in simulation._FREE_CLIENTS] == [client]  # the same client
+    for name in ("commanded", "measured", "base_pos", "base_quat", "com_pos", "eyes", "gps",
+                 "wall_contacts"):
+        assert np.array_equal(getattr(first, name), getattr(again, name)), name
+
+
 def _on_the_slope(x: float, y: float) -> object:
     """webots_world with the robot standing on the beach slope at (x, y), facing the pool,
     along the slope (pitched 5 deg nose down: level, its tail would start in the ground)."""
