@@ -8,8 +8,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-#: imported only where a figure is drawn or a batch is run
-NOT_AT_START = ("matplotlib", "PIL", "grader.reports.plots", "grader.batch.runner")
+#: imported only where a figure is drawn or a batch is run, and (the scenario files'
+#: validator, YAML, the tasks) only where scenario files are read
+NOT_AT_START = ("matplotlib", "PIL", "grader.reports.plots", "grader.batch.runner",
+                "jsonschema", "yaml", "grader.tasks.registry")
 
 
 def test_the_command_line_starts_without_the_plotting_library() -> None:

@@ -219,3 +219,20 @@ def test_a_set_that_gives_the_parts_it_cannot_show_weight_0_is_accepted(tmp_path
     from grader.config import require_every_part_shown
 
     require_every_part_shown(load_config(bench_only_set(tmp_path / "bench")))
+
+
+def test_the_package_names_load_on_first_use_and_all_resolve() -> None:
+    """grader.config loads each public name from its module when it is first asked for
+    (a command that needs only ConfigError does not load the validator): every name of
+    ``__all__`` resolves, to the defining module's object."""
+    import importlib
+
+    import grader.config as config
+
+    for name in config.__all__:
+        value = getattr(config, name)
+        module = importlib.import_module(f"grader.config.{config._WHERE[name]}")
+        assert value is getattr(module, name)
+    assert sorted(config.__all__) == sorted(config._WHERE)
+    with pytest.raises(AttributeError):
+        config.no_such_name  # noqa: B018

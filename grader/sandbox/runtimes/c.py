@@ -18,7 +18,6 @@ import stat
 import subprocess
 from pathlib import Path
 
-from grader.sandbox.runtimes import c_build
 from grader.sandbox.runtimes.base import EndingFacts, Prepared, PrepareError
 
 #: options of the undefined-behaviour sanitizer in the child: stop at the first error,
@@ -80,6 +79,8 @@ def controller_sources(controller: Path) -> dict[str, bytes]:
 
 def _read_own(path: Path, folder: Path) -> bytes:
     """The bytes of ``path``, a regular file of ``folder`` (PrepareError otherwise)."""
+    from grader.sandbox.runtimes import c_build  # (the compiler's side: only for C)
+
     c_build.check_name(path.name)
     if path.is_symlink():
         target = Path(os.path.realpath(path))
@@ -114,6 +115,8 @@ class CRuntime:
             sources = controller_sources(source)
         except OSError as exc:
             raise PrepareError(f"cannot read {source.name}: {exc.strerror}") from None
+        from grader.sandbox.runtimes import c_build
+
         built = c_build.build(sources)
         if not built.ok:
             raise PrepareError(f"{source.name} does not compile: {built.error}", built.output)
@@ -172,6 +175,8 @@ class CRuntime:
         file, line = Path(found["file"]).name[:100], found["line"][:12]
         what = _clean(found["what"].strip(), RUNTIME_ERROR_CHARS)
         tail = facts.log[found.start():]
+        from grader.sandbox.runtimes import c_build
+
         offsets = [int(m["off"], 16) for m in _UBSAN_FRAME.finditer(tail)
                    if Path(m["module"]).name == c_build.PROGRAM_NAME]
         places = resolve(prepared, offsets)
