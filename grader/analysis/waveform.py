@@ -130,12 +130,20 @@ def _explained(t: np.ndarray, Y: np.ndarray, freqs: np.ndarray) -> np.ndarray:
     return out
 
 
+#: the refinement around the coarse grid's best: rounds of a grid of this many points
+#: across the bracket, each keeping the two steps around its best (1/32 of the bracket):
+#: after 4 rounds 2e-6 of a coarse step, in 4 batched evaluations
+ZOOM_POINTS = 65
+ZOOM_ROUNDS = 4
+
+
 def estimate_frequency(t: np.ndarray, Y: np.ndarray, f_min: float = 0.2,
                        f_max: float | None = None) -> float:
     """The frequency (Hz) of the sinusoid that best explains all columns of ``Y`` together.
 
-    A coarse grid (resolution well below one cycle over the window) then a golden-section
-    refinement; deterministic. Returns 0 when the signals do not move.
+    A coarse grid (resolution well below one cycle over the window) then finer grids
+    around its best (:data:`ZOOM_ROUNDS`); deterministic. Returns 0 when the signals do
+    not move.
     """
     t = np.asarray(t, float)
     Y = np.asarray(Y, float).reshape(len(t), -1)
@@ -150,20 +158,11 @@ def estimate_frequency(t: np.ndarray, Y: np.ndarray, f_min: float = 0.2,
     power = _explained(t, Y, grid)
     k = int(np.argmax(power))
     lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
-    g = (math.sqrt(5) - 1) / 2
-    a, b = lo, hi
-    c, d = b - g * (b - a), a + g * (b - a)
-    pc, pd = _explained(t, Y, np.array([c]))[0], _explained(t, Y, np.array([d]))[0]
-    for _ in range(30):
-        if pc > pd:
-            b, d, pd = d, c, pc
-            c = b - g * (b - a)
-            pc = _explained(t, Y, np.array([c]))[0]
-        else:
-            a, c, pc = c, d, pd
-            d = a + g * (b - a)
-            pd = _explained(t, Y, np.array([d]))[0]
-    return float((a + b) / 2)
+    for _ in range(ZOOM_ROUNDS):  # each round: the bracket around the best of a finer grid
+        fine = np.linspace(lo, hi, ZOOM_POINTS)
+        j = int(np.argmax(_explained(t, Y, fine)))
+        lo, hi = fine[max(j - 1, 0)], fine[min(j + 1, ZOOM_POINTS - 1)]
+    return float((lo + hi) / 2)
 
 
 @dataclass(frozen=True)

@@ -12,10 +12,10 @@ import pytest
 from grader.analysis import waveform
 from grader.analysis.waveform import estimate_frequency
 
-#: the golden-section refinement's own resolution, relative to the grid step: its 30
-#: steps leave a bracket of 2 grid steps * 0.618**30; below that, which end is kept is
-#: decided by the last bits of two equal powers, for either way of computing them
-GOLDEN_BRACKET = 2 * ((math.sqrt(5) - 1) / 2) ** 30
+#: the refinement's own resolution, relative to the grid step: its rounds leave a
+#: bracket of 2 grid steps / 32**rounds; below that, which point is best is decided by
+#: the last bits of two equal powers, for either way of computing them
+ZOOM_BRACKET = 2 * (2 / (waveform.ZOOM_POINTS - 1)) ** waveform.ZOOM_ROUNDS
 
 
 def lstsq_power(t: np.ndarray, Y: np.ndarray, freqs: np.ndarray) -> np.ndarray:
@@ -65,7 +65,7 @@ def test_the_search_lands_where_a_search_on_least_squares_fits_lands(
     monkeypatch.setattr(waveform, "_explained", lstsq_power)
     want = estimate_frequency(t, Y)
     step = 1.0 / (8 * (t[-1] - t[0]))
-    assert got == pytest.approx(want, abs=4 * GOLDEN_BRACKET * step, rel=0)
+    assert got == pytest.approx(want, abs=4 * ZOOM_BRACKET * step, rel=0)
 
 
 def test_columns_that_a_solver_finds_dependent_are_solved_as_it_solves_them() -> None:
