@@ -1,6 +1,10 @@
-"""Wall and CPU time of a full ``check`` of the reference (target: <= 15 s wall on 2 cores).
+"""Wall and CPU time of a full ``check`` of the reference, in this process and its workers.
 
-Run: /tmp/venv/bin/python benchmarks/bench_check.py [--jobs N]
+Run: python benchmarks/bench_check.py [--jobs N] [CONTROLLER]
+
+For a comparison with other code, time two whole checks in turn instead (this one's
+``salamander-grader check`` against the other's, e.g. under ``/usr/bin/time -v``): a
+shared machine's speed drifts, and only pairs run in turn keep the ratio meaningful.
 """
 
 from __future__ import annotations
