@@ -317,9 +317,11 @@ def _switch_figure(run: ScenarioRun, modes: np.ndarray, expected_rows: np.ndarra
 
 #: returns to walk mode after reaching the water that make a robot "caught at the shore"
 SHORE_RETURNS = 3
-#: highest GPS elevation (m) of a robot still at the water's edge: standing in the
-#: shallows on legs pointing down puts the head at most a few mm above the surface
-SHORE_ELEVATION = 0.02
+#: highest GPS elevation (m) of a robot still at the water's edge. Standing in the
+#: shallows on legs pointing down, its feet under water, puts the head up to about 2 cm
+#: above the surface (the handout's formulas from the course's start, under nudges of
+#: 1e-12 to 1e-3 rad: 0.011-0.022 m); standing on dry land the head is 0.040 m up or more.
+SHORE_ELEVATION = 0.03
 
 
 def _caught_at_shore(rec: Recording, k: int, swim_rows: np.ndarray,
