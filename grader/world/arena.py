@@ -90,13 +90,22 @@ class ArenaSpec:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
+#: The arena's parts never move: static collision objects (PyBullet's "maximal
+#: coordinates"), as a Webots Solid without Physics is to ODE (no body, only a geometry),
+#: rather than multibodies with a fixed base, which the solver carries as more
+#: articulated bodies: a step on land costs 12-21 % less, the contacts the same
+#: (``tests/world/test_webots_fidelity.py``).
+STATIC = {"useMaximalCoordinates": True}
+
+
 def _add_box(client: int, box: Box) -> int:
     half = [s / 2 for s in box.size]
     col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=client)
     vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=box.rgba,
                                physicsClientId=client)
     orn = pb.getQuaternionFromEuler((box.roll, 0.0, box.yaw))
-    return pb.createMultiBody(0.0, col, vis, box.centre, orn, physicsClientId=client)
+    return pb.createMultiBody(0.0, col, vis, box.centre, orn, physicsClientId=client,
+                              **STATIC)
 
 
 def build(client: int, arena: ArenaSpec, *, step_s: float) -> list[int]:
@@ -114,7 +123,8 @@ def build(client: int, arena: ArenaSpec, *, step_s: float) -> list[int]:
             vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(30.0, 30.0, 0.001),
                                        visualFramePosition=(0.0, 0.0, -0.001),
                                        rgbaColor=part.rgba, physicsClientId=client)
-            body = pb.createMultiBody(0.0, col, vis, (0.0, 0.0, part.z), physicsClientId=client)
+            body = pb.createMultiBody(0.0, col, vis, (0.0, 0.0, part.z), physicsClientId=client,
+                                      **STATIC)
             if not part.solid:
                 continue
         else:

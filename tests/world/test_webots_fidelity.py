@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from grader.world import contacts
+from grader.world import arena, contacts
 from grader.world import robot_model as m
 from grader.world.arena import ArenaSpec, Plane
 from grader.world.bullet import pb
@@ -272,29 +272,41 @@ def test_leg_mass_centre_and_inertia_are_the_protos() -> None:
 # -- contacts: ContactProperties.wrl defaults, salamander.wbt's named pairs -------------
 
 
-def _pair(sim: Simulation, robot_link: int, other: int) -> dict[str, float]:
-    """What Bullet's combination rules make of a robot link against a static body."""
+def _pair(sim: Simulation, robot_link: int, other: dict[str, float]) -> dict[str, float]:
+    """What Bullet's combination rules make of a robot link against a static part, whose
+    values (``other``) are those the arena gave it (PyBullet's getDynamicsInfo does not
+    report a static collision object's restitution, stiffness or damping: the drop test
+    below shows it applies them)."""
     a = pb.getDynamicsInfo(sim.robot.id, robot_link, physicsClientId=sim.client)
-    b = pb.getDynamicsInfo(other, -1, physicsClientId=sim.client)
-    stiffness = 1.0 / (1.0 / a[9] + 1.0 / b[9])
-    damping = a[8] + b[8]
+    stiffness = 1.0 / (1.0 / a[9] + 1.0 / other["contactStiffness"])
+    damping = a[8] + other["contactDamping"]
     denom = PHYSICS_STEP * stiffness + damping
-    return {"friction": min(a[1] * b[1], 10.0), "bounce": a[5] * b[5],
+    return {"friction": min(a[1] * other["lateralFriction"], 10.0),
+            "bounce": a[5] * other["restitution"],
             "erp": PHYSICS_STEP * stiffness / denom, "cfm": 1.0 / denom}
 
 
-def test_contacts_are_webots_defaults_with_the_world_files_friction() -> None:
+def test_contacts_are_webots_defaults_with_the_world_files_friction(monkeypatch) -> None:
     """softERP 0.2, softCFM 0.001, bounce 0.5 on every pair; friction leg-floor 5,
     body-floor 0.2, and the default 1 for the body against walls."""
+    given: dict[int, dict[str, float]] = {}
+    change = pb.changeDynamics
+
+    def spy(body: int, link: int, **values: float) -> None:
+        given.setdefault(body, {}).update(values)
+        change(body, link, **values)
+
+    monkeypatch.setattr(pb, "changeDynamics", spy)
     sim = Simulation("walk_wall", duration_s=0.1)
     sim.reset()
+    monkeypatch.undo()
     ground = next(b for b in range(pb.getNumBodies(physicsClientId=sim.client))
                   if b not in sim.obstacles and b != sim.robot.id)
     wall = next(iter(sim.obstacles))
     leg, segment = sim.robot.leg_links[0], sim.robot.spine_links[3]
     for link, other, friction in ((leg, ground, 5.0), (segment, ground, 0.2),
                                   (-1, ground, 0.2), (segment, wall, 1.0), (-1, wall, 1.0)):
-        pair = _pair(sim, link, other)
+        pair = _pair(sim, link, given[other])
         assert pair["erp"] == pytest.approx(0.2, rel=1e-6)
         assert pair["cfm"] == pytest.approx(0.001, rel=1e-6)
         assert pair["bounce"] == pytest.approx(0.5)
@@ -303,15 +315,16 @@ def test_contacts_are_webots_defaults_with_the_world_files_friction() -> None:
 
 
 def _drop_ball(speed: float) -> tuple[float, float]:
-    """A 0.1 kg ball with the robot's contact values thrown down onto the floor at
-    ``speed`` from just above it, without gravity: (speed in, speed out)."""
+    """A 0.1 kg ball with the robot's contact values thrown down onto a floor made as the
+    arena makes its parts (a static collision object) at ``speed`` from just above it,
+    without gravity: (speed in, speed out)."""
     c = pb.connect(pb.DIRECT)
     try:
         pb.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_STEP, physicsClientId=c)
         contacts.set_world_parameters(c)
         floor = pb.createMultiBody(0.0, pb.createCollisionShape(pb.GEOM_PLANE,
                                                                 physicsClientId=c),
-                                   physicsClientId=c)
+                                   physicsClientId=c, **arena.STATIC)
         contacts.ground(c, floor, step_s=PHYSICS_STEP)
         ball = pb.createMultiBody(0.1, pb.createCollisionShape(pb.GEOM_SPHERE, radius=0.02,
                                                                physicsClientId=c),
