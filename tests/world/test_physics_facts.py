@@ -206,11 +206,11 @@ def test_from_the_slope_the_samples_backward_legs_swim_off_the_shore() -> None:
 def test_from_the_samples_own_start_its_controller_swims_within_12_s(nudge: float) -> None:
     """The sample's behaviour in Webots (salamander.wbt, salamander.c): from its start
     on the plateau it walks down the slope, reaches the pool and swims on with no
-    contact; here within 12 s (10.7-11.2 s), for a nudge of target_position[0] of 1e-9
+    contact; here within 12 s (10.9-11.3 s), for a nudge of target_position[0] of 1e-9
     or 1e-3 rad (benchmarks/measure_physics_facts.py runs 0 and 1e-12 .. 1e-3). At the
     water's edge, where its parked legs and belly still touch the slope's end, its head
-    may bob above the GPS rule's walk threshold and back for up to 0.8 s (0 to 5 returns
-    to walking) before it swims on."""
+    may bob above the GPS rule's walk threshold and back within the next second (0 to 5
+    returns to walking) before it swims on."""
     rec = drive_sample("webots_world", 16.0, nudge=nudge)
     assert rec.mode.any(), "never reached the water"
     first_swim = int(np.argmax(rec.mode == SWIM))
