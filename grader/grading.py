@@ -11,11 +11,14 @@ process, results are collected by scenario name, and tasks are graded in rubric 
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
+import signal
 import sys
+import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
@@ -232,16 +235,21 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
         with ProcessPoolExecutor(max_workers=n_jobs, mp_context=context,
                                  initializer=_start_worker,
                                  initargs=(claimed, cores, os.getpid())) as pool:
-            futures = {pool.submit(run_scenario, controller, s, replay_dir, limits): s
-                       for s in ordered}
+            with _workers_ignore_ctrl_c():  # the grader alone answers Ctrl-C
+                futures = {pool.submit(run_scenario, controller, s, replay_dir, limits): s
+                           for s in ordered}
             # every worker is forked by now (fork starts them all at the first submit,
             # spawn forks none): no fork copies the thread that gathers the evidence
             evidence = _gather_meanwhile(controller, language, build)
-            for fut in as_completed(futures):
-                s = futures[fut]
-                runs[s.name] = fut.result()
-                if progress:
-                    progress("done", s.name, len(runs), total)
+            try:
+                for fut in as_completed(futures):
+                    s = futures[fut]
+                    runs[s.name] = fut.result()
+                    if progress:
+                        progress("done", s.name, len(runs), total)
+            except BaseException:  # Ctrl-C (or a failure of ours): no scenario more
+                _stop_workers(pool)
+                raise
     if replays_beside is not None and replay_dir is not None:
         _replays_beside(str(replays_beside), runs, replay_dir, limits)
 
@@ -270,6 +278,31 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     report.build = {**build, **source_notes}
     report.wall_time_s = time.perf_counter() - started
     return report
+
+
+@contextlib.contextmanager
+def _workers_ignore_ctrl_c() -> Iterator[None]:
+    """SIGINT ignored while the pool forks its workers, who keep it so: a Ctrl-C at the
+    terminal reaches every process of the group, and a worker interrupted mid-import
+    printed its traceback under the grader's one line. The grader stops them itself."""
+    if threading.current_thread() is not threading.main_thread():
+        yield  # (only the main thread may set handlers; a thread's caller has its own)
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _stop_workers(pool: ProcessPoolExecutor) -> None:
+    """End a pool at once: its queued scenarios cancelled, its workers (and with them
+    their controllers, which end with their parent) terminated, not waited for."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        with contextlib.suppress(OSError, AttributeError, ValueError):
+            process.terminate()
 
 
 def _start_worker(claimed: Any, cores: list[int], grader_pid: int) -> None:

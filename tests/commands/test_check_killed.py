@@ -74,3 +74,38 @@ def test_a_killed_check_takes_its_scenario_workers_with_it(tmp_path, sig) -> Non
     for w in left:  # (do not leave them to the next test either)
         os.kill(w, signal.SIGKILL)
     assert not left, f"workers outlived the check: {left}"
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="Linux's /proc")
+@pytest.mark.parametrize("after_s", [0.0, 0.3, 0.5])
+def test_ctrl_c_stops_a_check_with_one_line_and_nothing_left(tmp_path, after_s) -> None:
+    """Ctrl-C at a terminal reaches every process of the foreground group: the workers
+    ignore it (the one that was starting printed a traceback under the grader's line),
+    and the grader stops them, its queued scenarios cancelled, and says it was
+    interrupted (exit 130). amphibious_course's two scenarios, a short bench run and the
+    long course: one worker soon waits idle for work (an idle worker, interrupted,
+    printed its traceback too)."""
+    proc = subprocess.Popen([sys.executable, "-m", "grader", "check", str(REFERENCE),
+                             "--task", "amphibious_course", "--quiet", "--jobs", "2"], cwd=tmp_path,
+                            start_new_session=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    workers: set[int] = set()
+    deadline = time.monotonic() + 60
+    while len(workers) < 2 and time.monotonic() < deadline and proc.poll() is None:
+        workers = _children(proc.pid)
+        time.sleep(0.02)
+    assert len(workers) >= 2, "the check never started its workers"
+    time.sleep(after_s)  # the workers starting (0), then running scenarios
+    workers = _descendants(proc.pid)
+    os.killpg(proc.pid, signal.SIGINT)  # as the terminal does
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err, err
+    assert err.strip() == "salamander-grader check: interrupted", err
+    deadline = time.monotonic() + 10
+    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    left = [w for w in workers if _alive(w)]
+    for w in left:
+        os.kill(w, signal.SIGKILL)
+    assert not left, f"processes outlived the check: {left}"
