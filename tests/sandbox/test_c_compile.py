@@ -148,6 +148,14 @@ def test_a_fifo_among_the_headers_is_refused_without_blocking(tmp_path):
     assert error.message == "pipe.h is not a regular file; submit the file itself"
 
 
+def _parent(pid: int) -> int:
+    """``pid``'s parent, or 0 once it is gone."""
+    try:
+        return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[1])
+    except (OSError, IndexError, ValueError):
+        return 0
+
+
 def test_the_compiler_runs_in_its_own_session_confined_and_limited(open_tmp):
     build = open_tmp / "b"
     build.mkdir()
@@ -169,7 +177,8 @@ def test_the_compiler_runs_in_its_own_session_confined_and_limited(open_tmp):
                               if Path(f"/proc/{p}/cmdline").read_bytes().startswith(b"/bin/sh")]):
             assert time.monotonic() < deadline, "the compile never started"
             time.sleep(0.02)
-        (pid,) = shells
+        # (the shell forks to run sleep: for a moment its child is a /bin/sh too)
+        (pid,) = [p for p in shells if _parent(p) not in shells]
         stat = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
         limits = Path(f"/proc/{pid}/limits").read_text()
         uid = int(Path(f"/proc/{pid}/status").read_text().split("Uid:")[1].split()[0])
