@@ -49,31 +49,44 @@ def _alive(pid: int) -> bool:
     return state != "Z"
 
 
+def _start_check(tmp_path: Path, *options: str, **popen: object
+                 ) -> tuple[subprocess.Popen, set[int]]:
+    """A check of the reference with ``options``, once its two workers are up: the
+    process and the workers."""
+    proc = subprocess.Popen([sys.executable, "-m", "grader", "check", str(REFERENCE),
+                             "--quiet", "--jobs", "2", *options], cwd=tmp_path, **popen)
+    workers: set[int] = set()
+    deadline = time.monotonic() + 60
+    while len(workers) < 2 and time.monotonic() < deadline and proc.poll() is None:
+        workers = _children(proc.pid)
+        time.sleep(0.02)
+    assert len(workers) >= 2, "the check never started its workers"
+    return proc, workers
+
+
+def _assert_all_gone(pids: set[int]) -> None:
+    """Within 10 s, none of ``pids`` is left (those that are get killed, so that they
+    outlive no test either)."""
+    deadline = time.monotonic() + 10
+    while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    left = [p for p in pids if _alive(p)]
+    for p in left:
+        os.kill(p, signal.SIGKILL)
+    assert not left, f"processes outlived the check: {left}"
+
+
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="Linux's /proc")
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL])
 def test_a_killed_check_takes_its_scenario_workers_with_it(tmp_path, sig) -> None:
     """The grader's pool workers would otherwise wait for work forever once it is gone
     (it cannot shut its pool down when it is killed); their controllers go with them."""
-    proc = subprocess.Popen([sys.executable, "-m", "grader", "check", str(REFERENCE),
-                             "--quiet", "--jobs", "2"], cwd=tmp_path,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    workers: set[int] = set()
-    deadline = time.monotonic() + 60
-    while len(workers) < 2 and time.monotonic() < deadline and proc.poll() is None:
-        workers = _children(proc.pid)
-        time.sleep(0.05)
-    assert len(workers) >= 2, "the check never started its workers"
+    proc, _ = _start_check(tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     time.sleep(0.3)  # the scenarios under way: controllers running too
-    workers = _descendants(proc.pid)
+    processes = _descendants(proc.pid)
     os.kill(proc.pid, sig)
     proc.wait(timeout=30)
-    deadline = time.monotonic() + 10
-    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    left = [w for w in workers if _alive(w)]
-    for w in left:  # (do not leave them to the next test either)
-        os.kill(w, signal.SIGKILL)
-    assert not left, f"workers outlived the check: {left}"
+    _assert_all_gone(processes)
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="Linux's /proc")
@@ -85,27 +98,13 @@ def test_ctrl_c_stops_a_check_with_one_line_and_nothing_left(tmp_path, after_s) 
     interrupted (exit 130). amphibious_course's two scenarios, a short bench run and the
     long course: one worker soon waits idle for work (an idle worker, interrupted,
     printed its traceback too)."""
-    proc = subprocess.Popen([sys.executable, "-m", "grader", "check", str(REFERENCE),
-                             "--task", "amphibious_course", "--quiet", "--jobs", "2"], cwd=tmp_path,
-                            start_new_session=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    workers: set[int] = set()
-    deadline = time.monotonic() + 60
-    while len(workers) < 2 and time.monotonic() < deadline and proc.poll() is None:
-        workers = _children(proc.pid)
-        time.sleep(0.02)
-    assert len(workers) >= 2, "the check never started its workers"
+    proc, _ = _start_check(tmp_path, "--task", "amphibious_course", start_new_session=True,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(after_s)  # the workers starting (0), then running scenarios
-    workers = _descendants(proc.pid)
+    processes = _descendants(proc.pid)
     os.killpg(proc.pid, signal.SIGINT)  # as the terminal does
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 130, err
     assert "Traceback" not in err, err
     assert err.strip() == "salamander-grader check: interrupted", err
-    deadline = time.monotonic() + 10
-    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    left = [w for w in workers if _alive(w)]
-    for w in left:
-        os.kill(w, signal.SIGKILL)
-    assert not left, f"processes outlived the check: {left}"
+    _assert_all_gone(processes)
