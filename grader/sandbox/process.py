@@ -196,6 +196,16 @@ def confinement_paths(student_dir: Path, work_dir: Path) -> dict[str, list[str]]
     return {"read": sorted(read), "write": [str(work_dir)]}
 
 
+@cache
+def site_dirs() -> list[str]:
+    """The site-packages folders ``site`` would put on a child's ``sys.path`` (this
+    interpreter's, the venv's if it is one), for the child, which runs without ``site``:
+    its start-up, pyvenv.cfg and every ``.pth`` file read, was 40 % of the interpreter's."""
+    import site
+
+    return [p for p in site.getsitepackages() if os.path.isdir(p)]
+
+
 def landlock_abi() -> int:
     """The kernel's Landlock ABI version (0: none), as the child will find it."""
     return host.landlock_abi()
@@ -327,6 +337,7 @@ class ControllerProcess:
             os.chown(work, *user)
         self._log_path = self._tmp / "controller.log"
         child_limits: dict[str, object] = {
+            "site_dirs": site_dirs(),
             "cpu_s": lim.cpu_s,
             "memory_bytes": int(lim.memory_mb * 1024 * 1024),
             "file_size_bytes": int(lim.file_size_mb * 1024 * 1024),
@@ -361,6 +372,7 @@ class ControllerProcess:
                 [
                     sys.executable,
                     "-I",  # isolated: nothing of the student's is importable (see there)
+                    "-S",  # no site: the bootstrap puts site_dirs on sys.path itself
                     "-B",
                     str(BOOTSTRAP),
                     str(to_child_r),

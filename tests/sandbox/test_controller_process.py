@@ -202,6 +202,7 @@ ENDING_CASES = {
     "loop_in_main_loop.py": ("timeout", ["within 1 s", "after t = 1.024 s"]),
     "sleep_forever.py": ("timeout", ["within 1 s", "after t = 0.512 s"]),
     "sys_exit_at_start.py": ("exited_early", ["sys.exit(0)", "before the first robot.step()"]),
+    "exit_builtin_at_start.py": ("exited_early", ["(0)", "before the first robot.step()"]),
     "os_exit_at_start.py": ("exited_early", ["exited with code 0"]),
     "returns_after_2s.py": ("exited_early", ["end of the file", "t = 2.016 s"]),
     "nan_position.py": ("ok", ["ran to the end"]),
@@ -285,6 +286,73 @@ def test_the_child_starts_without_the_modules_it_can_do_without(tmp_path):
     (name, loaded), = observations(episode.log)
     assert name == "loaded_before" and set(loaded) <= set(bare), loaded
     assert "typing" not in bare  # else this test would show nothing of typing
+
+
+def test_the_child_runs_without_site_or_random_until_the_student_asks(tmp_path):
+    """Neither ``site`` (pyvenv.cfg, every ``.pth`` file) nor ``random`` is loaded before
+    the student's code: together they were a quarter of the child's start-up."""
+    probe = tmp_path / "probe.py"
+    probe.write_text(
+        "import json, sys\n"
+        "from controller import Robot\n"
+        "print(json.dumps({'loaded': [m for m in ('site', 'random') if m in sys.modules]}))\n"
+        "robot = Robot()\n"
+        "while robot.step(32) != -1:\n"
+        "    pass\n")
+    episode = run(probe, 0.2)
+    assert episode.status == "ok", episode.message
+    assert observations(episode.log) == [("loaded", [])]
+
+
+def test_random_is_the_standard_librarys_seeded_with_the_runs_seed(tmp_path):
+    """Imported when the student first asks, from the standard library even with a
+    ``random.py`` beside the controller, and seeded with the run's seed: the same draws
+    as ``random.seed(seed)`` gives, on every run."""
+    import random
+
+    student = tmp_path / "student"
+    student.mkdir()
+    (student / "random.py").write_text("raise SystemExit('the student\'s random.py ran')\n")
+    probe = student / "salamander.py"
+    probe.write_text(
+        "import json\n"
+        "from controller import Robot\n"
+        "robot = Robot()\n"
+        "import random\n"
+        "from random import random as draw\n"
+        "print(json.dumps({'draws': [random.random(), draw(), random.randint(0, 10**9)]}))\n"
+        "print(json.dumps({'file': random.__file__}))\n"
+        "while robot.step(32) != -1:\n"
+        "    pass\n")
+    expected = random.Random(1234)
+    want = [expected.random(), expected.random(), expected.randint(0, 10**9)]
+    for _ in range(2):
+        episode = run_in_simulation(probe, lambda: FakeSimulation(0.2), world="fake",
+                                    duration_s=0.2, limits=FAST, seed=1234)
+        assert episode.status == "ok", episode.message
+        (_, draws), (_, file) = observations(episode.log)
+        assert draws == want
+        assert Path(file).parent == Path(random.__file__).parent
+
+
+def test_the_installations_packages_import_in_the_child(tmp_path):
+    """The child runs without ``site`` (``-S``), and finds the site-packages of the
+    grader's own installation, where numpy is, as ``site`` would have put them."""
+    import numpy
+
+    probe = tmp_path / "probe.py"
+    probe.write_text(
+        "import json\n"
+        "import numpy\n"
+        "from controller import Robot\n"
+        "print(json.dumps({'numpy': numpy.__file__}))\n"
+        "print(json.dumps({'sum': float(numpy.arange(4).sum())}))\n"
+        "robot = Robot()\n"
+        "while robot.step(32) != -1:\n"
+        "    pass\n")
+    episode = run(probe, 0.2)
+    assert episode.status == "ok", episode.message
+    assert observations(episode.log) == [("numpy", numpy.__file__), ("sum", 6.0)]
 
 
 def test_the_childs_own_modules_get_their_bytecode_where_python_writes_it(tmp_path,

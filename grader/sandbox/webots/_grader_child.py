@@ -25,8 +25,9 @@ The steps:
    inherited (their numbers are FD_IN and FD_OUT), every confinement step inherited;
 4. otherwise import the ``controller`` module (this folder comes first on ``sys.path``,
    so a ``controller.py`` of the student's never replaces it), read the grader's HELLO
-   frame, seed ``random`` with the run's seed, and only then add the student's folder
-   to ``sys.path``, as Webots does for a controller's own folder;
+   frame, have ``random`` seeded with the run's seed when it is first imported, and
+   only then add the student's folder to ``sys.path``, as Webots does for a
+   controller's own folder;
 5. run the student's file as ``__main__``, as ``runpy.run_path`` would; on an exception,
    print a traceback of the student's frames only and send it to the grader as an ERROR
    frame; on ``sys.exit`` or a return, send an EXIT frame. These frames only add words
@@ -103,6 +104,66 @@ def _suggestion(exc: BaseException) -> str:
     except Exception:
         return ""
     return f". Did you mean: '{close[0]}'?" if close else ""
+
+
+class _SeedingLoader:
+    """The standard library's loader of ``random``, which then seeds the module."""
+
+    def __init__(self, loader: object, seed: int) -> None:
+        self._loader, self._seed = loader, seed
+
+    def create_module(self, spec: object) -> None:
+        return None  # the default module
+
+    def exec_module(self, module: object) -> None:
+        self._loader.exec_module(module)  # type: ignore[attr-defined]
+        module.seed(self._seed)  # type: ignore[attr-defined]
+
+    def __getattr__(self, name: str) -> object:  # get_source, get_filename, ...
+        return getattr(self._loader, name)
+
+
+class _RandomSeededOnImport:
+    """A finder for ``random`` alone: the standard library's, found now (a ``random.py``
+    of the student's never replaces it), seeded with the run's seed when it is first
+    imported. Most controllers never import it, and its import is a tenth of the
+    child's start-up."""
+
+    def __init__(self, spec: object) -> None:
+        self._spec = spec
+
+    def find_spec(self, name: str, path: object = None, target: object = None) -> object:
+        if name != "random":
+            return None
+        sys.meta_path.remove(self)
+        return self._spec
+
+
+def _seed_random_on_import(seed: int) -> None:
+    """``random`` seeded with the run's seed before the student's code can draw from it,
+    as if it had been imported and seeded now."""
+    if "random" in sys.modules:
+        sys.modules["random"].seed(seed)
+        return
+    for finder in sys.meta_path:
+        find = getattr(finder, "find_spec", None)
+        spec = find("random", None) if find is not None else None
+        if spec is not None:
+            spec.loader = _SeedingLoader(spec.loader, seed)
+            sys.meta_path.insert(0, _RandomSeededOnImport(spec))
+            return
+    raise ImportError("the standard library has no random module")
+
+
+def _python_builtins() -> None:
+    """What ``site`` adds to the builtins and a controller may call (the child runs
+    without it, ``-S``): ``exit()`` and ``quit()`` end the script as in any Python."""
+    import _sitebuiltins
+    import builtins
+
+    builtins.exit = _sitebuiltins.Quitter("exit", "Ctrl-D (i.e. EOF)")  # type: ignore[attr-defined]
+    builtins.quit = _sitebuiltins.Quitter("quit", "Ctrl-D (i.e. EOF)")  # type: ignore[attr-defined]
+    builtins.help = _sitebuiltins._Helper()  # type: ignore[attr-defined]
 
 
 def _run_as_main(path: str) -> None:
@@ -202,8 +263,11 @@ def main(argv: list[str]) -> None:
     limits["fd_in"], limits["fd_out"] = fd_in, fd_out
     here = os.path.dirname(os.path.abspath(__file__))
     student_dir = os.path.dirname(controller_path)
-    # isolated (-I): nothing of the student's folder is on sys.path; this folder only
-    sys.path[:] = [here] + [p for p in sys.path if p not in ("", here, student_dir)]
+    # isolated (-I): nothing of the student's folder is on sys.path; this folder only.
+    # No site (-S): the installation's site-packages, as the grader found them, come
+    # after the standard library, as site puts them (their .pth files are not run)
+    sys.path[:] = [here] + [p for p in [*sys.path, *limits.get("site_dirs", ())]
+                            if p not in ("", here, student_dir)]
     fd_sup = _confine(limits)
     for stream in (sys.stdout, sys.stderr):
         try:
@@ -218,10 +282,8 @@ def main(argv: list[str]) -> None:
         link = _grader_link.Link(fd_in, fd_out)
         link.read_hello()
         _grader_link.current = link
-
-        import random
-
-        random.seed(link.seed)
+        _seed_random_on_import(link.seed)
+        _python_builtins()
     except BaseException as exc:  # the grader's own modules: our failure, not the student's
         bootstrap_failed(fd_sup, f"cannot start the controller's API: "
                                  f"{type(exc).__name__}: {exc}")
