@@ -318,9 +318,10 @@ def _switch_figure(run: ScenarioRun, modes: np.ndarray, expected_rows: np.ndarra
 #: returns to walk mode after reaching the water that make a robot "caught at the shore"
 SHORE_RETURNS = 3
 #: highest GPS elevation (m) of a robot still at the water's edge. Standing in the
-#: shallows on legs pointing down, its feet under water, puts the head up to about 2 cm
-#: above the surface (the handout's formulas from the course's start, under nudges of
-#: 1e-12 to 1e-3 rad: 0.011-0.022 m); standing on dry land the head is 0.040 m up or more.
+#: shallows on legs pointing down, its feet under water, puts the head about 1 cm above
+#: the surface (the handout's formulas from the course's start, under nudges of 0 and
+#: 1e-12 to 1e-3 rad: at most 0.011 m; the reference in webots_world: 0.011 m);
+#: standing on dry land the head is 0.040 m up or more.
 SHORE_ELEVATION = 0.03
 
 

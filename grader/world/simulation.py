@@ -48,7 +48,7 @@ from grader.world.robot import (
     clamp_to_limits,
 )
 from grader.world.sensors import ROBOT_GROUP, Eyes, SensorReadings, SensorScript
-from grader.world.water import Water
+from grader.world.water import UPDATE_EVERY, Water
 from grader.world.worlds import WorldSpec, get_world
 
 PHYSICS_STEP_MS = 4
@@ -123,6 +123,8 @@ class Simulation:
         self._physics_k = 0
         #: the robot's state as last read (after the last step, or at reset)
         self._state: BodyState | None = None
+        #: whether a stepSimulation call takes a whole hold of the water's forces
+        self._hold_steps = False
         self.gif: GifRecorder | None = None
         self.replay_path = None
         #: True while the run follows the ideal servo instead of stepping (bench runs)
@@ -150,6 +152,7 @@ class Simulation:
         pb.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_STEP, numSubSteps=0,
                                      numSolverIterations=SOLVER_ITERATIONS,
                                      deterministicOverlappingPairs=1, physicsClientId=c)
+        self._hold_steps = False
         contacts.set_world_parameters(c)
         self.obstacles = set(arena_mod.build(c, self.spec.arena, step_s=PHYSICS_STEP))
         x, y, z, yaw = self.spec.start
@@ -353,8 +356,42 @@ class Simulation:
             self.step(commanded, n, velocities, offsets)
 
     def _advance(self, k: int, servo: bool, state: BodyState | None) -> None:
-        """``k`` physics steps: the servo's and the water's forces, then the step."""
+        """``k`` physics steps: the servo's and the water's forces, then the step.
+
+        In water, each whole hold of the water's forces is one ``stepSimulation`` of
+        ``UPDATE_EVERY`` substeps, its forces applied once (``Water.apply_hold``): the
+        same physics steps, with one call into PyBullet and one application of the
+        forces instead of one per step. The servo (velocity control) and a step that
+        is not a whole hold are taken one 4 ms step at a time."""
+        water = self.water
+        if water is None or servo:
+            self._single_steps(k, servo, state)
+            return
+        lead = min(water.steps_to_hold(), k)  # the rest of a hold a split step began
+        if lead:
+            self._single_steps(lead, False, state)
+            state, k = None, k - lead
+        holds, k = divmod(k, UPDATE_EVERY)
+        if holds:
+            c = self.client
+            if not self._hold_steps:
+                pb.setPhysicsEngineParameter(fixedTimeStep=UPDATE_EVERY * PHYSICS_STEP,
+                                             numSubSteps=UPDATE_EVERY, physicsClientId=c)
+                self._hold_steps = True
+            for _ in range(holds):
+                water.apply_hold(state)
+                state = None
+                pb.stepSimulation(c)
+        if k:
+            self._single_steps(k, False, state)
+
+    def _single_steps(self, k: int, servo: bool, state: BodyState | None) -> None:
+        """``k`` physics steps of 4 ms, one ``stepSimulation`` each."""
         robot, water, c = self.robot, self.water, self.client
+        if self._hold_steps:
+            pb.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_STEP, numSubSteps=0,
+                                         physicsClientId=c)
+            self._hold_steps = False
         for _ in range(k):
             if servo:
                 robot.servo_step()

@@ -35,7 +35,10 @@ within a few degrees).
 Nothing is added that Webots lacks: like ``dFluidDynamicsStep``, only buoyancy, drag
 and viscous torque, as explicit forces (no damping of heave: a robot bobs at the
 surface as it does in Webots). Not as in Webots: the forces are recomputed every
-:data:`UPDATE_EVERY` physics steps rather than every one (0.220 against 0.223 BL/s).
+:data:`UPDATE_EVERY` physics steps rather than every one (0.220 against 0.223 BL/s),
+and applied once for those steps, taken as one ``stepSimulation`` of as many substeps
+(:meth:`Water.apply_hold`): a force's moment about its link's centre of mass is the
+one at the start of the hold.
 """
 
 from __future__ import annotations
@@ -242,6 +245,22 @@ class Water:
         if self._tick % UPDATE_EVERY:
             self._reapply()
             return
+        self._compute(state)
+        self._reapply()
+
+    def steps_to_hold(self) -> int:
+        """Physics steps until the next hold starts (0: the next step starts one)."""
+        return -(self._tick + 1) % UPDATE_EVERY
+
+    def apply_hold(self, state: BodyState | None = None) -> None:
+        """At the start of a hold (every :data:`UPDATE_EVERY` physics steps): compute the
+        forces and apply them once for the whole hold, which the caller then takes as
+        one ``stepSimulation`` of :data:`UPDATE_EVERY` substeps (Bullet clears external
+        forces after the call, not between its substeps)."""
+        if self.steps_to_hold():
+            raise RuntimeError("a hold of the water's forces starts every "
+                               f"{UPDATE_EVERY} physics steps, not within one")
+        self._tick += UPDATE_EVERY
         self._compute(state)
         self._reapply()
 

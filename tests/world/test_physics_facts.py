@@ -177,15 +177,17 @@ def test_from_the_slope_the_handouts_legs_catch_it_at_the_shore() -> None:
     parked legs, its head rises above WATER_LEVEL - 0.003 and the GPS rule sends it
     back to walking, again and again: it stays at the water's edge (within about 1 m of
     the shore, where the pool is shallower than the legs are long, 0.043 m below the
-    0.015 switch), its head at most about 2 cm above the surface (0.011-0.022 m under
-    nudges: within amphibious_course's SHORE_ELEVATION, 0.03)."""
+    0.015 switch), its head about 1 cm above the surface (at most 0.011 m under nudges
+    of 0 and 1e-12..1e-3 rad: within amphibious_course's SHORE_ELEVATION, 0.03). How
+    often it goes back is chance: 7 to 12 times in these 15 s under those nudges
+    (``benchmarks/measure_physics_facts.py`` and the docs' facts table)."""
     rec = drive(_on_the_slope(-3.0, -1.5), 15.0, Gait(mode="auto", spine_offset=None),
                 hold_body="walking")
     assert rec.mode.any(), "never switched to swimming"
     first_swim = int(np.argmax(rec.mode == SWIM))
     assert -0.5 < rec.gps[first_swim, 1] < 0.7  # at the shore (y = 0)
     returns = int(np.sum((rec.mode[first_swim:-1] == SWIM) & (rec.mode[first_swim + 1:] != SWIM)))
-    assert returns >= 10
+    assert returns >= 5
     assert rec.gps[first_swim:, 1].max() < 1.2
     assert rec.gps[first_swim:, 2].max() < SHORE_ELEVATION
 

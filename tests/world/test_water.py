@@ -121,3 +121,67 @@ def test_heave_is_buoyancy_and_quadratic_drag_only_as_in_webots() -> None:
     assert drag[0.05] > 0.1  # the drag is there: 2 rho c_z A_z v^2 of every wet body
     assert drag[0.1] == pytest.approx(4 * drag[0.05], rel=1e-6)
     assert (_lift(0.1) + _lift(-0.1)) / 2 == pytest.approx(rest, rel=1e-6)
+
+
+def test_a_force_applied_once_acts_over_every_substep_of_the_call() -> None:
+    """Bullet clears a body's external forces after stepSimulation, not between its
+    substeps: a force applied once before a call of two 4 ms substeps moves a free body
+    exactly as the same force applied before each of two 4 ms calls (what lets the water
+    hold its forces over two steps in one call)."""
+    from grader.world.simulation import PHYSICS_STEP
+
+    def after(substeps: bool) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        c = pb.connect(pb.DIRECT)
+        try:
+            pb.setGravity(0.0, 0.0, 0.0, physicsClientId=c)
+            pb.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_STEP * (2 if substeps else 1),
+                                         numSubSteps=2 if substeps else 0, physicsClientId=c)
+            ball = pb.createMultiBody(
+                0.5, pb.createCollisionShape(pb.GEOM_SPHERE, radius=0.05, physicsClientId=c),
+                physicsClientId=c)
+            for _ in range(1 if substeps else 2):
+                pb.applyExternalForce(ball, -1, (0.3, -0.2, 0.1), (0.0, 0.0, 0.0),
+                                      pb.WORLD_FRAME, physicsClientId=c)
+                pb.stepSimulation(physicsClientId=c)
+            pos, _ = pb.getBasePositionAndOrientation(ball, physicsClientId=c)
+            vel, _ = pb.getBaseVelocity(ball, physicsClientId=c)
+            return pos, vel
+        finally:
+            pb.disconnect(c)
+
+    pos, vel = after(substeps=True)
+    assert (pos, vel) == after(substeps=False)
+    assert vel[0] == pytest.approx(0.3 / 0.5 * 2 * PHYSICS_STEP, rel=1e-3)  # not half of it
+
+
+def test_in_water_a_hold_is_one_call_and_a_split_step_single_calls(monkeypatch) -> None:
+    """A control step of 8 physics steps is 4 holds, 4 calls; a step of 7 ends with a
+    single 4 ms step, and the next one starts with one (a hold starts every 8 ms of the
+    run's clock), the engine's step set back to 4 ms for them and to 8 ms after."""
+    calls: list[tuple[float, int]] = []
+    real_step, real_params = pb.stepSimulation, pb.setPhysicsEngineParameter
+    engine = {"dt": 0.0, "sub": 0}
+
+    def params(*args: object, **kwargs: object) -> None:
+        if "fixedTimeStep" in kwargs:
+            engine["dt"] = float(kwargs["fixedTimeStep"])  # type: ignore[arg-type]
+            engine["sub"] = int(kwargs.get("numSubSteps", 0))  # type: ignore[call-overload]
+        real_params(*args, **kwargs)
+
+    def step(*args: object, **kwargs: object) -> None:
+        calls.append((engine["dt"], engine["sub"]))
+        real_step(*args, **kwargs)
+
+    monkeypatch.setattr(pb, "setPhysicsEngineParameter", params)
+    monkeypatch.setattr(pb, "stepSimulation", step)
+    with Simulation("swim_open_water", duration_s=1.0) as sim:
+        sim.reset()
+        sim.step(np.zeros(10), 8)
+        assert calls == [(0.008, 2)] * 4
+        calls.clear()
+        sim.step(np.zeros(10), 7)
+        assert calls == [(0.008, 2)] * 3 + [(0.004, 0)]
+        calls.clear()
+        sim.step(np.zeros(10), 9)
+        assert calls == [(0.004, 0)] + [(0.008, 2)] * 4
+        assert sim.time == pytest.approx(24 * 0.004)
