@@ -21,27 +21,21 @@ import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from grader.config import (
-    ConfigError,
-    GradingConfig,
-    Scenario,
-    load_config,
-    require_every_part_shown,
-    to_sensor_script,
-)
-from grader.reports.model import GradeReport
 from grader.sandbox.limits import Limits
 from grader.sandbox.placement import CoreSlots, claim_core
 from grader.sandbox.runtimes import PrepareError, prepare, runtime_for
-from grader.tasks.c_terms import in_language
-from grader.tasks.context import ScenarioRun, TaskContext
-from grader.tasks.registry import TASKS
-from grader.tasks.result import Diagnostic, TaskResult
-from grader.tasks.scoring import ENDING_CODES
-from grader.tasks.slip_causes import attach_slips
-from grader.tasks.source_causes import SourceEvidence, attach_sources, gather
+
+if TYPE_CHECKING:
+    from grader.config import GradingConfig, Scenario
+    from grader.reports.model import GradeReport
+    from grader.tasks.context import ScenarioRun, TaskContext
+    from grader.tasks.result import TaskResult
+    from grader.tasks.source_causes import SourceEvidence
+
+# (the tasks, the reports and the scenario files' validator are imported where they are
+# used: a check starts its scenarios before it needs them, see grade())
 
 #: progress(event, scenario_name, done_count, total_count)
 Progress = Callable[[str, str, int, int], None]
@@ -73,8 +67,10 @@ def run_scenario(controller_path: str, scenario: Scenario,
     "yours"). ``transform``: an experiment's change to the targets sent
     (grader.episode.TargetTransform)."""
     from grader.analysis.locomotion import run_summary
+    from grader.config import to_sensor_script
     from grader.episode import run_episode
     from grader.sandbox.controller_output import bounded
+    from grader.tasks.context import ScenarioRun
     from grader.world.arena import outline
 
     spec = scenario_world(scenario)
@@ -128,6 +124,10 @@ def grade_runs(config: GradingConfig, runs: dict[str, ScenarioRun],
 
     ``experiment(run, transform)``, when given, runs a world scenario again with the
     targets transformed (grader.experiment), for the failed world parts only."""
+    from grader.tasks.context import TaskContext
+    from grader.tasks.registry import TASKS
+    from grader.tasks.slip_causes import attach_slips
+
     results: dict[str, TaskResult] = {}
 
     def context(tid: str, runs: dict[str, ScenarioRun]) -> TaskContext:
@@ -177,21 +177,57 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     keep them) or a folder path. ``replays_beside`` (with ``replays``): a controller (the
     reference) run on each replayed scenario too, its replay beside the graded one's in
     one animation; it costs a run per world scenario and changes no score.
+
+    With workers, the scenarios start before the folder is validated: read as they
+    would be once it is (:func:`grader.config.loader.unchecked_scenarios`), they run while
+    the validator and the tasks load, a third of the start-up. The runs are kept only if
+    the validated folder gives the same scenarios; a folder that is not valid stops them
+    and is reported as it always is, before anything is graded.
     """
+    from grader.reports.model import GradeReport
+
     started = time.perf_counter()
     loaded = config is None
-    config = config or load_config(scenarios_dir)
-    all_ids = list(config.assignment.tasks)
-    wanted = list(task_ids) if task_ids else all_ids
-    unknown = [t for t in wanted if t not in config.assignment.tasks]
-    if unknown:
-        raise KeyError(f"unknown task {', '.join(unknown)}; tasks are {', '.join(all_ids)}")
-    if loaded:  # a scenario folder of the caller's: it must show what it gives points for
-        require_every_part_shown(config, wanted)
-    scenarios = config.scenarios_for(wanted)
     controller = str(Path(controller_path))
-    # prepared once (C: compiled, cached by content) before any scenario's worker runs it
-    language, build, unprepared = _prepare(controller)
+    replay_dir = _replay_folder(replays)
+    workers: _Workers | None = None
+    prepared = None
+    if loaded and (jobs is None or jobs > 1):
+        early = _unchecked(scenarios_dir, task_ids)
+        n_early = max(1, min(jobs or os.cpu_count() or 1, len(early or ())))
+        if early and n_early > 1:
+            # prepared once (C: compiled, cached by content) before any worker runs it
+            prepared = _prepare(controller)
+            if prepared[2] is None:
+                workers = _Workers(n_early)
+                workers.submit(controller, early, replay_dir, limits)
+    try:
+        if config is None:
+            from grader.config import load_config
+
+            config = load_config(scenarios_dir)
+        all_ids = list(config.assignment.tasks)
+        wanted = list(task_ids) if task_ids else all_ids
+        unknown = [t for t in wanted if t not in config.assignment.tasks]
+        if unknown:
+            raise KeyError(f"unknown task {', '.join(unknown)}; tasks are {', '.join(all_ids)}")
+        if loaded:  # a scenario folder of the caller's: it must show what it gives points for
+            from grader.config import require_every_part_shown
+
+            require_every_part_shown(config, wanted)
+        scenarios = config.scenarios_for(wanted)
+        if workers is not None and workers.scenarios != scenarios:
+            workers.end()  # not what the validated folder runs: start again from it
+            workers = None
+    except KeyboardInterrupt:
+        if workers is not None:
+            workers.stop()  # at once: the grader answers Ctrl-C with its one line
+        raise
+    except BaseException:  # the folder is not valid (or a failure of ours)
+        if workers is not None:
+            workers.end()
+        raise
+    language, build, unprepared = prepared or _prepare(controller)
     # the most the graded tasks can earn, whatever happens next
     max_score = config.assignment.max_score(wanted)
     if unprepared is not None:
@@ -202,15 +238,6 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
             assignment=config.assignment.constants.to_dict())
         report.wall_time_s = time.perf_counter() - started
         return report
-    replay_dir: str | None = None
-    if replays:
-        if isinstance(replays, str | Path):
-            replay_dir = str(replays)
-        else:
-            import tempfile
-
-            replay_dir = tempfile.mkdtemp(prefix="salamander-replays-")
-        Path(replay_dir).mkdir(parents=True, exist_ok=True)
     runs: dict[str, ScenarioRun] = {}
     n_jobs = max(1, min(jobs or os.cpu_count() or 1, len(scenarios)))
     total = len(scenarios)
@@ -218,43 +245,28 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
         for s in scenarios:
             progress("start", s.name, 0, total)
     evidence: Future[SourceEvidence]  # started once the workers exist: see below
-    if n_jobs == 1:
+    if workers is None and n_jobs == 1:
         evidence = _gather_meanwhile(controller, language, build)
         for s in scenarios:
             runs[s.name] = run_scenario(controller, s, replay_dir, limits)
             if progress:
                 progress("done", s.name, len(runs), total)
     else:
-        # longest first, so that the pool is not left waiting on one long world at the end
-        ordered = sorted(scenarios, key=lambda s: (-s.duration_s, s.name))
-        # each worker on a core of its own, so that no two pair up on one (see placement)
-        context = multiprocessing.get_context()
-        slots = CoreSlots(n_jobs)
-        cores = [core for core in (slots.take() for _ in range(n_jobs)) if core is not None]
-        claimed = context.Value("i", 0)  # how many workers have taken their core
-        with ProcessPoolExecutor(max_workers=n_jobs, mp_context=context,
-                                 initializer=_start_worker,
-                                 initargs=(claimed, cores, os.getpid())) as pool:
-            with _workers_ignore_ctrl_c():  # the grader alone answers Ctrl-C
-                futures = {pool.submit(run_scenario, controller, s, replay_dir, limits): s
-                           for s in ordered}
-            # every worker is forked by now (fork starts them all at the first submit,
-            # spawn forks none): no fork copies the thread that gathers the evidence
-            evidence = _gather_meanwhile(controller, language, build)
-            try:
-                for fut in as_completed(futures):
-                    s = futures[fut]
-                    runs[s.name] = fut.result()
-                    if progress:
-                        progress("done", s.name, len(runs), total)
-            except BaseException:  # Ctrl-C (or a failure of ours): no scenario more
-                _stop_workers(pool)
-                raise
+        if workers is None:
+            workers = _Workers(n_jobs)
+            workers.submit(controller, scenarios, replay_dir, limits)
+        # every worker is forked by now (fork starts them all at the first submit,
+        # spawn forks none): no fork copies the thread that gathers the evidence
+        evidence = _gather_meanwhile(controller, language, build)
+        workers.collect(runs, progress, total)
     if replays_beside is not None and replay_dir is not None:
         _replays_beside(str(replays_beside), runs, replay_dir, limits)
 
     def experiment(run: ScenarioRun, transform: Any) -> ScenarioRun:
         return run_scenario(controller, run.scenario, None, limits, transform=transform)
+
+    from grader.tasks.c_terms import in_language
+    from grader.tasks.scoring import ENDING_CODES
 
     tasks = grade_runs(config, runs, wanted, experiment)
     source_notes = _source_evidence(tasks, evidence.result())
@@ -278,6 +290,89 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     report.build = {**build, **source_notes}
     report.wall_time_s = time.perf_counter() - started
     return report
+
+
+def _unchecked(scenarios_dir: str | Path | None,
+               task_ids: list[str] | None) -> list[Scenario] | None:
+    from grader.config.loader import unchecked_scenarios
+
+    return unchecked_scenarios(scenarios_dir, task_ids)
+
+
+def _replay_folder(replays: bool | str | Path) -> str | None:
+    """The folder the replays go to (made now), None for none."""
+    if not replays:
+        return None
+    if isinstance(replays, str | Path):
+        folder = str(replays)
+    else:
+        import tempfile
+
+        folder = tempfile.mkdtemp(prefix="salamander-replays-")
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+class _Workers:
+    """The processes that run a check's scenarios, each on a core of its own (so that
+    no two pair up on one: see grader.sandbox.placement), longest scenario first (so
+    that the pool is not left waiting on one long world at the end)."""
+
+    def __init__(self, n_jobs: int) -> None:
+        context = multiprocessing.get_context()
+        slots = CoreSlots(n_jobs)
+        cores = [core for core in (slots.take() for _ in range(n_jobs)) if core is not None]
+        claimed = context.Value("i", 0)  # how many workers have taken their core
+        self.pool = ProcessPoolExecutor(max_workers=n_jobs, mp_context=context,
+                                        initializer=_start_worker,
+                                        initargs=(claimed, cores, os.getpid()))
+        self.scenarios: list[Scenario] = []
+        self._futures: dict[Future[ScenarioRun], Scenario] = {}
+
+    def submit(self, controller: str, scenarios: list[Scenario], replay_dir: str | None,
+               limits: Limits | None) -> None:
+        self.scenarios = list(scenarios)
+        ordered = sorted(scenarios, key=lambda s: (-s.duration_s, s.name))
+        try:
+            with _workers_ignore_ctrl_c():  # the grader alone answers Ctrl-C
+                self._futures = {
+                    self.pool.submit(run_scenario, controller, s, replay_dir, limits): s
+                    for s in ordered}
+        except BaseException:
+            self.stop()
+            raise
+
+    def collect(self, runs: dict[str, ScenarioRun], progress: Progress | None,
+                total: int) -> None:
+        """Each scenario's run into ``runs`` as it ends; the workers then end."""
+        try:
+            for fut in as_completed(self._futures):
+                s = self._futures[fut]
+                runs[s.name] = fut.result()
+                if progress:
+                    progress("done", s.name, len(runs), total)
+        except BaseException:  # Ctrl-C (or a failure of ours): no scenario more
+            self.stop()
+            raise
+        self.pool.shutdown(wait=True)
+
+    def stop(self) -> None:
+        _stop_workers(self.pool)
+
+    def end(self) -> None:
+        """Stop the workers and wait for them to be gone (killed if they linger): for the
+        pool's own thread too, which reaps them as well (until it has, a worker it took
+        from under this one's wait still looks alive)."""
+        processes = list((getattr(self.pool, "_processes", None) or {}).values())
+        manager = getattr(self.pool, "_executor_manager_thread", None)
+        self.stop()
+        for process in processes:
+            process.join(timeout=5.0)
+            if process.is_alive():
+                process.kill()
+                process.join(timeout=5.0)
+        if manager is not None:
+            manager.join(timeout=5.0)
 
 
 @contextlib.contextmanager
@@ -330,6 +425,7 @@ def _replays_beside(other: str, runs: dict[str, ScenarioRun], replay_dir: str,
                     limits: Limits | None) -> None:
     """Run ``other`` on each scenario that has a replay and make each replay the two runs
     side by side (the graded one left). Its runs are for the pictures only."""
+    from grader.config import ConfigError
     from grader.world.replay import side_by_side
 
     _, _, unprepared = _prepare(other)
@@ -353,6 +449,9 @@ def not_gradable(config: GradingConfig, task_ids: list[str], code: str, reason: 
     wanted task an error with the one finding that says why, in rubric order, no score,
     and the same maximum as a graded run's, so that a gradebook shows "could not be
     graded", never 0 of 0. ``report``: the other fields of the :class:`GradeReport`."""
+    from grader.reports.model import GradeReport
+    from grader.tasks.result import Diagnostic, TaskResult
+
     tasks = [TaskResult(id=t, title=config.assignment.tasks[t].title, score=0.0,
                         max_score=float(config.assignment.tasks[t].points), status="error",
                         diagnostics=[Diagnostic(code, reason)])
@@ -368,6 +467,8 @@ def _gather_meanwhile(controller: str, language: str, build: dict[str, Any]
     thread while the scenarios run: it reads the prepared source only, never a run, and
     its tools wait on their own processes (a C file's clang-tidy takes as long as a
     bench scenario). The thread ends with the tools' own time-outs."""
+    from grader.tasks.source_causes import gather
+
     pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="source-evidence")
     try:
         return pool.submit(gather, controller, language, build.get("notes", []))
@@ -379,6 +480,8 @@ def _source_evidence(tasks: list[TaskResult], evidence: SourceEvidence
                      ) -> dict[str, list[str]]:
     """Join the source's own diagnostics to the findings they explain (in place); what
     stays a note, and which checks could not run, for the report's build section."""
+    from grader.tasks.source_causes import attach_sources
+
     unjoined = attach_sources(tasks, evidence)
     out: dict[str, list[str]] = {}
     if unjoined:

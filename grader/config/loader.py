@@ -24,10 +24,11 @@ from grader.config.model import (
     StartPose,
     TaskConfig,
 )
-from grader.config.schema import ASSIGNMENT_SCHEMA, SCENARIO_SCHEMA, validate
 from grader.config.signals import EyesFunction, GpsFunction, signal_from_spec
-from grader.config.yaml_source import read_yaml
-from grader.tasks.registry import TASK_SPECS
+from grader.config.yaml_source import YamlDocument, read_yaml
+
+# (the schema's validator and the tasks' definitions are imported where they are used:
+# :func:`unchecked_scenarios` needs neither)
 
 ASSIGNMENT_FILE = "assignment.yaml"
 
@@ -42,6 +43,9 @@ def default_scenarios_dir() -> Path:
 
 
 def load_assignment(path: str | Path) -> Assignment:
+    from grader.config.schema import ASSIGNMENT_SCHEMA, validate
+    from grader.tasks.registry import TASK_SPECS
+
     doc = read_yaml(path)
     validate(doc, ASSIGNMENT_SCHEMA)
     data = doc.data
@@ -119,6 +123,8 @@ def _sensors(raw: dict[str, Any] | None) -> SensorScriptConfig | None:
 
 def load_scenario(path: str | Path, task_ids: list[str] | None = None) -> Scenario:
     """Load one scenario file; ``task_ids`` (the assignment's) bound what it may feed."""
+    from grader.config.schema import SCENARIO_SCHEMA, validate
+
     p = Path(path)
     doc = read_yaml(p)
     validate(doc, SCENARIO_SCHEMA)
@@ -142,12 +148,21 @@ def load_scenario(path: str | Path, task_ids: list[str] | None = None) -> Scenar
                                   f"got {v}",
                                   key=f"sensors.eyes.{eye}",
                                   line=doc.line_of(["sensors", "eyes", eye]))
+    scenario = _scenario_from(doc)
+    trace = scenario.reference_trace
+    if trace is not None and not trace.is_file():
+        raise ConfigError(p, f"reference trace {str(trace)!r} does not exist",
+                          key="reference_trace", line=doc.line_of(["reference_trace"]))
+    return scenario
+
+
+def _scenario_from(doc: YamlDocument) -> Scenario:
+    """The :class:`Scenario` of a scenario file's data (validated by the caller, or not
+    trusted: see :func:`unchecked_scenarios`)."""
+    p, data = Path(doc.path), doc.data
     trace = None
     if "reference_trace" in data:
         trace = (p.parent / data["reference_trace"]).resolve()
-        if not trace.is_file():
-            raise ConfigError(p, f"reference trace {str(trace)!r} does not exist",
-                              key="reference_trace", line=doc.line_of(["reference_trace"]))
     start = None
     if "start" in data:
         start = StartPose(tuple(float(v) for v in data["start"]["position"]),  # type: ignore[arg-type]
@@ -171,6 +186,8 @@ def parts_no_scenario_shows(config: GradingConfig,
                             task_ids: list[str] | None = None) -> dict[str, list[str]]:
     """task id -> its parts that carry points and that no scenario of the set can show:
     the world parts of a task no world scenario feeds (see ``TaskSpec.world_parts``)."""
+    from grader.tasks.registry import TASK_SPECS
+
     unshown: dict[str, list[str]] = {}
     for tid in task_ids or list(config.assignment.tasks):
         task = config.assignment.tasks[tid]
@@ -240,3 +257,38 @@ def load_config(directory: str | Path | None = None) -> GradingConfig:
         if not any(tid in s.feeds for s in scenarios.values()):
             raise ConfigError(d, f"no scenario feeds task {tid!r}; each task needs at least one")
     return GradingConfig(assignment=assignment, scenarios=scenarios, directory=d)
+
+
+def unchecked_scenarios(directory: str | Path | None = None,
+                        task_ids: list[str] | None = None) -> list[Scenario] | None:
+    """The scenarios a grading of ``task_ids`` (None: every task) runs, as
+    :func:`load_config` and :meth:`GradingConfig.scenarios_for` give them for a valid
+    folder, read without the schema or any of the loader's checks (and without loading
+    the validator or the tasks' definitions, a third of a check's start-up).
+
+    What a check may start running while it validates the folder, and nothing more: a
+    caller keeps the runs only if the validated load gives an equal list. None when the
+    files cannot be read this way (the validated load then says why).
+    """
+    try:
+        d = Path(directory) if directory is not None else default_scenarios_dir()
+        own = d / ASSIGNMENT_FILE
+        assignment = read_yaml(own if own.is_file()
+                               else default_scenarios_dir() / ASSIGNMENT_FILE)
+        tasks = list(assignment.data["tasks"])
+        wanted = set(task_ids) if task_ids else set(tasks)
+        if not wanted <= set(tasks):
+            return None
+        public = default_scenarios_dir()
+        found: list[Scenario] = []
+        for f in sorted(d.glob("*.yaml")) + sorted(d.glob("*.yml")):
+            if f.name == ASSIGNMENT_FILE:
+                continue
+            scenario = _scenario_from(read_yaml(f))
+            if not _is_public(f, scenario, public):
+                scenario = replace(scenario, hidden=True)
+            if wanted & set(scenario.feeds):
+                found.append(scenario)
+    except Exception:  # whatever a file holds: the validated load reports it
+        return None
+    return sorted(found, key=lambda s: s.name)

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 import grader.grading as grading
+from grader.tasks import source_causes
 from grader.tasks.source_causes import SourceEvidence
 
 REFERENCE = Path(__file__).resolve().parents[2] / "reference" / "salamander_reference.py"
@@ -41,7 +42,7 @@ def test_the_source_is_checked_while_the_scenarios_run(jobs, bench_config, tmp_p
         FLAG[0].write_text(language)
         return SourceEvidence(unavailable=["a probe's note"])
 
-    monkeypatch.setattr(grading, "gather", gather)
+    monkeypatch.setattr(source_causes, "gather", gather)
     monkeypatch.setattr(grading, "run_scenario", run_after_gathering)
     report = grading.grade(REFERENCE, task_ids=["swim_legs"], config=bench_config, jobs=jobs)
     assert len(threads) == 1 and threads[0] is not threading.main_thread()
