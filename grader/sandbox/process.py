@@ -62,6 +62,11 @@ _N = proto.N_MOTORS
 BASIC_TIME_STEP_MS = proto.BASIC_TIME_STEP_MS
 WEBOTS_DIR = Path(__file__).resolve().parent / "webots"
 BOOTSTRAP = WEBOTS_DIR / "_grader_child.py"
+#: how the child runs the bootstrap: imported as a module, from its folder (given as the
+#: first argument), so that its bytecode is read, not compiled anew (a script run as
+#: ``__main__`` always is: a fifth of the child's start-up)
+BOOTSTRAP_CODE = ("import sys; sys.path.insert(0, sys.argv[1]); "
+                  "import _grader_child; _grader_child.main(sys.argv[1:])")
 _MAX_NOTES = 2000
 #: without a tmpfs of its own, the working folder is measured this often (ms) ...
 _DISK_CHECK_MS = 100
@@ -374,7 +379,7 @@ class ControllerProcess:
                     "-I",  # isolated: nothing of the student's is importable (see there)
                     "-S",  # no site: the bootstrap puts site_dirs on sys.path itself
                     "-B",
-                    str(BOOTSTRAP),
+                    "-c", BOOTSTRAP_CODE, str(BOOTSTRAP.parent),
                     str(to_child_r),
                     str(from_child_w),
                     str(self.controller_path),

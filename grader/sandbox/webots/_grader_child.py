@@ -1,8 +1,10 @@
 """Bootstrap of a controller child process: confine it, then run the student's file.
 
-Run by the grader as ``python -I -B _grader_child.py FD_IN FD_OUT CONTROLLER LIMITS``
-(LIMITS: a dict in ``marshal`` format, as hex) with a clean environment, its own session,
-a temporary working folder and stdout/stderr going to a log file. Standard library only.
+Run by the grader as ``python -I -S -B -c "...; _grader_child.main(sys.argv[1:])" HERE
+FD_IN FD_OUT CONTROLLER LIMITS`` (imported from HERE, this folder, so that its bytecode
+is used; LIMITS: a dict in ``marshal`` format, as hex) with a clean environment, its own
+session, a temporary working folder and stdout/stderr going to a log file. Standard
+library only.
 
 Nothing the student wrote, or shipped beside the controller, is importable until the
 process is confined: the interpreter runs isolated (``-I``: neither the script's folder
