@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from grader.analysis.median import median
+
 TWO_PI = 2 * math.pi
 
 
@@ -76,7 +78,7 @@ def leg_shape(t: np.ndarray, angle: np.ndarray, *, still_rad: float = 0.05) -> L
     # a jump is a whole turn (or several) at once among small steps: a leg whose every
     # step is large (a phase in degrees) is turning fast, not jumping
     still_step = np.abs(d) < 1e-6
-    typical = float(np.median(np.abs(d)))
+    typical = median(np.abs(d))
     whole = np.abs(d - np.round(d / TWO_PI) * TWO_PI) < 0.5
     jump = (np.abs(d) >= math.pi) & whole & (typical < 1.0)
     held = still_step & ~jump
@@ -93,7 +95,7 @@ def leg_shape(t: np.ndarray, angle: np.ndarray, *, still_rad: float = 0.05) -> L
     steady = float(np.sum(steps)) / span / TWO_PI if span > 0 else 0.0
     signs = np.sign(steps)
     reversals = float(np.sum(signs[1:] != signs[:-1])) / span if len(steps) > 1 and span else 0.0
-    one_way = len(steps) > 0 and float(np.mean(signs == np.sign(np.median(steps)))) >= 0.95
+    one_way = len(steps) > 0 and float(np.mean(signs == np.sign(median(steps)))) >= 0.95
     if held_fraction >= 0.6 and n_jumps:
         kind = "staircase"
     elif held_fraction >= 0.9:

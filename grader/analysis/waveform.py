@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from grader.analysis.median import median
+
 
 @dataclass(frozen=True)
 class SineFit:
@@ -149,7 +151,7 @@ def estimate_frequency(t: np.ndarray, Y: np.ndarray, f_min: float = 0.2,
     Y = np.asarray(Y, float).reshape(len(t), -1)
     if len(t) < 8 or float(np.max(np.std(Y, axis=0))) < 1e-9:
         return 0.0
-    dt = float(np.median(np.diff(t)))
+    dt = median(np.diff(t))
     nyquist = 0.5 / dt
     f_max = min(f_max or nyquist * 0.95, nyquist * 0.95)
     span = t[-1] - t[0]

@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from grader.analysis.legs import TWO_PI, circular_distance
+from grader.analysis.median import median
 from grader.analysis.mode_switch import (
     Switch,
     command_modes,
@@ -273,7 +274,7 @@ def _handover(ctx: TaskContext, card: Scorecard, rec: Recording, into_walk: Swit
     # so that a wrong frequency costs in the frequency parts only
     nominal = c.FREQUENCY * TWO_PI * float(rec.t[k] - rec.t[k - 1])
     after = np.abs(np.diff(cmd[k:min(k + 8, rec.n), 6:], axis=0))
-    own = float(np.median(after)) if after.size else nominal
+    own = median(after) if after.size else nominal
     step = own if 0.0 < own < np.pi else nominal
     allowed = step + tol["handover_jump_rad"]
     carrier = int(np.argmin(np.abs(jumps)))

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from grader.analysis.avoidance import EyeSegment, eye_segments, wave_frequency
+from grader.analysis.median import median
 from grader.tasks.context import BODY, BODY_LIMIT_RAD, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import path_figure
@@ -396,7 +397,7 @@ def _world_runs(ctx: TaskContext, card: Scorecard, judge: bool = True) -> None:
         # water), not by the mode: a controller that thrashes afloat still swims there
         level = ctx.assignment.constants.WATER_LEVEL
         w = world.window(ctx.settle_s)
-        walking = float(np.median(rec.gps[w, 2])) >= level
+        walking = median(rec.gps[w, 2]) >= level
         component = "walking_avoids_walls" if walking else "world_avoids_walls"
         why = (" Walking with the handout's C-shaped body is chaotic: where the robot gets "
                "to in a walking world is partly chance, so the avoidance law in walk mode "

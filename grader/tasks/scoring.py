@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from grader.analysis.median import median
 from grader.analysis.mode_switch import FEATURE_TOL_RAD, command_modes, expected_modes
 from grader.tasks.context import BODY_LIMIT_RAD, ScenarioRun, TaskContext
 from grader.tasks.result import Cause, Diagnostic, Figure, TaskResult
@@ -285,7 +286,7 @@ class Scorecard:
 
     @staticmethod
     def pinned_finding(run: str, cmd: np.ndarray, pinned: list[int]) -> Diagnostic:
-        values = [round(float(np.median(cmd[:, j])), 3) for j in pinned]
+        values = [round(median(cmd[:, j]), 3) for j in pinned]
         names = [MOTOR_NAMES[j] for j in pinned]
         return Diagnostic(
             "commands_pinned",
@@ -313,7 +314,7 @@ class Scorecard:
             return False
         name = MODE_NAMES[mode]
         other = "swimming" if mode == WALK else "walking"
-        z = float(np.median(rec.gps[w, 2])) if len(rec.gps[w]) else 0.0
+        z = median(rec.gps[w, 2]) if len(rec.gps[w]) else 0.0
         level = self.ctx.assignment.constants.WATER_LEVEL
         feature_said = ("the legs turn as in walking" if feature == "legs" and mode != WALK
                         else "the legs are parked as in swimming" if feature == "legs"

@@ -16,6 +16,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from grader.analysis.median import median
 from grader.analysis.slips import (
     TO_SWIM_BELOW,
     TO_WALK_BELOW,
@@ -45,7 +46,7 @@ def _setting(ctx: TaskContext, mode: int, columns: slice, **kw: object) -> Setti
     if bench is not None:
         _run, t, cmd = bench
         if len(t) > 1:
-            dt = float(np.median(np.diff(t)))
+            dt = median(np.diff(t))
         facts["every_other_step"] = every_other_step(cmd[:, columns])
     return Setting.of(ctx.assignment.constants, dt=dt, facts=facts, **kw)  # type: ignore[arg-type]
 

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from grader.analysis.median import median
 from grader.analysis.slips import PhaseSlip, Setting, every_other_step, explain_frequency
 from grader.analysis.waveform import BodyWave, wrap
 from grader.tasks.body_fit import BodyFit, fit_bench
@@ -136,7 +137,7 @@ def _measure(ctx: TaskContext, run: ScenarioRun, t: np.ndarray, cmd: np.ndarray,
         "reference": fit.source,
     })
     f_err = abs(got.frequency - expected.frequency) / expected.frequency
-    dt = float(np.median(np.diff(t))) if len(t) > 1 else c.CONTROL_STEP / 1000.0
+    dt = median(np.diff(t)) if len(t) > 1 else c.CONTROL_STEP / 1000.0
     setting = Setting.of(c, dt=dt, facts={"every_other_step": every_other_step(cmd[:, BODY])})
     slip = explain_frequency(got.frequency, setting) if f_err > tol["frequency_rel"] else None
     if slip:
@@ -330,7 +331,7 @@ def _swims_forward(ctx: TaskContext, card: Scorecard, world: ScenarioRun,
         card.figures.append(fig)
     flips = ctx.mode_flips(world)
     if flips and speed < need:
-        z = float(np.median(world.recording.gps[:, 2])) if world.recording else 0.0
+        z = median(world.recording.gps[:, 2]) if world.recording else 0.0
         card.metrics[f"{world.name}_command_mode_switches"] = flips
         card.not_judged("swims_forward", (
             f"In {world.name} your commands switch between walking and swimming {flips} "

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from grader.analysis.legs import LegMotion, circular_distance, leg_motion
+from grader.analysis.median import median
 from grader.analysis.reference import align, reference_for
 from grader.analysis.slips import Setting, every_other_step, explain_frequency
 from grader.analysis.waveform import fit_body
@@ -174,7 +175,7 @@ def _own_frequency(body: np.ndarray, t: np.ndarray, expected_hz: float,
     tol = wave.tolerances.get("frequency_rel", 0.1) if wave is not None else 0.1
     if abs(seen - expected_hz) <= tol * expected_hz:
         return seen
-    setting = Setting.of(ctx.assignment.constants, dt=float(np.median(np.diff(t))),
+    setting = Setting.of(ctx.assignment.constants, dt=median(np.diff(t)),
                          facts={"every_other_step": every_other_step(body)})
     slip = explain_frequency(seen, setting)
     return setting.FREQUENCY * slip.factor if slip else seen

@@ -25,6 +25,7 @@ from grader.analysis.legs import (
     leg_shape,
     relative_phases,
 )
+from grader.analysis.median import median
 from grader.tasks.context import LEGS, ScenarioRun, TaskContext
 from grader.tasks.definition import TaskDefinition
 from grader.tasks.figures import joints_figure, leg_reference, path_figure
@@ -200,7 +201,7 @@ def _frequency(card: Scorecard, w: _Legs, rotating: bool) -> None:
         "wrong_frequency",
         f"The legs make {np.round(np.abs(rates), 2).tolist()} turns per second; expected one "
         f"turn per cycle, FREQUENCY = {c.FREQUENCY:g} Hz: the leg targets turn "
-        f"{float(np.median(np.abs(rates))) / c.FREQUENCY:.2f} times as fast as phase should.",
+        f"{median(np.abs(rates)) / c.FREQUENCY:.2f} times as fast as phase should.",
         measured={"turns_per_s": np.round(np.abs(rates), 3).tolist()},
         expected={"turns_per_s": c.FREQUENCY, "tolerance_rel": tol["frequency_rel"]}))
 

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from grader.analysis.median import median
 from grader.world import robot_model
 
 #: Order of the 10 motors in every (N, 10) array: target_angle[0..9] of the handout.
@@ -156,7 +157,7 @@ class Recording:
     @property
     def typical_step_s(self) -> float:
         """The median control step (s); the template's 32 ms for an empty recording."""
-        return float(np.median(self.step_s)) if self.n else 0.032
+        return median(self.step_s) if self.n else 0.032
 
     def rows_spanning(self, seconds: float) -> int:
         """How many rows of :attr:`typical_step_s` make ``seconds`` (at least 1): for a
