@@ -65,22 +65,35 @@ CONTROLLER_WATER_LEVEL = 0.0
 #: (see the module docstring); False steps them as any other world.
 BENCH_WITHOUT_STEPPING = True
 
-#: (process id, client) of the PyBullet DIRECT clients that no run holds. Connecting one
-#: costs 20-25 ms, a tenth of a bench run; ``resetSimulation`` (0.3 ms) deletes the
-#: dynamics world and makes a new one, so that a run on a client used before is a run
-#: on a fresh one (``tests/world/test_physics_facts.py``: identical recordings). A
-#: client made before a fork belongs to the parent: the child makes its own.
-_FREE_CLIENTS: list[tuple[int, int]] = []
+#: (process id, client, whether it renders) of the PyBullet DIRECT clients that no run
+#: holds. Connecting one costs 20-25 ms, a tenth of a bench run; ``resetSimulation``
+#: (0.3 ms) deletes the dynamics world and makes a new one, so that a run on a client
+#: used before is a run on a fresh one (``tests/world/test_physics_facts.py``: identical
+#: recordings). A client made before a fork belongs to the parent: the child makes its own.
+_FREE_CLIENTS: list[tuple[int, int, bool]] = []
+#: PyBullet's built-in software renderer, which a DIRECT client loads with it: it makes
+#: a mesh of every shape a body is built with (convex hulls, for camera images), two
+#: thirds of building a world. A client for a run that takes no pictures goes without.
+RENDERER_PLUGIN = "tinyRendererPlugin"
 
 
-def _direct_client() -> int:
-    """A PyBullet DIRECT client for a run: one no run holds, or a new one."""
+def _direct_client(render: bool) -> int:
+    """A PyBullet DIRECT client for a run: one no run holds, or a new one; ``render``:
+    with PyBullet's renderer (for a replay's camera images), else without it."""
     pid = os.getpid()
-    while _FREE_CLIENTS:
-        owner, client = _FREE_CLIENTS.pop()
-        if owner == pid and pb.isConnected(physicsClientId=client):
+    for k in range(len(_FREE_CLIENTS) - 1, -1, -1):
+        owner, client, renders = _FREE_CLIENTS[k]
+        if owner != pid or not pb.isConnected(physicsClientId=client):
+            del _FREE_CLIENTS[k]
+        elif renders == render:
+            del _FREE_CLIENTS[k]
             return client
-    return pb.connect(pb.DIRECT)
+    client = pb.connect(pb.DIRECT)
+    if not render:
+        plugin = pb.loadPlugin(RENDERER_PLUGIN, physicsClientId=client)  # (its id)
+        if plugin >= 0:
+            pb.unloadPlugin(plugin, physicsClientId=client)
+    return client
 
 
 class Simulation:
@@ -145,7 +158,7 @@ class Simulation:
             self.client = pb.connect(pb.GUI)
             self._gui_started = time.perf_counter()
         else:
-            self.client = _direct_client()
+            self.client = _direct_client(render=self.replay_options is not None)
         c = self.client
         pb.resetSimulation(physicsClientId=c)
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
@@ -219,7 +232,7 @@ class Simulation:
                 pb.disconnect(self.client)
             else:  # emptied now (its memory), and kept for the next run
                 pb.resetSimulation(physicsClientId=self.client)
-                _FREE_CLIENTS.append((os.getpid(), self.client))
+                _FREE_CLIENTS.append((os.getpid(), self.client, self.replay_options is not None))
             self.client = -1
 
     def __enter__(self) -> Simulation:

@@ -130,14 +130,47 @@ def test_a_client_used_before_gives_the_recording_of_a_fresh_one() -> None:
 
     simulation._FREE_CLIENTS.clear()
     first = drive("swim_wall", 3.0, Gait(spine_offset=None))
-    (_, client), = simulation._FREE_CLIENTS
+    (_, client, _), = simulation._FREE_CLIENTS
     drive_sample("webots_world", 2.0)
     drive("walk_flat", 1.0, Gait(mode="walk"))
     again = drive("swim_wall", 3.0, Gait(spine_offset=None))
-    assert [c for _, c in simulation._FREE_CLIENTS] == [client]  # the same client
+    assert [c for _, c, _ in simulation._FREE_CLIENTS] == [client]  # the same client
     for name in ("commanded", "measured", "base_pos", "base_quat", "com_pos", "eyes", "gps",
                  "wall_contacts"):
         assert np.array_equal(getattr(first, name), getattr(again, name)), name
+
+
+def test_a_client_without_the_renderer_gives_the_recording_of_one_with_it(monkeypatch) -> None:
+    """A run that takes no pictures has a client without PyBullet's software renderer
+    (which meshes every shape, for camera images): the physics is the same, bit for bit.
+    A replay's run gets a client with it; both kinds are kept for later runs."""
+    from grader.world import simulation
+
+    simulation._FREE_CLIENTS.clear()
+    without = drive("swim_wall", 3.0, Gait(spine_offset=None))
+    assert [renders for _, _, renders in simulation._FREE_CLIENTS] == [False]
+    real = simulation._direct_client
+    monkeypatch.setattr(simulation, "_direct_client", lambda render: real(True))
+    with_it = drive("swim_wall", 3.0, Gait(spine_offset=None))
+    assert sorted(renders for _, _, renders in simulation._FREE_CLIENTS) == [False, False]
+    for name in ("commanded", "measured", "base_pos", "base_quat", "com_pos", "eyes", "gps",
+                 "wall_contacts"):
+        assert np.array_equal(getattr(without, name), getattr(with_it, name)), name
+
+
+def test_a_replay_runs_on_a_client_with_the_renderer(tmp_path) -> None:
+    from grader.world import simulation
+    from grader.world.replay import ReplayOptions
+
+    simulation._FREE_CLIENTS.clear()
+    drive("swim_wall", 0.5, Gait(spine_offset=None))  # leaves a client without it
+    with simulation.Simulation("swim_wall", duration_s=0.2,
+                               replay=ReplayOptions(path=tmp_path / "r.gif")) as sim:
+        sim.reset()
+        while not sim.done:
+            sim.step(np.zeros(10))
+    assert (tmp_path / "r.gif").stat().st_size > 0
+    assert sorted(renders for _, _, renders in simulation._FREE_CLIENTS) == [False, True]
 
 
 def _on_the_slope(x: float, y: float) -> object:
