@@ -202,10 +202,12 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
                 workers = _Workers(n_early)
                 workers.submit(controller, early, replay_dir, limits)
     try:
-        if config is None:
-            from grader.config import load_config
+        with _ctrl_c_deferred():  # while it imports the validator and the tasks
+            if config is None:
+                from grader.config import load_config
 
-            config = load_config(scenarios_dir)
+                config = load_config(scenarios_dir)
+            _import_the_grading()
         all_ids = list(config.assignment.tasks)
         wanted = list(task_ids) if task_ids else all_ids
         unknown = [t for t in wanted if t not in config.assignment.tasks]
@@ -292,6 +294,17 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     return report
 
 
+def _import_the_grading() -> None:
+    """What grading the runs imports, imported now: while the scenarios run, not after
+    them, and where a Ctrl-C is held (see :func:`_ctrl_c_deferred`)."""
+    import grader.experiment
+    import grader.tasks.c_terms
+    import grader.tasks.registry
+    import grader.tasks.scoring
+    import grader.tasks.slip_causes
+    import grader.tasks.source_causes  # noqa: F401
+
+
 def _unchecked(scenarios_dir: str | Path | None,
                task_ids: list[str] | None) -> list[Scenario] | None:
     from grader.config.loader import unchecked_scenarios
@@ -376,18 +389,34 @@ class _Workers:
 
 
 @contextlib.contextmanager
-def _workers_ignore_ctrl_c() -> Iterator[None]:
-    """SIGINT ignored while the pool forks its workers, who keep it so: a Ctrl-C at the
-    terminal reaches every process of the group, and a worker interrupted mid-import
-    printed its traceback under the grader's one line. The grader stops them itself."""
+def _ctrl_c_deferred() -> Iterator[None]:
+    """Ctrl-C held until the block ends, then raised: a module's import interrupted
+    midway fails as a bug of ours would (``RuntimeError: Error calling __set_name__``),
+    and the validated load imports the validator and every task while the scenarios
+    already run. It takes a fraction of a second."""
     if threading.current_thread() is not threading.main_thread():
-        yield  # (only the main thread may set handlers; a thread's caller has its own)
+        yield
         return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    pressed: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda number, frame: pressed.append(number))
     try:
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+    if pressed:
+        raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _workers_ignore_ctrl_c() -> Iterator[None]:
+    """The workers ignore SIGINT (a Ctrl-C at the terminal reaches every process of the
+    group, and a worker interrupted mid-import printed its traceback under the grader's
+    one line; the grader stops them itself). They are forked while it is held (see
+    :func:`_ctrl_c_deferred`: a worker forked then notes it and no more, until its
+    initializer ignores it), so that a Ctrl-C pressed meanwhile still stops the
+    grader, once they are forked."""
+    with _ctrl_c_deferred():
+        yield
 
 
 def _stop_workers(pool: ProcessPoolExecutor) -> None:
@@ -407,9 +436,9 @@ def _start_worker(claimed: Any, cores: list[int], grader_pid: int) -> None:
     would wait for work forever: on Linux each asks the kernel for SIGTERM when the
     grader's process ends (``PR_SET_PDEATHSIG``), and leaves at once if it already has.
     """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the grader answers Ctrl-C
     if sys.platform.startswith("linux"):
         import ctypes
-        import signal
 
         ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
         if os.getppid() != grader_pid:  # it ended before the request was made

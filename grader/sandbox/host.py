@@ -55,12 +55,15 @@ def has_read_search() -> bool:
 @functools.cache
 def namespaces_available() -> bool:
     """Whether a child can have its own PID namespace here (tried in a forked process)."""
+    from grader.sandbox.forking import fork_held, release_in_child
     from grader.sandbox.webots import _grader_namespaces
 
-    pid = os.fork()
+    pid = fork_held()  # (see there: the terminal's Ctrl-C stays the grader's)
     if pid == 0:  # pragma: no cover - the child only tries, and says by its exit code
         code = 1
         try:
+            os.setsid()
+            release_in_child()
             code = 0 if _grader_namespaces.can_unshare() else 1
         finally:
             os._exit(code)

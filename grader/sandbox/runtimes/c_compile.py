@@ -28,6 +28,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from grader.sandbox.forking import fork_held, release_in_child
 from grader.sandbox.runtimes import _compile_child
 
 #: what every compile may read besides its build folder: the toolchain and the C
@@ -114,10 +115,11 @@ def run_compiler(argv: list[str], build_dir: Path, *, cwd: Path, read_paths: lis
     read_end, write_end = os.pipe()
     null = os.open(os.devnull, os.O_RDONLY)
     parent = os.getpid()
-    pid = os.fork()
+    pid = fork_held()  # (see there: the terminal's Ctrl-C stays the grader's)
     if pid == 0:  # the child: never returns to the grader's code
         try:
             os.setsid()
+            release_in_child()
             os.dup2(null, 0)
             os.dup2(write_end, 1)
             os.dup2(write_end, 2)
