@@ -90,7 +90,7 @@ def test_a_killed_check_takes_its_scenario_workers_with_it(tmp_path, sig) -> Non
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="Linux's /proc")
-@pytest.mark.parametrize("after_s", [0.0, 0.3, 0.5])
+@pytest.mark.parametrize("after_s", [0.0, 0.1, 0.2, 0.3, 0.5])
 def test_ctrl_c_stops_a_check_with_one_line_and_nothing_left(tmp_path, after_s) -> None:
     """Ctrl-C at a terminal reaches every process of the foreground group: the workers
     ignore it (the one that was starting printed a traceback under the grader's line),
@@ -100,7 +100,9 @@ def test_ctrl_c_stops_a_check_with_one_line_and_nothing_left(tmp_path, after_s) 
     printed its traceback too)."""
     proc, _ = _start_check(tmp_path, "--task", "amphibious_course", start_new_session=True,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(after_s)  # the workers starting (0), then running scenarios
+    # the workers starting (0), the grader validating the folder and importing the
+    # grading while they run, its tools forking (0.1-0.3), the scenarios running
+    time.sleep(after_s)
     processes = _descendants(proc.pid)
     os.killpg(proc.pid, signal.SIGINT)  # as the terminal does
     _, err = proc.communicate(timeout=30)
