@@ -189,7 +189,7 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     started = time.perf_counter()
     loaded = config is None
     controller = str(Path(controller_path))
-    replay_dir = _replay_folder(replays)
+    replay_dir: str | None = None
     workers: _Workers | None = None
     prepared = None
     if loaded and (jobs is None or jobs > 1):
@@ -199,6 +199,7 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
             # prepared once (C: compiled, cached by content) before any worker runs it
             prepared = _prepare(controller)
             if prepared[2] is None:
+                replay_dir = _replay_folder(replays)
                 workers = _Workers(n_early)
                 workers.submit(controller, early, replay_dir, limits)
     try:
@@ -240,6 +241,8 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
             assignment=config.assignment.constants.to_dict())
         report.wall_time_s = time.perf_counter() - started
         return report
+    if replay_dir is None:
+        replay_dir = _replay_folder(replays)
     runs: dict[str, ScenarioRun] = {}
     n_jobs = max(1, min(jobs or os.cpu_count() or 1, len(scenarios)))
     total = len(scenarios)
