@@ -335,6 +335,10 @@ class _Workers:
     that the pool is not left waiting on one long world at the end)."""
 
     def __init__(self, n_jobs: int) -> None:
+        from grader.sandbox.scratch import make_scratch
+
+        #: where each worker leaves its runs (see :func:`_run_into`)
+        self.results = make_scratch("results")
         context = multiprocessing.get_context()
         slots = CoreSlots(n_jobs)
         cores = [core for core in (slots.take() for _ in range(n_jobs)) if core is not None]
@@ -352,7 +356,8 @@ class _Workers:
         try:
             with _workers_ignore_ctrl_c():  # the grader alone answers Ctrl-C
                 self._futures = {
-                    self.pool.submit(run_scenario, controller, s, replay_dir, limits): s
+                    self.pool.submit(_run_into, str(self.results), controller, s, replay_dir,
+                                     limits): s
                     for s in ordered}
         except BaseException:
             self.stop()
@@ -364,16 +369,23 @@ class _Workers:
         try:
             for fut in as_completed(self._futures):
                 s = self._futures[fut]
-                runs[s.name] = fut.result()
+                runs[s.name] = _taken(fut.result())
                 if progress:
                     progress("done", s.name, len(runs), total)
         except BaseException:  # Ctrl-C (or a failure of ours): no scenario more
             self.stop()
             raise
         self.pool.shutdown(wait=True)
+        self._remove_results()
 
     def stop(self) -> None:
         _stop_workers(self.pool)
+        self._remove_results()
+
+    def _remove_results(self) -> None:
+        import shutil
+
+        shutil.rmtree(self.results, ignore_errors=True)
 
     def end(self) -> None:
         """Stop the workers and wait for them to be gone (killed if they linger): for the
@@ -420,6 +432,36 @@ def _workers_ignore_ctrl_c() -> Iterator[None]:
     grader, once they are forked."""
     with _ctrl_c_deferred():
         yield
+
+
+def _run_into(folder: str, controller: str, scenario: Scenario, replay_dir: str | None,
+              limits: Limits | None) -> str:
+    """In a worker: :func:`run_scenario`, its run left in a file of ``folder`` (the grader's
+    own, private), whose name is what goes back through the pool's pipe.
+
+    A run's recording is 0.1-1 MB; sent through the pipe, a worker stopped in the middle
+    of writing it (Ctrl-C, or a folder found not valid once the scenarios had started)
+    left half a message there, and the pool's thread waited for the rest for ever, and
+    the grader with it at its exit. A name is shorter than the pipe's atomic write."""
+    import pickle
+    import tempfile
+
+    run = run_scenario(controller, scenario, replay_dir, limits)
+    fd, path = tempfile.mkstemp(prefix=f"{scenario.name}.", suffix=".run", dir=folder)
+    with os.fdopen(fd, "wb") as out:
+        pickle.dump(run, out, protocol=pickle.HIGHEST_PROTOCOL)
+    return path
+
+
+def _taken(path: str) -> ScenarioRun:
+    """The run a worker left at ``path`` (see :func:`_run_into`), the file removed."""
+    import pickle
+
+    try:
+        with open(path, "rb") as runs:
+            return pickle.load(runs)  # (written by our worker, in our private folder)
+    finally:
+        os.unlink(path)
 
 
 def _stop_workers(pool: ProcessPoolExecutor) -> None:
