@@ -193,7 +193,9 @@ def grade(controller_path: str | Path, scenarios_dir: str | Path | None = None,
     workers: _Workers | None = None
     prepared = None
     if loaded and (jobs is None or jobs > 1):
-        early = _unchecked(scenarios_dir, task_ids)
+        from grader.config.loader import unchecked_scenarios
+
+        early = unchecked_scenarios(scenarios_dir, task_ids)
         n_early = max(1, min(jobs or os.cpu_count() or 1, len(early or ())))
         if early and n_early > 1:
             # prepared once (C: compiled, cached by content) before any worker runs it
@@ -308,13 +310,6 @@ def _import_the_grading() -> None:
     import grader.tasks.source_causes  # noqa: F401
 
 
-def _unchecked(scenarios_dir: str | Path | None,
-               task_ids: list[str] | None) -> list[Scenario] | None:
-    from grader.config.loader import unchecked_scenarios
-
-    return unchecked_scenarios(scenarios_dir, task_ids)
-
-
 def _replay_folder(replays: bool | str | Path) -> str | None:
     """The folder the replays go to (made now), None for none."""
     if not replays:
@@ -354,7 +349,10 @@ class _Workers:
         self.scenarios = list(scenarios)
         ordered = sorted(scenarios, key=lambda s: (-s.duration_s, s.name))
         try:
-            with _workers_ignore_ctrl_c():  # the grader alone answers Ctrl-C
+            # forked with Ctrl-C held: a worker forked then notes one and no more, until
+            # its initializer ignores it (the grader alone answers Ctrl-C), and one
+            # pressed meanwhile stops the grader once they are forked
+            with _ctrl_c_deferred():
                 self._futures = {
                     self.pool.submit(_run_into, str(self.results), controller, s, replay_dir,
                                      limits): s
@@ -379,7 +377,13 @@ class _Workers:
         self._remove_results()
 
     def stop(self) -> None:
-        _stop_workers(self.pool)
+        """End the pool at once: its queued scenarios cancelled, its workers (and with
+        them their controllers, which end with their parent) terminated, not waited for."""
+        processes = list((getattr(self.pool, "_processes", None) or {}).values())
+        self.pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            with contextlib.suppress(OSError, AttributeError, ValueError):
+                process.terminate()
         self._remove_results()
 
     def _remove_results(self) -> None:
@@ -422,18 +426,6 @@ def _ctrl_c_deferred() -> Iterator[None]:
         raise KeyboardInterrupt
 
 
-@contextlib.contextmanager
-def _workers_ignore_ctrl_c() -> Iterator[None]:
-    """The workers ignore SIGINT (a Ctrl-C at the terminal reaches every process of the
-    group, and a worker interrupted mid-import printed its traceback under the grader's
-    one line; the grader stops them itself). They are forked while it is held (see
-    :func:`_ctrl_c_deferred`: a worker forked then notes it and no more, until its
-    initializer ignores it), so that a Ctrl-C pressed meanwhile still stops the
-    grader, once they are forked."""
-    with _ctrl_c_deferred():
-        yield
-
-
 def _run_into(folder: str, controller: str, scenario: Scenario, replay_dir: str | None,
               limits: Limits | None) -> str:
     """In a worker: :func:`run_scenario`, its run left in a file of ``folder`` (the grader's
@@ -462,16 +454,6 @@ def _taken(path: str) -> ScenarioRun:
             return pickle.load(runs)  # (written by our worker, in our private folder)
     finally:
         os.unlink(path)
-
-
-def _stop_workers(pool: ProcessPoolExecutor) -> None:
-    """End a pool at once: its queued scenarios cancelled, its workers (and with them
-    their controllers, which end with their parent) terminated, not waited for."""
-    processes = list((getattr(pool, "_processes", None) or {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
-    for process in processes:
-        with contextlib.suppress(OSError, AttributeError, ValueError):
-            process.terminate()
 
 
 def _start_worker(claimed: Any, cores: list[int], grader_pid: int) -> None:

@@ -387,10 +387,7 @@ class Simulation:
         holds, k = divmod(k, UPDATE_EVERY)
         if holds:
             c = self.client
-            if not self._hold_steps:
-                pb.setPhysicsEngineParameter(fixedTimeStep=UPDATE_EVERY * PHYSICS_STEP,
-                                             numSubSteps=UPDATE_EVERY, physicsClientId=c)
-                self._hold_steps = True
+            self._step_holds(True)
             for _ in range(holds):
                 water.apply_hold(state)
                 state = None
@@ -398,13 +395,19 @@ class Simulation:
         if k:
             self._single_steps(k, False, state)
 
+    def _step_holds(self, hold: bool) -> None:
+        """A ``stepSimulation`` call from now on takes a whole hold of the water's forces
+        (``UPDATE_EVERY`` substeps of 4 ms), or one 4 ms step."""
+        if hold != self._hold_steps:
+            pb.setPhysicsEngineParameter(
+                fixedTimeStep=PHYSICS_STEP * (UPDATE_EVERY if hold else 1),
+                numSubSteps=UPDATE_EVERY if hold else 0, physicsClientId=self.client)
+            self._hold_steps = hold
+
     def _single_steps(self, k: int, servo: bool, state: BodyState | None) -> None:
         """``k`` physics steps of 4 ms, one ``stepSimulation`` each."""
         robot, water, c = self.robot, self.water, self.client
-        if self._hold_steps:
-            pb.setPhysicsEngineParameter(fixedTimeStep=PHYSICS_STEP, numSubSteps=0,
-                                         physicsClientId=c)
-            self._hold_steps = False
+        self._step_holds(False)
         for _ in range(k):
             if servo:
                 robot.servo_step()

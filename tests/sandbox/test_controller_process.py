@@ -35,6 +35,11 @@ def observations(log: str) -> list[tuple[str, object]]:
     return out
 
 
+def stepping(code: str) -> str:
+    """A probe controller: ``code``, then a Robot stepping to the end of the run."""
+    return code + "robot = Robot()\nwhile robot.step(32) != -1:\n    pass\n"
+
+
 # -- protocol -----------------------------------------------------------------------------
 
 
@@ -272,15 +277,12 @@ def test_the_child_starts_without_the_modules_it_can_do_without(tmp_path):
                            "import sys; print(' '.join(sys.modules))"],
                           capture_output=True, text=True, check=True).stdout.split()
     probe = tmp_path / "probe.py"
-    probe.write_text(
+    probe.write_text(stepping(
         "import sys\n"
         "from controller import Robot\n"
         f"loaded = [m for m in {avoided!r} if m in sys.modules]\n"
         "import json\n"
-        "print(json.dumps({'loaded_before': loaded}))\n"
-        "robot = Robot()\n"
-        "while robot.step(32) != -1:\n"
-        "    pass\n")
+        "print(json.dumps({'loaded_before': loaded}))\n"))
     episode = run(probe, 0.2)
     assert episode.status == "ok", episode.message
     (name, loaded), = observations(episode.log)
@@ -292,13 +294,10 @@ def test_the_child_runs_without_site_or_random_until_the_student_asks(tmp_path):
     """Neither ``site`` (pyvenv.cfg, every ``.pth`` file) nor ``random`` is loaded before
     the student's code: together they were a quarter of the child's start-up."""
     probe = tmp_path / "probe.py"
-    probe.write_text(
+    probe.write_text(stepping(
         "import json, sys\n"
         "from controller import Robot\n"
-        "print(json.dumps({'loaded': [m for m in ('site', 'random') if m in sys.modules]}))\n"
-        "robot = Robot()\n"
-        "while robot.step(32) != -1:\n"
-        "    pass\n")
+        "print(json.dumps({'loaded': [m for m in ('site', 'random') if m in sys.modules]}))\n"))
     episode = run(probe, 0.2)
     assert episode.status == "ok", episode.message
     assert observations(episode.log) == [("loaded", [])]
@@ -341,15 +340,12 @@ def test_the_installations_packages_import_in_the_child(tmp_path):
     import numpy
 
     probe = tmp_path / "probe.py"
-    probe.write_text(
+    probe.write_text(stepping(
         "import json\n"
         "import numpy\n"
         "from controller import Robot\n"
         "print(json.dumps({'numpy': numpy.__file__}))\n"
-        "print(json.dumps({'sum': float(numpy.arange(4).sum())}))\n"
-        "robot = Robot()\n"
-        "while robot.step(32) != -1:\n"
-        "    pass\n")
+        "print(json.dumps({'sum': float(numpy.arange(4).sum())}))\n"))
     episode = run(probe, 0.2)
     assert episode.status == "ok", episode.message
     assert observations(episode.log) == [("numpy", numpy.__file__), ("sum", 6.0)]
